@@ -1,0 +1,24 @@
+//! Errors of the format readers and writers. Each has a stable code that the wasm bindings
+//! and the command line pass on.
+
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum FormatError {
+    /// The bytes are not a glTF 2.0 asset (binary `.glb` or JSON `.gltf`).
+    #[error("not a glTF 2.0 file: {0}")]
+    BadGltf(String),
+    /// The glTF parsed but holds content Regrade cannot use.
+    #[error("unsupported glTF content: {0}")]
+    Unsupported(String),
+}
+
+impl FormatError {
+    /// A short, stable, machine-readable code.
+    pub fn code(&self) -> &'static str {
+        match self {
+            FormatError::BadGltf(_) => "bad_gltf",
+            FormatError::Unsupported(_) => "unsupported_gltf",
+        }
+    }
+}

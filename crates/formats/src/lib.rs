@@ -1,0 +1,9 @@
+//! File formats for Regrade: glTF 2.0 in and out, and (later) SVG sewing patterns.
+//!
+//! Everything here turns bytes into `regrade-core` types and back; no algorithm lives here.
+
+mod error;
+pub mod gltf_read;
+
+pub use error::FormatError;
+pub use gltf_read::{read_gltf, GltfMesh, GltfScene};
