@@ -1,0 +1,16 @@
+import { defineConfig } from 'vite';
+
+// The app lives in web/, the shipped demo data in public/, the build goes to dist/.
+export default defineConfig({
+  root: 'web',
+  publicDir: '../public',
+  base: './',
+  build: {
+    outDir: '../dist',
+    emptyOutDir: true,
+    target: 'es2022',
+    chunkSizeWarningLimit: 1500,
+  },
+  worker: { format: 'es' },
+  server: { fs: { allow: ['..'] } },
+});

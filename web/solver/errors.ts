@@ -1,0 +1,37 @@
+// Errors from the solver: a readable message and a stable code.
+
+/** Stable error codes; see the README for what each means. */
+export type RegradeErrorCode =
+  | 'bad_gltf'
+  | 'unsupported_gltf'
+  | 'panic'
+  | 'cancelled'
+  | 'worker_crashed'
+  | 'internal';
+
+export class RegradeError extends Error {
+  readonly code: RegradeErrorCode;
+
+  constructor(code: RegradeErrorCode, message: string) {
+    super(message);
+    this.name = 'RegradeError';
+    this.code = code;
+  }
+}
+
+/**
+ * Turns anything the wasm core threw into a RegradeError. Coded errors keep their code;
+ * a wasm trap (a Rust panic aborts the instance, seen as `RuntimeError: unreachable`)
+ * becomes `panic` with the panic's own message when the hook recorded one.
+ */
+export function toRegradeError(error: unknown, panicMessage?: () => string): RegradeError {
+  if (error instanceof RegradeError) return error;
+  if (error instanceof Error && typeof (error as { code?: unknown }).code === 'string') {
+    return new RegradeError((error as unknown as { code: RegradeErrorCode }).code, error.message);
+  }
+  if (error instanceof WebAssembly.RuntimeError) {
+    const detail = panicMessage?.() || error.message;
+    return new RegradeError('panic', `regrade: the solver crashed (${detail}); it will restart for the next job`);
+  }
+  return new RegradeError('internal', `regrade: ${error instanceof Error ? error.message : String(error)}`);
+}
