@@ -5,8 +5,33 @@
 //! `regrade-formats` crate reads and writes glTF and SVG, `regrade-wasm` binds this crate
 //! for JavaScript and `regrade-cli` wraps it in the `regrade` command.
 //!
-//! Internal length unit: metres at every public boundary (glTF's unit).
+//! Units: metres at every public boundary (glTF's unit); the transfer works internally in
+//! centimetres (see [`transfer`]).
+//!
+//! Pipeline, one folder per stage:
+//! - [`mesh`]: meshes, welding, topology (boundaries, seams, manifoldness).
+//! - [`spatial`]: BVH, closest points, segment crossings, generalized winding numbers.
+//! - [`skeleton`]: joints, bones (parent → child pairs), bone frames.
+//! - [`character`]: the inputs (body + skeleton, garment layers).
+//! - [`correspondence`]: source ↔ target points (identity for shared topology).
+//! - [`transfer`]: §4.1 reference points → §4.2 proportional scaling → §5.1–5.2 local/global
+//!   optimisation → §5.3 collisions → §5.4 layers.
+//! - [`metrics`]: normal deviation, penetrations, relative location, fit.
+//! - [`baselines`]: proportional scaling alone, skinning-like binding, axis-aligned scaling.
 
+pub mod baselines;
+pub mod character;
+pub mod correspondence;
 pub mod mesh;
+pub mod metrics;
+pub mod skeleton;
+pub mod spatial;
+pub mod transfer;
 
+#[cfg(test)]
+pub(crate) mod test_support;
+
+pub use character::{Character, Garment};
 pub use mesh::{Aabb, TriMesh};
+pub use skeleton::{Joint, Skeleton};
+pub use transfer::{transfer, Progress, TransferError, TransferOptions, TransferResult};

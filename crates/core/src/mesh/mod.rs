@@ -1,7 +1,9 @@
-//! Triangle meshes and their basic measures.
+//! Triangle meshes, their basic measures and their topology.
 
 mod measure;
+mod topology;
 mod trimesh;
 
-pub use measure::{Aabb, MeshSummary};
+pub use measure::{triangle_area, Aabb, MeshSummary};
+pub use topology::{topology, triangle_normals_and_areas, weld, TopologyInfo, Welded};
 pub use trimesh::TriMesh;

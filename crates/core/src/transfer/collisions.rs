@@ -1,0 +1,195 @@
+//! Collision handling (paper §5.3): detection along bone rays and the top-to-bottom active
+//! set of equality constraints.
+//!
+//! Detection (Eq. 5 in ray form): for vertex p̃ with primary target bone point p̂_b, cast the
+//! ray from p̂_b through p̃ against the target surface (body, then finished inner layers).
+//! Along the ray, the body winding starts at 1 (bones are inside) and changes by ∓1 at each
+//! exit/entry crossing; p̃ collides with the body when the winding is
+//! still positive at distance D − ε (D = |p̃ − p̂_b|), i.e. p̃ is inside or less than ε outside. It collides
+//! with an inner layer when that layer crosses the ray at h > D − ε before the ray re-enters
+//! the body. The skin distance h_s is the first body exit beyond D (or the farthest inner-
+//! layer crossing), and the resolved target is p̂ = p̂_b + (h_s + 2ε)·unit(p̃ − p̂_b): 2ε so
+//! a vertex that lands near its new p̂ is not detected again.
+//!
+//! Active set: after each converged optimisation the `batch_size` (2, for the symmetric
+//! pair) highest colliding vertices get the new p̂, the highest triangle adjacent to each
+//! joins F (fit + strong relative location), and the optimisation is repeated. Constraints
+//! are added, never removed. The loop stops when nothing collides, after `max_steps`, or
+//! when the number of collisions has not reached a new minimum for `stall_steps` steps
+//! (oscillation check); the remaining count is reported.
+//!
+//! Margin ε = `margin_cm` = 0.3 cm by default.
+//!
+//! Notation: `bone_points[v]` ≙ p̂_b of v's primary reference; `height` ≙ ⟨p̃, up⟩.
+
+use glam::DVec3;
+
+use crate::spatial::{Bvh, SegmentHit};
+
+/// Options of §5.3.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CollisionOptions {
+    pub enabled: bool,
+    /// Constraints added per step (2 in the paper).
+    pub batch_size: usize,
+    /// ε in centimetres.
+    pub margin_cm: f64,
+    pub max_steps: usize,
+    pub stall_steps: usize,
+}
+
+impl Default for CollisionOptions {
+    fn default() -> Self {
+        Self { enabled: true, batch_size: 2, margin_cm: 0.3, max_steps: 400, stall_steps: 40 }
+    }
+}
+
+/// A colliding vertex and where its p̂ goes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Collision {
+    pub vertex: usize,
+    pub height: f64,
+    pub resolved: DVec3,
+}
+
+/// The surface collisions are tested against.
+pub struct CollisionSurface<'a> {
+    pub bvh: &'a Bvh,
+    pub body_triangles: usize,
+}
+
+/// Tests one vertex; returns the resolved target if it collides.
+pub fn test_vertex(
+    x: DVec3,
+    bone_point: DVec3,
+    surface: &CollisionSurface<'_>,
+    margin: f64,
+    hits: &mut Vec<SegmentHit>,
+) -> Option<DVec3> {
+    let offset = x - bone_point;
+    let d = offset.length();
+    let dir = offset.try_normalize()?;
+    // Far enough beyond p̃ to find the exit of a deep penetration.
+    let reach = 2.0 * d + 20.0 * margin + 10.0;
+    surface.bvh.segment_hits_into(bone_point, bone_point + dir * reach, 1e-10, hits);
+    let at = |h: &SegmentHit| h.s * reach;
+    let is_body = |h: &SegmentHit| (h.triangle as usize) < surface.body_triangles;
+    let mut body = hits.iter().filter(|h| is_body(h));
+    // Winding before the first body crossing: 1 if the ray starts inside (first crossing exits).
+    let w0 = match body.next() {
+        Some(first) if first.exiting => 1,
+        Some(_) => 0,
+        None => return layer_only(hits, d, margin, reach, dir, bone_point, surface),
+    };
+    let mut w = w0;
+    let mut w_at_point = w0;
+    let mut exit_beyond: Option<f64> = None;
+    let mut reentry_beyond: Option<f64> = None;
+    for h in hits.iter().filter(|h| is_body(h)) {
+        let hh = at(h);
+        w += if h.exiting { -1 } else { 1 };
+        if hh < d - margin {
+            w_at_point = w;
+        }
+        if hh > d - margin && w <= 0 && exit_beyond.is_none() {
+            exit_beyond = Some(hh);
+        }
+        if hh > d && !h.exiting && reentry_beyond.is_none() {
+            reentry_beyond = Some(hh);
+        }
+    }
+    let lobe_end = reentry_beyond.unwrap_or(f64::INFINITY);
+    let layer_h = hits
+        .iter()
+        .filter(|h| !is_body(h))
+        .map(|h| at(h))
+        .filter(|&hh| hh < lobe_end)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let body_collides = w_at_point > 0;
+    let layer_collides = layer_h > d - margin;
+    if !body_collides && !layer_collides {
+        return None;
+    }
+    let mut skin = f64::NEG_INFINITY;
+    if body_collides {
+        skin = skin.max(exit_beyond.unwrap_or(d));
+    }
+    if layer_collides {
+        skin = skin.max(layer_h);
+    }
+    Some(bone_point + dir * (skin + 2.0 * margin))
+}
+
+fn layer_only(
+    hits: &[SegmentHit],
+    d: f64,
+    margin: f64,
+    reach: f64,
+    dir: DVec3,
+    bone_point: DVec3,
+    surface: &CollisionSurface<'_>,
+) -> Option<DVec3> {
+    let layer_h = hits
+        .iter()
+        .filter(|h| (h.triangle as usize) >= surface.body_triangles)
+        .map(|h| h.s * reach)
+        .fold(f64::NEG_INFINITY, f64::max);
+    (layer_h > d - margin).then(|| bone_point + dir * (layer_h + 2.0 * margin))
+}
+
+/// All colliding vertices, highest first.
+pub fn detect(x: &[DVec3], bone_points: &[DVec3], surface: &CollisionSurface<'_>, margin: f64, up: DVec3) -> Vec<Collision> {
+    let mut hits = Vec::new();
+    let mut out: Vec<Collision> = x
+        .iter()
+        .zip(bone_points)
+        .enumerate()
+        .filter_map(|(v, (&p, &b))| {
+            test_vertex(p, b, surface, margin, &mut hits).map(|resolved| Collision { vertex: v, height: p.dot(up), resolved })
+        })
+        .collect();
+    out.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
+    out
+}
+
+/// The highest triangle adjacent to `vertex` (by centroid height), preferring one not yet in F.
+pub fn highest_adjacent_triangle(
+    vertex: usize,
+    vertex_triangles: &[Vec<u32>],
+    triangles: &[[u32; 3]],
+    x: &[DVec3],
+    tight: &[bool],
+    up: DVec3,
+) -> Option<usize> {
+    let height = |t: u32| -> f64 { triangles[t as usize].iter().map(|&i| x[i as usize].dot(up)).sum::<f64>() / 3.0 };
+    let adjacent = vertex_triangles.get(vertex)?;
+    let pick = |free_only: bool| {
+        adjacent
+            .iter()
+            .copied()
+            .filter(|&t| !free_only || !tight[t as usize])
+            .max_by(|&a, &b| height(a).total_cmp(&height(b)))
+    };
+    pick(true).or_else(|| pick(false)).map(|t| t as usize)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::uv_sphere;
+
+    #[test]
+    fn vertex_inside_a_sphere_collides_and_is_pushed_out() {
+        let (positions, triangles) = uv_sphere(10.0, 32, 24);
+        let n = triangles.len();
+        let bvh = Bvh::new(positions, triangles);
+        let surface = CollisionSurface { bvh: &bvh, body_triangles: n };
+        let mut hits = Vec::new();
+        let inside = DVec3::new(9.0, 0.5, 0.3);
+        let r = test_vertex(inside, DVec3::ZERO, &surface, 0.3, &mut hits).expect("collides");
+        assert!(r.length() > 10.0 && r.length() < 10.0 + 0.7, "{}", r.length());
+        assert!(test_vertex(DVec3::new(12.0, 0.5, 0.3), DVec3::ZERO, &surface, 0.3, &mut hits).is_none());
+        // Within the margin outside the skin: still a collision.
+        assert!(test_vertex(DVec3::new(10.1, 0.0, 0.0), DVec3::ZERO, &surface, 0.3, &mut hits).is_some());
+    }
+}

@@ -1,0 +1,468 @@
+//! The per-layer driver and multi-layer processing (paper §5.4).
+//!
+//! Layers are processed inner to outer. For layer k the "character" is the body plus the
+//! already transferred layers < k: on the source side the body and the source layers, on the
+//! target side the target body and the *results* of those layers, concatenated into one
+//! surface of matching topology. Reference points, offsets, tight distances and collisions
+//! use that surface; a skin point on an inner layer corresponds through the layer's own
+//! identity (same triangle, same barycentrics on its transferred copy). The body's own rules
+//! (single crossing) count body crossings only.
+//!
+//! Notation: `surface_*` = body followed by inner layers; `body_triangles` = how many of its
+//! triangles are the body.
+
+use std::ops::ControlFlow;
+
+use glam::{DVec3, Vec3};
+
+use super::alignment::{rigid_alignment, RigidMap};
+use super::collisions::{detect, highest_adjacent_triangle, CollisionSurface};
+use super::fit::tight_triangles;
+use super::problem::{refresh_frames, EnergyTerms, Problem, Weights};
+use super::proportional_scaling::proportional_scaling;
+use super::reference_points::{reference_points, ReferenceSurface};
+use super::relative_location::Frame;
+use super::shape::ShapeTerm;
+use super::{
+    to_metres, EnergyRecord, LayerResult, Phase, Progress, Timings, TransferError, TransferOptions, TransferResult,
+    INTERNAL_PER_METRE,
+};
+use crate::character::{Character, Garment};
+use crate::correspondence::{Correspondence, SameTopology};
+use crate::mesh::{topology, weld, TriMesh};
+use crate::skeleton::{Bone, Bones};
+use crate::spatial::Bvh;
+
+const SCALE: f64 = INTERNAL_PER_METRE;
+
+fn check_mesh(mesh: &TriMesh, what: &str) -> Result<(), TransferError> {
+    let n = mesh.vertex_count();
+    if mesh.triangles.iter().any(|t| t.iter().any(|&i| i as usize >= n)) {
+        return Err(TransferError::BadInput(format!("{what}: triangle index out of range")));
+    }
+    if mesh.positions.iter().any(|p| !p.is_finite()) {
+        return Err(TransferError::BadInput(format!("{what}: non-finite vertex position")));
+    }
+    Ok(())
+}
+
+/// Target bones matching the source bones by name.
+fn match_bones(source: &Bones, target: &Bones) -> Result<Vec<Bone>, TransferError> {
+    source
+        .bones
+        .iter()
+        .map(|b| {
+            target
+                .find(&b.name)
+                .map(|i| target.bones[i].clone())
+                .ok_or_else(|| TransferError::SkeletonMismatch { bone: b.name.clone() })
+        })
+        .collect()
+}
+
+/// The accumulated "character" surface: body + finished layers (source and target side).
+struct Surfaces {
+    source_positions: Vec<DVec3>,
+    target_positions: Vec<DVec3>,
+    triangles: Vec<[u32; 3]>,
+    /// Outward unit normal of each source surface triangle.
+    source_outward: Vec<DVec3>,
+    body_triangles: usize,
+}
+
+impl Surfaces {
+    fn add_layer(&mut self, source: &[DVec3], target: &[DVec3], triangles: &[[u32; 3]], outward: &[bool]) {
+        let base = self.source_positions.len() as u32;
+        self.source_positions.extend_from_slice(source);
+        self.target_positions.extend_from_slice(target);
+        for (t, o) in triangles.iter().zip(outward) {
+            let [a, b, c] = t.map(|i| source[i as usize]);
+            let n = (b - a).cross(c - a).normalize_or_zero();
+            self.source_outward.push(if *o { n } else { -n });
+            self.triangles.push(t.map(|i| i + base));
+        }
+    }
+}
+
+struct Clock(Option<fn() -> f64>);
+
+impl Clock {
+    fn now(&self) -> f64 {
+        self.0.map(|f| f()).unwrap_or(0.0)
+    }
+}
+
+pub(super) fn transfer_layers(
+    source: &Character,
+    target: &Character,
+    layers: &[Garment],
+    options: &TransferOptions,
+    progress: &mut dyn FnMut(&Progress<'_>) -> ControlFlow<()>,
+) -> Result<TransferResult, TransferError> {
+    let clock = Clock(options.clock);
+    let t_start = clock.now();
+    if source.body.triangle_count() == 0 {
+        return Err(TransferError::NoBody { which: "source" });
+    }
+    if target.body.triangle_count() == 0 {
+        return Err(TransferError::NoBody { which: "target" });
+    }
+    check_mesh(&source.body, "source body")?;
+    check_mesh(&target.body, "target body")?;
+    if source.body.vertex_count() != target.body.vertex_count() || source.body.triangles != target.body.triangles {
+        return Err(TransferError::TopologyMismatch {
+            source_vertices: source.body.vertex_count(),
+            source_triangles: source.body.triangle_count(),
+            target_vertices: target.body.vertex_count(),
+            target_triangles: target.body.triangle_count(),
+        });
+    }
+    if options.references.sigma <= 0.0 || !options.alpha_loose.is_finite() || options.alpha_loose < 0.0 {
+        return Err(TransferError::BadInput("sigma must be positive and alpha non-negative".into()));
+    }
+    let source_bones = Bones::new(&source.skeleton, &options.bones, SCALE);
+    if source_bones.is_empty() {
+        return Err(TransferError::NoBones);
+    }
+    let target_bones_raw = Bones::new(&target.skeleton, &options.bones, SCALE);
+    let mut target_bones = match_bones(&source_bones, &target_bones_raw)?;
+
+    // Rigid placement: bring the target into the source frame, transfer, map back.
+    let rigid = if options.rigid_alignment {
+        let mut s = Vec::new();
+        let mut t = Vec::new();
+        for (sb, tb) in source_bones.bones.iter().zip(&target_bones) {
+            s.push(sb.head);
+            s.push(sb.tail);
+            t.push(tb.head);
+            t.push(tb.tail);
+        }
+        rigid_alignment(&s, &t, options.rigid_snap_degrees)
+    } else {
+        RigidMap::IDENTITY
+    };
+    for b in &mut target_bones {
+        b.head = rigid.invert(b.head);
+        b.tail = rigid.invert(b.tail);
+    }
+    let to_source_frame = |p: Vec3| rigid.invert(p.as_dvec3() * SCALE);
+    let to_output = |p: DVec3| to_metres(rigid.apply(p));
+
+    let source_body: Vec<DVec3> = source.body.positions.iter().map(|p| p.as_dvec3() * SCALE).collect();
+    let target_body: Vec<DVec3> = target.body.positions.iter().map(|&p| to_source_frame(p)).collect();
+    let body_sign = if source.body.signed_volume() < 0.0 { -1.0 } else { 1.0 };
+    let source_outward: Vec<DVec3> = source
+        .body
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| source_body[i as usize]);
+            (b - a).cross(c - a).normalize_or_zero() * body_sign
+        })
+        .collect();
+    let mut surfaces = Surfaces {
+        source_positions: source_body,
+        target_positions: target_body,
+        triangles: source.body.triangles.clone(),
+        source_outward,
+        body_triangles: source.body.triangle_count(),
+    };
+    let up = options.up.as_dvec3().normalize_or(DVec3::Y);
+    // The optimisation runs in the source frame, where `up` is the source's up.
+    let up_target = up;
+    let mut results = Vec::with_capacity(layers.len());
+    let mut timings = Timings::default();
+    for (k, garment) in layers.iter().enumerate() {
+        let layer = transfer_layer(
+            k,
+            layers.len(),
+            garment,
+            &surfaces,
+            &source_bones,
+            &target_bones,
+            options,
+            up_target,
+            &clock,
+            &to_output,
+            progress,
+        )?;
+        let (result, source_pos, target_pos, tris, outward) = layer;
+        timings.prepare += result.timings.prepare;
+        timings.reference_points += result.timings.reference_points;
+        timings.proportional_scaling += result.timings.proportional_scaling;
+        timings.optimisation += result.timings.optimisation;
+        timings.collisions += result.timings.collisions;
+        surfaces.add_layer(&source_pos, &target_pos, &tris, &outward);
+        results.push(result);
+    }
+    timings.total = clock.now() - t_start;
+    let done = Progress {
+        phase: Phase::Done,
+        layer: layers.len(),
+        layer_count: layers.len(),
+        iteration: 0,
+        collision_step: 0,
+        positions: &[],
+        energy: EnergyTerms::default(),
+        collisions_left: results.iter().map(|r: &LayerResult| r.collisions_left).sum(),
+    };
+    let _ = progress(&done);
+    Ok(TransferResult { layers: results, rigid, timings })
+}
+
+type LayerOutput = (LayerResult, Vec<DVec3>, Vec<DVec3>, Vec<[u32; 3]>, Vec<bool>);
+
+#[allow(clippy::too_many_arguments)]
+fn transfer_layer(
+    k: usize,
+    layer_count: usize,
+    garment: &Garment,
+    surfaces: &Surfaces,
+    source_bones: &Bones,
+    target_bones: &[Bone],
+    options: &TransferOptions,
+    up: DVec3,
+    clock: &Clock,
+    to_output: &dyn Fn(DVec3) -> Vec3,
+    progress: &mut dyn FnMut(&Progress<'_>) -> ControlFlow<()>,
+) -> Result<LayerOutput, TransferError> {
+    let mut timings = Timings::default();
+    let t0 = clock.now();
+    check_mesh(&garment.mesh, &format!("garment {:?}", garment.name))?;
+    if garment.mesh.triangle_count() == 0 {
+        return Err(TransferError::BadInput(format!("garment {:?} has no triangles", garment.name)));
+    }
+    if let Some(uv) = &garment.uv {
+        if uv.len() != garment.mesh.vertex_count() {
+            return Err(TransferError::BadInput(format!("garment {:?}: uv count differs from vertex count", garment.name)));
+        }
+    }
+    let welded = weld(&garment.mesh, garment.uv.as_deref(), options.weld_tolerance);
+    let topo = topology(&welded.mesh);
+    if !topo.is_edge_manifold() {
+        return Err(TransferError::NonManifold { garment: garment.name.clone(), edges: topo.non_manifold_edges });
+    }
+    let n = welded.mesh.vertex_count();
+    let triangles = welded.mesh.triangles.clone();
+    let mut feature_vertex = topo.boundary.clone();
+    for &v in &welded.seam_vertices {
+        feature_vertex[v as usize] = true;
+    }
+    for &v in &garment.seam_vertices {
+        if let Some(&w) = welded.welded_from.get(v as usize) {
+            feature_vertex[w as usize] = true;
+        }
+    }
+    let source: Vec<DVec3> = welded.mesh.positions.iter().map(|p| p.as_dvec3() * SCALE).collect();
+    let source_bvh = Bvh::new(surfaces.source_positions.clone(), surfaces.triangles.clone());
+    let target_bvh = Bvh::new(surfaces.target_positions.clone(), surfaces.triangles.clone());
+    let mut report = |phase: Phase, iteration: usize, step: usize, x: &[DVec3], energy: EnergyTerms, left: usize| {
+        let positions: Vec<Vec3> = x.iter().map(|&p| to_output(p)).collect();
+        progress(&Progress {
+            phase,
+            layer: k,
+            layer_count,
+            iteration,
+            collision_step: step,
+            positions: &positions,
+            energy,
+            collisions_left: left,
+        })
+    };
+    let t1 = clock.now();
+    timings.prepare = t1 - t0;
+
+    // §4.1
+    if report(Phase::ReferencePoints, 0, 0, &source, EnergyTerms::default(), 0).is_break() {
+        return Err(TransferError::Cancelled);
+    }
+    let surface = ReferenceSurface { bvh: &source_bvh, body_triangles: surfaces.body_triangles };
+    let references = reference_points(&source, &surface, source_bones, &options.references).ok_or(TransferError::NoBones)?;
+    let t2 = clock.now();
+    timings.reference_points = t2 - t1;
+
+    // §4.2
+    let correspondence = SameTopology {
+        target_positions: surfaces.target_positions.clone(),
+        triangles: surfaces.triangles.clone(),
+        target_bones: target_bones.to_vec(),
+    };
+    let scaled = proportional_scaling(&references, &correspondence, &options.scaling);
+    let p_hat: Vec<DVec3> = scaled.iter().map(|s| s.position).collect();
+    if p_hat.iter().any(|p| !p.is_finite()) {
+        return Err(TransferError::BadInput(format!("garment {:?}: proportional scaling is not finite", garment.name)));
+    }
+    let frames: Vec<Vec<Frame>> = references
+        .iter()
+        .zip(&scaled)
+        .map(|(vr, s)| {
+            vr.refs
+                .iter()
+                .zip(&s.target_bone_points)
+                .map(|(r, &pb)| Frame::new(s.position, pb, correspondence.bone_direction(r.bone), r.weight))
+                .collect()
+        })
+        .collect();
+    if report(Phase::ProportionalScaling, 0, 0, &p_hat, EnergyTerms::default(), 0).is_break() {
+        return Err(TransferError::Cancelled);
+    }
+
+    // Tight set F on the source: distances and outward normals against the source surface.
+    let mut distances = Vec::with_capacity(n);
+    for &p in &source {
+        distances.push(source_bvh.closest_point(p).map(|c| c.distance_squared.sqrt()).unwrap_or(f64::INFINITY));
+    }
+    let shape = ShapeTerm::new(&source, &triangles);
+    let mut outward_winding = Vec::with_capacity(triangles.len());
+    let mut outward_normals = Vec::with_capacity(triangles.len());
+    for (t, tri) in triangles.iter().enumerate() {
+        let c = (source[tri[0] as usize] + source[tri[1] as usize] + source[tri[2] as usize]) / 3.0;
+        let body_n = source_bvh.closest_point(c).map(|cp| surfaces.source_outward[cp.triangle as usize]).unwrap_or(DVec3::ZERO);
+        let n = shape.normal[t];
+        let outward = n.dot(body_n) >= 0.0;
+        outward_winding.push(outward);
+        outward_normals.push(if outward { n } else { -n });
+    }
+    let threshold = options.tight_threshold.resolve(&distances);
+    let tight_initial = tight_triangles(&triangles, &distances, &outward_normals, up, threshold, options.tight_min_up);
+    let t3 = clock.now();
+    timings.proportional_scaling = t3 - t2;
+
+    // §5.1–5.2
+    let weights = Weights {
+        alpha_loose: options.alpha_loose,
+        alpha_strong: options.alpha_strong,
+        beta: options.beta,
+        regularisation: options.regularisation,
+    };
+    let mut problem =
+        Problem::new(triangles.clone(), shape, p_hat.clone(), frames, feature_vertex.clone(), tight_initial.clone(), weights, options.solver);
+    let mut history = Vec::new();
+    let mut iterations = 0;
+    if options.optimise {
+        let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Optimisation, it, 0, x, e, 0);
+        iterations += optimise(&mut problem, options, 0, &mut history, &mut cb).map_err(|e| e.into_error(k))?;
+    }
+    let t4 = clock.now();
+    timings.optimisation = t4 - t3;
+
+    // §5.3
+    let collision_surface = CollisionSurface { bvh: &target_bvh, body_triangles: surfaces.body_triangles };
+    let margin = options.collisions.margin_cm;
+    let mut steps = 0;
+    let mut resolved = 0;
+    let mut left = 0;
+    if options.optimise && options.collisions.enabled {
+        let mut best = usize::MAX;
+        let mut since_best = 0;
+        loop {
+            let bone_points: Vec<DVec3> = problem
+                .frames
+                .iter()
+                .map(|f| f.iter().max_by(|a, b| a.weight.total_cmp(&b.weight)).map(|f| f.bone_point).unwrap_or(DVec3::ZERO))
+                .collect();
+            let found = detect(&problem.x, &bone_points, &collision_surface, margin, up);
+            left = found.len();
+            let energy_now = problem.energy();
+            if report(Phase::Collisions, 0, steps, &problem.x, energy_now, left).is_break() {
+                return Err(TransferError::Cancelled);
+            }
+            if found.is_empty() || steps >= options.collisions.max_steps {
+                break;
+            }
+            if found.len() < best {
+                best = found.len();
+                since_best = 0;
+            } else {
+                since_best += 1;
+                if since_best > options.collisions.stall_steps {
+                    break;
+                }
+            }
+            for c in found.iter().take(options.collisions.batch_size.max(1)) {
+                problem.p_hat[c.vertex] = c.resolved;
+                let ph = c.resolved;
+                refresh_frames(&mut problem.frames[c.vertex], ph);
+                if let Some(t) =
+                    highest_adjacent_triangle(c.vertex, &topo.vertex_triangles, &problem.triangles, &problem.x, &problem.tight, up)
+                {
+                    problem.tight[t] = true;
+                }
+                resolved += 1;
+            }
+            problem.invalidate();
+            steps += 1;
+            let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
+            iterations += optimise(&mut problem, options, steps, &mut history, &mut cb).map_err(|e| e.into_error(k))?;
+        }
+    }
+    let t5 = clock.now();
+    timings.collisions = t5 - t4;
+    timings.total = t5 - t0;
+
+    let welded_positions: Vec<Vec3> = problem.x.iter().map(|&p| to_output(p)).collect();
+    let positions = welded.welded_from.iter().map(|&w| welded_positions[w as usize]).collect();
+    let result = LayerResult {
+        name: garment.name.clone(),
+        positions,
+        welded_scaled: p_hat.iter().map(|&p| to_output(p)).collect(),
+        welded_source: welded.mesh.positions.clone(),
+        welded_positions,
+        welded_triangles: triangles.clone(),
+        welded_from: welded.welded_from.clone(),
+        tight_initial,
+        tight_final: problem.tight.clone(),
+        tight_threshold: (threshold / SCALE) as f32,
+        feature_vertices: feature_vertex,
+        primary_bone: references.iter().map(|r| (r.primary().bone, r.primary().tau)).collect(),
+        outward_winding: outward_winding.clone(),
+        iterations,
+        collision_steps: steps,
+        collisions_resolved: resolved,
+        collisions_left: left,
+        factorisations: problem.factorisations(),
+        energy_history: history,
+        timings,
+    };
+    Ok((result, source, problem.x, triangles, outward_winding))
+}
+
+enum OptimiseStop {
+    Cancelled,
+    Solver,
+}
+
+impl OptimiseStop {
+    fn into_error(self, layer: usize) -> TransferError {
+        match self {
+            OptimiseStop::Cancelled => TransferError::Cancelled,
+            OptimiseStop::Solver => TransferError::Solver { layer },
+        }
+    }
+}
+
+/// Local/global iterations until the relative energy decrease is below the tolerance.
+fn optimise(
+    problem: &mut Problem,
+    options: &TransferOptions,
+    collision_step: usize,
+    history: &mut Vec<EnergyRecord>,
+    report: &mut dyn FnMut(usize, EnergyTerms, &[DVec3]) -> ControlFlow<()>,
+) -> Result<usize, OptimiseStop> {
+    let mut previous = f64::INFINITY;
+    let mut done = 0;
+    for it in 0..options.max_iterations.max(1) {
+        let e = problem.iterate().map_err(|_| OptimiseStop::Solver)?;
+        history.push(EnergyRecord { collision_step, iteration: it, energy: e });
+        done = it + 1;
+        if report(it, e, &problem.x).is_break() {
+            return Err(OptimiseStop::Cancelled);
+        }
+        let decrease = previous - e.total;
+        if e.total <= 1e-18 || (previous.is_finite() && decrease <= options.relative_tolerance * previous.abs()) {
+            break;
+        }
+        previous = e.total;
+    }
+    Ok(done)
+}

@@ -1,0 +1,220 @@
+//! Reference points (paper §4.1): for each garment vertex p_g, one or two pairs (p_b, p_m) of
+//! a bone point and a skin point, with the offset o = |p_g − p_m|.
+//!
+//! For every bone i: p_b = closest point of bone i to p_g, p_m = the crossing of segment
+//! [p_b, p_g] with the character's surface closest to p_g (the last crossing going out).
+//! score_i = |p_g − p_m| · exp(+⟨v_b, v⟩² / σ²), v = unit(p_g − p_b), σ = 0.1.
+//!
+//! Departures from the printed text, after ALGORITHM.md:
+//! - The sign of the exponent is `+` (the printed `−` would prefer non-orthogonal bones).
+//! - A bone is a candidate only if it is within `candidate_distance_factor` (2×) of the
+//!   nearest bone and the segment crosses the *body* exactly once (`single_crossing`); far
+//!   bones whose end happens to be orthogonal otherwise win at hollows. Crossings of inner
+//!   garment layers (§5.4) do not count against that rule but can be p_m.
+//! - Two references are kept when the second-best score is within `tie_ratio` of the best.
+//!   To avoid a jump at that ratio, the second reference fades in continuously: with
+//!   r = s₂/s₁ ∈ [1, tie_ratio], λ(r) = 1 − smoothstep((r − 1)/(tie_ratio − 1)), and the
+//!   weights are w₂ = λ·b(t), w₁ = 1 − w₂, where b(t) is the paper's arctan blend on the
+//!   parameter t of p_g projected on [p_b¹, p_b²], renormalised to span [0, 1]:
+//!   b(t) = (atan(5(t − ½)) + atan(5/2)) / (2 atan(5/2)). b(1 − t) = 1 − b(t), so the weights
+//!   are continuous where best and second best swap (r = 1).
+//! - Fallbacks, so every vertex gets a reference: without a single-crossing candidate any
+//!   crossing is accepted; a vertex inside the body (no crossing at all) references its
+//!   nearest bone and the closest skin point with a negative offset.
+//!
+//! Notation: `Reference { bone ≙ i, tau ≙ parameter of p_b, bone_point ≙ p_b, skin ≙ p_m,
+//! offset ≙ o, weight ≙ w }`.
+
+use glam::DVec3;
+
+use crate::correspondence::SkinPoint;
+use crate::skeleton::Bones;
+use crate::spatial::{Bvh, SegmentHit};
+
+/// Options of §4.1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReferenceOptions {
+    /// σ of the orthogonality factor (0.1 in the paper).
+    pub sigma: f64,
+    /// Candidate bones must be within this factor of the nearest bone's distance.
+    pub candidate_distance_factor: f64,
+    /// Require exactly one crossing of the body along [p_b, p_g].
+    pub single_crossing: bool,
+    /// Second reference fades in below this score ratio (≥ 1; 1 disables two references).
+    pub tie_ratio: f64,
+}
+
+impl Default for ReferenceOptions {
+    fn default() -> Self {
+        Self { sigma: 0.1, candidate_distance_factor: 2.0, single_crossing: true, tie_ratio: 1.25 }
+    }
+}
+
+/// One reference pair of a garment vertex.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reference {
+    pub bone: usize,
+    pub tau: f64,
+    pub bone_point: DVec3,
+    pub skin: SkinPoint,
+    /// Signed offset o (negative if p_g was inside the body).
+    pub offset: f64,
+    pub weight: f64,
+    pub score: f64,
+}
+
+/// The one or two references of a vertex (weights sum to 1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct VertexReferences {
+    pub refs: Vec<Reference>,
+}
+
+impl VertexReferences {
+    /// The reference with the largest weight.
+    pub fn primary(&self) -> &Reference {
+        self.refs
+            .iter()
+            .max_by(|a, b| a.weight.total_cmp(&b.weight))
+            .expect("every vertex has a reference")
+    }
+}
+
+/// The surface references are taken on: the body, optionally followed by inner layers.
+pub struct ReferenceSurface<'a> {
+    pub bvh: &'a Bvh,
+    /// Triangles `< body_triangles` are the body; the rest are inner garment layers.
+    pub body_triangles: usize,
+}
+
+/// Normalised arctan blend b(t) ∈ [0, 1], b(½) = ½.
+pub fn blend(t: f64) -> f64 {
+    let k = (2.5f64).atan();
+    ((5.0 * (t - 0.5)).atan() + k) / (2.0 * k)
+}
+
+fn smoothstep(x: f64) -> f64 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
+}
+
+/// Computes the references of every garment vertex. `positions` and all geometry are in the
+/// internal unit. Returns `None` if there are no bones or no surface.
+pub fn reference_points(
+    positions: &[DVec3],
+    surface: &ReferenceSurface<'_>,
+    bones: &Bones,
+    options: &ReferenceOptions,
+) -> Option<Vec<VertexReferences>> {
+    if bones.is_empty() || surface.bvh.is_empty() {
+        return None;
+    }
+    let mut hits: Vec<SegmentHit> = Vec::new();
+    let mut candidates: Vec<Reference> = Vec::with_capacity(8);
+    let mut out = Vec::with_capacity(positions.len());
+    for &pg in positions {
+        let closest: Vec<(f64, DVec3, f64)> = bones
+            .bones
+            .iter()
+            .map(|b| {
+                let (tau, pb) = b.closest_point(pg);
+                (tau, pb, pb.distance(pg))
+            })
+            .collect();
+        let nearest = closest.iter().map(|c| c.2).fold(f64::INFINITY, f64::min);
+        candidates.clear();
+        let mut any_crossing: Vec<Reference> = Vec::new();
+        for (i, &(tau, pb, dist)) in closest.iter().enumerate() {
+            if dist > options.candidate_distance_factor * nearest + 1e-9 {
+                continue;
+            }
+            surface.bvh.segment_hits_into(pb, pg, 1e-9, &mut hits);
+            let Some(last) = hits.last() else { continue };
+            let body_crossings = hits.iter().filter(|h| (h.triangle as usize) < surface.body_triangles).count();
+            let tri = surface.bvh.triangles[last.triangle as usize];
+            let pm = last.barycentric.x * surface.bvh.positions[tri[0] as usize]
+                + last.barycentric.y * surface.bvh.positions[tri[1] as usize]
+                + last.barycentric.z * surface.bvh.positions[tri[2] as usize];
+            let v = (pg - pb).normalize_or_zero();
+            let vb = bones.bones[i].direction();
+            let offset = pg.distance(pm);
+            let score = offset * (vb.dot(v).powi(2) / (options.sigma * options.sigma)).min(700.0).exp();
+            let r = Reference {
+                bone: i,
+                tau,
+                bone_point: pb,
+                skin: SkinPoint { triangle: last.triangle, barycentric: last.barycentric, position: pm, bone: i, tau },
+                offset,
+                weight: 1.0,
+                score,
+            };
+            if !options.single_crossing || body_crossings == 1 {
+                candidates.push(r);
+            } else if body_crossings > 0 {
+                any_crossing.push(r);
+            }
+        }
+        if candidates.is_empty() {
+            candidates = any_crossing;
+        }
+        if candidates.is_empty() {
+            out.push(VertexReferences { refs: vec![inside_fallback(pg, surface, &closest)] });
+            continue;
+        }
+        candidates.sort_by(|a, b| a.score.total_cmp(&b.score));
+        let best = candidates[0];
+        let mut refs = vec![best];
+        if candidates.len() > 1 && options.tie_ratio > 1.0 {
+            let second = candidates[1];
+            const SCORE_FLOOR: f64 = 1e-3;
+            let ratio = (second.score + SCORE_FLOOR) / (best.score + SCORE_FLOOR);
+            let lambda = 1.0 - smoothstep((ratio - 1.0) / (options.tie_ratio - 1.0));
+            if lambda > 0.0 {
+                let seg = second.bone_point - best.bone_point;
+                let t = if seg.length_squared() > 1e-12 {
+                    ((pg - best.bone_point).dot(seg) / seg.length_squared()).clamp(0.0, 1.0)
+                } else {
+                    0.5
+                };
+                let w2 = lambda * blend(t);
+                refs[0].weight = 1.0 - w2;
+                refs.push(Reference { weight: w2, ..second });
+            }
+        }
+        out.push(VertexReferences { refs });
+    }
+    Some(out)
+}
+
+/// A vertex inside the body: nearest bone, closest skin point, negative offset.
+fn inside_fallback(pg: DVec3, surface: &ReferenceSurface<'_>, closest: &[(f64, DVec3, f64)]) -> Reference {
+    let (bone, &(tau, pb, _)) = closest
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1 .2.total_cmp(&b.1 .2))
+        .expect("bones are not empty");
+    let cp = surface.bvh.closest_point(pg).expect("surface is not empty");
+    let offset = -(cp.point.distance(pg));
+    Reference {
+        bone,
+        tau,
+        bone_point: pb,
+        skin: SkinPoint { triangle: cp.triangle, barycentric: cp.barycentric, position: cp.point, bone, tau },
+        offset,
+        weight: 1.0,
+        score: f64::INFINITY,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blend_spans_zero_to_one_and_is_odd_symmetric() {
+        assert!(blend(0.0).abs() < 1e-12 && (blend(1.0) - 1.0).abs() < 1e-12);
+        for k in 0..=10 {
+            let t = k as f64 / 10.0;
+            assert!((blend(1.0 - t) - (1.0 - blend(t))).abs() < 1e-12);
+        }
+    }
+}

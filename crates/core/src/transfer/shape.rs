@@ -1,0 +1,161 @@
+//! As-2D-as-possible shape term (paper §5.1, Eq. 1), in edge form, and its local step.
+//!
+//! E_shape = Σ_t ‖P̃_t P_t⁻¹ − T_t‖²_F over the loose triangles. The virtual vertex p₄ enters
+//! only its own triangle's term, so at the optimum it cancels the normal column and the
+//! energy equals the edge form Σ_t ‖G_t − T_t Π_t‖²_F over the real vertices (ALGORITHM.md
+//! prototype findings), with
+//!   G_t = Σ_j p̃_j g_jᵀ,  g_j = ∇φ_j the gradient of vertex j's hat function on the source
+//!   triangle (so G_t is the deformation gradient restricted to the source plane, G_t n_t = 0),
+//!   Π_t = I − n_t n_tᵀ.
+//! The energy is unweighted by area, as printed; it is dimensionless and decouples per
+//! coordinate: its matrix is K ⊗ I₃ with K_ij = Σ_t g_i·g_j.
+//!
+//! Local step (T update): T_t Π_t = Π_t G_t Π_t restricted to the source plane, i.e. the 2×2
+//! block A = Bᵀ G B in an orthonormal basis B = (u, v) of the plane; out-of-plane rotation is
+//! dropped, in-plane rotation, stretch and shear kept. A reflection (det A < 0) would make a
+//! flipped triangle free, so A is projected to the nearest map with det ≥ 0: writing
+//! A = C + D (conformal part C of norm-scale Q, anticonformal part D of scale R), the nearest
+//! such map when R > Q is ((Q+R)/2)(C/Q + D/R). Both choices minimise E over the admissible
+//! T for fixed positions, so the local step never raises the energy.
+//!
+//! Notation: `gradients[t] = [g₁, g₂, g₃]`; `basis[t] = (u, v)`; `normal[t] = n_t`;
+//! `targets[t] = T_t Π_t` (3×3).
+
+use glam::{DMat2, DMat3, DVec2, DVec3};
+
+/// Per-triangle constants of the source garment.
+#[derive(Clone, Debug)]
+pub struct ShapeTerm {
+    pub gradients: Vec<[DVec3; 3]>,
+    pub basis: Vec<[DVec3; 2]>,
+    pub normal: Vec<DVec3>,
+    /// Triangles that are degenerate on the source (zero area): left out of the energy.
+    pub degenerate: Vec<bool>,
+}
+
+#[inline]
+pub fn outer(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+impl ShapeTerm {
+    pub fn new(source: &[DVec3], triangles: &[[u32; 3]]) -> ShapeTerm {
+        let mut gradients = Vec::with_capacity(triangles.len());
+        let mut basis = Vec::with_capacity(triangles.len());
+        let mut normal = Vec::with_capacity(triangles.len());
+        let mut degenerate = Vec::with_capacity(triangles.len());
+        for t in triangles {
+            let [p1, p2, p3] = t.map(|i| source[i as usize]);
+            let e1 = p2 - p1;
+            let e2 = p3 - p1;
+            let cross = e1.cross(e2);
+            let area2 = cross.length();
+            let scale = e1.length_squared().max(e2.length_squared());
+            if area2 <= 1e-12 * scale || scale == 0.0 {
+                gradients.push([DVec3::ZERO; 3]);
+                basis.push([DVec3::X, DVec3::Y]);
+                normal.push(DVec3::Z);
+                degenerate.push(true);
+                continue;
+            }
+            let n = cross / area2;
+            // E⁺ = (EᵀE)⁻¹ Eᵀ, E = [e1 e2]: rows a1, a2 are ∇φ₂, ∇φ₃.
+            let g11 = e1.dot(e1);
+            let g12 = e1.dot(e2);
+            let g22 = e2.dot(e2);
+            let det = g11 * g22 - g12 * g12;
+            let a1 = (g22 * e1 - g12 * e2) / det;
+            let a2 = (g11 * e2 - g12 * e1) / det;
+            gradients.push([-a1 - a2, a1, a2]);
+            let u = e1 / e1.length();
+            basis.push([u, n.cross(u)]);
+            normal.push(n);
+            degenerate.push(false);
+        }
+        ShapeTerm { gradients, basis, normal, degenerate }
+    }
+
+    /// G_t for the current positions.
+    #[inline]
+    pub fn gradient(&self, t: usize, tri: [u32; 3], x: &[DVec3]) -> DMat3 {
+        let g = &self.gradients[t];
+        outer(x[tri[0] as usize], g[0]) + outer(x[tri[1] as usize], g[1]) + outer(x[tri[2] as usize], g[2])
+    }
+
+    /// Local step: the best admissible T_t Π_t for the current positions.
+    pub fn local_step(&self, t: usize, tri: [u32; 3], x: &[DVec3]) -> DMat3 {
+        if self.degenerate[t] {
+            return DMat3::ZERO;
+        }
+        let g = self.gradient(t, tri, x);
+        let [u, v] = self.basis[t];
+        let (gu, gv) = (g * u, g * v);
+        // Column-major 2×2: A = [[u·Gu, u·Gv], [v·Gu, v·Gv]].
+        let a = DMat2::from_cols(DVec2::new(u.dot(gu), v.dot(gu)), DVec2::new(u.dot(gv), v.dot(gv)));
+        let a = nearest_orientation_preserving(a);
+        // B A Bᵀ = Σ_ab A_ab e_a e_bᵀ.
+        outer(u, u) * a.x_axis.x + outer(v, u) * a.x_axis.y + outer(u, v) * a.y_axis.x + outer(v, v) * a.y_axis.y
+    }
+
+    /// ‖G_t − M_t‖²_F.
+    pub fn triangle_energy(&self, t: usize, tri: [u32; 3], x: &[DVec3], target: &DMat3) -> f64 {
+        if self.degenerate[t] {
+            return 0.0;
+        }
+        let d = self.gradient(t, tri, x) - *target;
+        d.x_axis.length_squared() + d.y_axis.length_squared() + d.z_axis.length_squared()
+    }
+}
+
+/// Nearest 2×2 matrix with a non-negative determinant (Frobenius norm).
+pub fn nearest_orientation_preserving(a: DMat2) -> DMat2 {
+    if a.determinant() >= 0.0 {
+        return a;
+    }
+    // a = [[p, q], [r, s]] (rows); conformal part [[e, −h], [h, e]], anticonformal [[f, g], [g, −f]].
+    let (p, r) = (a.x_axis.x, a.x_axis.y);
+    let (q, s) = (a.y_axis.x, a.y_axis.y);
+    let e = 0.5 * (p + s);
+    let f = 0.5 * (p - s);
+    let g = 0.5 * (q + r);
+    let h = 0.5 * (r - q);
+    let cq = (e * e + h * h).sqrt();
+    let cr = (f * f + g * g).sqrt();
+    let m = 0.5 * (cq + cr);
+    let (ce, ch) = if cq > 1e-300 { (e / cq, h / cq) } else { (1.0, 0.0) };
+    let (df, dg) = (f / cr, g / cr); // cr > cq ≥ 0 here
+    // m·(C/Q + D/R), rows [[ce + df, −ch + dg], [ch + dg, ce − df]].
+    DMat2::from_cols(DVec2::new(m * (ce + df), m * (ch + dg)), DVec2::new(m * (-ch + dg), m * (ce - df)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gradient_of_the_source_is_the_plane_projector() {
+        let src = vec![DVec3::new(0., 0., 0.), DVec3::new(2., 0.3, 0.1), DVec3::new(0.4, 1.5, -0.2)];
+        let s = ShapeTerm::new(&src, &[[0, 1, 2]]);
+        let g = s.gradient(0, [0, 1, 2], &src);
+        let n = s.normal[0];
+        let pi = DMat3::IDENTITY - outer(n, n);
+        assert!((g - pi).abs_diff_eq(DMat3::ZERO, 1e-12));
+        let t = s.local_step(0, [0, 1, 2], &src);
+        assert!(s.triangle_energy(0, [0, 1, 2], &src, &t) < 1e-20);
+        // A rotated copy out of plane costs energy after the local step.
+        let rot = DMat3::from_rotation_x(0.3);
+        let moved: Vec<DVec3> = src.iter().map(|&p| rot * p).collect();
+        let t = s.local_step(0, [0, 1, 2], &moved);
+        assert!(s.triangle_energy(0, [0, 1, 2], &moved, &t) > 1e-3);
+    }
+
+    #[test]
+    fn reflection_is_projected_to_nonnegative_determinant() {
+        let a = DMat2::from_cols(DVec2::new(1.0, 0.0), DVec2::new(0.0, -0.5));
+        let b = nearest_orientation_preserving(a);
+        assert!(b.determinant() >= -1e-12);
+        // The nearest such map to diag(1, −½) is diag(1, 0).
+        assert!((b.x_axis.x - 1.0).abs() < 1e-12 && b.y_axis.y.abs() < 1e-12);
+        assert!(b.x_axis.y.abs() < 1e-12 && b.y_axis.x.abs() < 1e-12);
+    }
+}

@@ -1,0 +1,347 @@
+//! The global step of §5.1: with the T_t fixed, E = E_shape + E_rl + E_fit (+ a tiny
+//! regulariser) is quadratic in the positions, minimised by one sparse SPD system A x = b of
+//! size 3n (unknowns interleaved x₀ y₀ z₀ x₁ …).
+//!
+//! A = K ⊗ I₃ + blockdiag(Q_v) + ε I, with K the shape term's per-coordinate matrix over the
+//! loose triangles (shape.rs) and Q_v the vertex's relative-location and fit forms. Off the
+//! diagonal only the (3i+k, 3j+k) entries are non-zero, so the pattern stores those and the
+//! full upper 3×3 diagonal blocks. The pattern depends only on the mesh: the symbolic
+//! analysis (AMD ordering, elimination tree) is done once per layer, the numeric
+//! factorisation again only when the tight set or a collision constraint changes A, and each
+//! iteration is a back-substitution ([`SolverKind::Cholesky`], faer's sparse LLᵀ). The
+//! paper's solver, conjugate gradients warm-started from the previous positions with a Jacobi
+//! preconditioner, is [`SolverKind::ConjugateGradient`]; each CG iteration lowers the
+//! quadratic from its warm start, so the energy still never rises.
+//!
+//! ε = `regularisation` (1e-6 in cm⁻² units) only removes the null space of a garment whose
+//! relative-location frames happen to leave a common direction free; it is zero on the exact
+//! identity transfer.
+//!
+//! Notation: `neighbours_below[j]` = vertices i < j sharing a triangle with j; `values` = the
+//! upper triangle of A in compressed sparse columns.
+
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use faer::{MatMut, Side};
+use glam::{DMat3, DVec3};
+
+/// Which linear solver the global step uses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SolverKind {
+    /// Sparse Cholesky (LLᵀ): symbolic once, numeric per constraint change, solve per iteration.
+    Cholesky,
+    /// Jacobi-preconditioned conjugate gradients, warm-started.
+    ConjugateGradient { relative_tolerance: f64, max_iterations: usize },
+}
+
+impl Default for SolverKind {
+    fn default() -> Self {
+        SolverKind::Cholesky
+    }
+}
+
+/// Why a solve failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolveFailure {
+    NotPositiveDefinite,
+    Factorisation(String),
+}
+
+/// Sparsity pattern of A and its assembly offsets.
+pub struct SystemPattern {
+    pub vertex_count: usize,
+    neighbours_below: Vec<Vec<u32>>,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    /// For each triangle edge (0-1, 1-2, 2-0): index of the smaller vertex in the larger
+    /// vertex's `neighbours_below`.
+    edge_slots: Vec<[u32; 3]>,
+}
+
+impl SystemPattern {
+    pub fn new(vertex_count: usize, triangles: &[[u32; 3]]) -> SystemPattern {
+        let mut neighbours_below: Vec<Vec<u32>> = vec![Vec::new(); vertex_count];
+        for t in triangles {
+            for e in 0..3 {
+                let (a, b) = (t[e], t[(e + 1) % 3]);
+                let (i, j) = (a.min(b), a.max(b));
+                if i != j {
+                    neighbours_below[j as usize].push(i);
+                }
+            }
+        }
+        for list in &mut neighbours_below {
+            list.sort_unstable();
+            list.dedup();
+        }
+        let mut col_ptr = Vec::with_capacity(3 * vertex_count + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0);
+        for j in 0..vertex_count {
+            for b in 0..3 {
+                for &i in &neighbours_below[j] {
+                    row_idx.push(3 * i as usize + b);
+                }
+                for a in 0..=b {
+                    row_idx.push(3 * j + a);
+                }
+                col_ptr.push(row_idx.len());
+            }
+        }
+        let edge_slots = triangles
+            .iter()
+            .map(|t| {
+                let mut slots = [0u32; 3];
+                for e in 0..3 {
+                    let (a, b) = (t[e], t[(e + 1) % 3]);
+                    let (i, j) = (a.min(b), a.max(b));
+                    slots[e] = neighbours_below[j as usize].binary_search(&i).unwrap_or(0) as u32;
+                }
+                slots
+            })
+            .collect();
+        SystemPattern { vertex_count, neighbours_below, col_ptr, row_idx, edge_slots }
+    }
+
+    pub fn dofs(&self) -> usize {
+        3 * self.vertex_count
+    }
+
+    pub fn nonzeros(&self) -> usize {
+        self.row_idx.len()
+    }
+
+    #[inline]
+    fn diagonal_offset(&self, j: usize, a: usize, b: usize) -> usize {
+        self.col_ptr[3 * j + b] + self.neighbours_below[j].len() + a
+    }
+
+    /// Adds (weight · I₃) coupling between vertices i ≠ j (both orders implied).
+    #[inline]
+    pub fn add_off_diagonal(&self, values: &mut [f64], t: usize, edge: usize, i: u32, j: u32, weight: f64) {
+        let (lo, hi) = (i.min(j) as usize, i.max(j) as usize);
+        let slot = self.edge_slots[t][edge] as usize;
+        for k in 0..3 {
+            values[self.col_ptr[3 * hi + k] + slot] += weight;
+            debug_assert_eq!(self.row_idx[self.col_ptr[3 * hi + k] + slot], 3 * lo + k);
+        }
+    }
+
+    /// Adds a symmetric 3×3 block on vertex j's diagonal.
+    #[inline]
+    pub fn add_diagonal_block(&self, values: &mut [f64], j: usize, m: &DMat3) {
+        for b in 0..3 {
+            for a in 0..=b {
+                values[self.diagonal_offset(j, a, b)] += m.col(b)[a];
+            }
+        }
+    }
+
+    /// y = A x for the symmetric matrix stored as its upper triangle.
+    pub fn multiply(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for c in 0..self.dofs() {
+            let xc = x[c];
+            let mut acc = 0.0;
+            for k in self.col_ptr[c]..self.col_ptr[c + 1] {
+                let r = self.row_idx[k];
+                let v = values[k];
+                y[r] += v * xc;
+                if r != c {
+                    acc += v * x[r];
+                }
+            }
+            y[c] += acc;
+        }
+    }
+
+    /// Diagonal of A.
+    pub fn diagonal(&self, values: &[f64]) -> Vec<f64> {
+        (0..self.dofs()).map(|c| values[self.col_ptr[c + 1] - 1]).collect()
+    }
+
+    fn symbolic(&self) -> SymbolicSparseColMat<usize> {
+        SymbolicSparseColMat::new_checked(self.dofs(), self.dofs(), self.col_ptr.clone(), None, self.row_idx.clone())
+    }
+}
+
+/// A reusable solver for one pattern: keeps the symbolic analysis and the current numeric
+/// factorisation (or the CG preconditioner).
+pub struct GlobalSolver {
+    pub kind: SolverKind,
+    symbolic_matrix: SymbolicSparseColMat<usize>,
+    symbolic_llt: Option<SymbolicLlt<usize>>,
+    llt: Option<Llt<usize, f64>>,
+    values: Vec<f64>,
+    inverse_diagonal: Vec<f64>,
+    /// Number of numeric factorisations done (for reports and tests).
+    pub factorisations: usize,
+    /// CG iterations in the last solve.
+    pub last_cg_iterations: usize,
+}
+
+impl GlobalSolver {
+    pub fn new(pattern: &SystemPattern, kind: SolverKind) -> GlobalSolver {
+        GlobalSolver {
+            kind,
+            symbolic_matrix: pattern.symbolic(),
+            symbolic_llt: None,
+            llt: None,
+            values: Vec::new(),
+            inverse_diagonal: Vec::new(),
+            factorisations: 0,
+            last_cg_iterations: 0,
+        }
+    }
+
+    /// Sets the matrix values (after a constraint change) and refactorises.
+    pub fn set_matrix(&mut self, pattern: &SystemPattern, values: Vec<f64>) -> Result<(), SolveFailure> {
+        self.inverse_diagonal = pattern
+            .diagonal(&values)
+            .into_iter()
+            .map(|d| if d > 0.0 { 1.0 / d } else { 1.0 })
+            .collect();
+        if pattern.diagonal(&values).iter().any(|&d| !(d > 0.0) || !d.is_finite()) {
+            return Err(SolveFailure::NotPositiveDefinite);
+        }
+        self.values = values;
+        if self.kind == SolverKind::Cholesky {
+            if self.symbolic_llt.is_none() {
+                let s = SymbolicLlt::try_new(self.symbolic_matrix.as_ref(), Side::Upper)
+                    .map_err(|e| SolveFailure::Factorisation(format!("{e:?}")))?;
+                self.symbolic_llt = Some(s);
+            }
+            let symbolic = self.symbolic_llt.clone().expect("set above");
+            let mat = SparseColMatRef::new(self.symbolic_matrix.as_ref(), &self.values);
+            let llt = Llt::try_new_with_symbolic(symbolic, mat, Side::Upper).map_err(|_| SolveFailure::NotPositiveDefinite)?;
+            self.llt = Some(llt);
+            self.factorisations += 1;
+        }
+        Ok(())
+    }
+
+    /// Solves A x = b; `x` holds the warm start on entry (used by CG) and the solution on exit.
+    pub fn solve(&mut self, pattern: &SystemPattern, b: &[f64], x: &mut [f64]) -> Result<(), SolveFailure> {
+        match self.kind {
+            SolverKind::Cholesky => {
+                let llt = self.llt.as_ref().ok_or(SolveFailure::NotPositiveDefinite)?;
+                x.copy_from_slice(b);
+                let n = x.len();
+                llt.solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
+                if x.iter().any(|v| !v.is_finite()) {
+                    return Err(SolveFailure::NotPositiveDefinite);
+                }
+                Ok(())
+            }
+            SolverKind::ConjugateGradient { relative_tolerance, max_iterations } => {
+                self.last_cg_iterations =
+                    conjugate_gradient(pattern, &self.values, &self.inverse_diagonal, b, x, relative_tolerance, max_iterations);
+                Ok(())
+            }
+        }
+    }
+}
+
+/// Preconditioned CG from the warm start in `x`. Returns the iteration count.
+pub fn conjugate_gradient(
+    pattern: &SystemPattern,
+    values: &[f64],
+    inverse_diagonal: &[f64],
+    b: &[f64],
+    x: &mut [f64],
+    relative_tolerance: f64,
+    max_iterations: usize,
+) -> usize {
+    let n = b.len();
+    let mut r = vec![0.0; n];
+    pattern.multiply(values, x, &mut r);
+    for i in 0..n {
+        r[i] = b[i] - r[i];
+    }
+    let b_norm = b.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-300);
+    let mut z: Vec<f64> = r.iter().zip(inverse_diagonal).map(|(r, d)| r * d).collect();
+    let mut p = z.clone();
+    let mut rz: f64 = r.iter().zip(&z).map(|(a, b)| a * b).sum();
+    let mut ap = vec![0.0; n];
+    for it in 0..max_iterations {
+        let r_norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if r_norm <= relative_tolerance * b_norm {
+            return it;
+        }
+        pattern.multiply(values, &p, &mut ap);
+        let pap: f64 = p.iter().zip(&ap).map(|(a, b)| a * b).sum();
+        if !(pap > 0.0) {
+            return it;
+        }
+        let alpha = rz / pap;
+        for i in 0..n {
+            x[i] += alpha * p[i];
+            r[i] -= alpha * ap[i];
+        }
+        for i in 0..n {
+            z[i] = r[i] * inverse_diagonal[i];
+        }
+        let rz_new: f64 = r.iter().zip(&z).map(|(a, b)| a * b).sum();
+        let beta = rz_new / rz;
+        rz = rz_new;
+        for i in 0..n {
+            p[i] = z[i] + beta * p[i];
+        }
+    }
+    max_iterations
+}
+
+/// Flattens positions into the interleaved unknown vector.
+pub fn flatten(x: &[DVec3]) -> Vec<f64> {
+    x.iter().flat_map(|p| [p.x, p.y, p.z]).collect()
+}
+
+/// Inverse of [`flatten`].
+pub fn unflatten(v: &[f64], out: &mut [DVec3]) {
+    for (i, p) in out.iter_mut().enumerate() {
+        *p = DVec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A small random SPD system on a triangle strip: Cholesky and CG agree with A x = b.
+    #[test]
+    fn cholesky_and_cg_solve_the_same_system() {
+        let n = 30;
+        let triangles: Vec<[u32; 3]> = (0..n as u32 - 2).map(|i| [i, i + 1, i + 2]).collect();
+        let pattern = SystemPattern::new(n, &triangles);
+        let mut values = vec![0.0; pattern.nonzeros()];
+        for (t, tri) in triangles.iter().enumerate() {
+            for e in 0..3 {
+                let (i, j) = (tri[e], tri[(e + 1) % 3]);
+                pattern.add_off_diagonal(&mut values, t, e, i, j, -1.0);
+                let d = DMat3::IDENTITY;
+                pattern.add_diagonal_block(&mut values, i as usize, &d);
+                pattern.add_diagonal_block(&mut values, j as usize, &d);
+            }
+        }
+        for j in 0..n {
+            let m = DMat3::from_cols(DVec3::new(0.5, 0.1, 0.0), DVec3::new(0.1, 0.3, 0.05), DVec3::new(0.0, 0.05, 0.2));
+            pattern.add_diagonal_block(&mut values, j, &m);
+        }
+        let b: Vec<f64> = (0..3 * n).map(|i| ((i * 37 % 11) as f64) - 5.0).collect();
+        let mut chol = GlobalSolver::new(&pattern, SolverKind::Cholesky);
+        chol.set_matrix(&pattern, values.clone()).unwrap();
+        let mut x1 = vec![0.0; 3 * n];
+        chol.solve(&pattern, &b, &mut x1).unwrap();
+        let mut ax = vec![0.0; 3 * n];
+        pattern.multiply(&values, &x1, &mut ax);
+        let res: f64 = ax.iter().zip(&b).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+        assert!(res < 1e-9, "residual {res}");
+        let mut cg = GlobalSolver::new(&pattern, SolverKind::ConjugateGradient { relative_tolerance: 1e-12, max_iterations: 1000 });
+        cg.set_matrix(&pattern, values).unwrap();
+        let mut x2 = vec![0.0; 3 * n];
+        cg.solve(&pattern, &b, &mut x2).unwrap();
+        let diff: f64 = x1.iter().zip(&x2).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(diff < 1e-8, "diff {diff}");
+    }
+}
