@@ -72,13 +72,15 @@ pub struct BodyParams {
     pub waist_scale: f64,
     /// Extra front depth at the lower belly, metres.
     pub belly: f64,
+    /// Height fraction of the belly's centre.
+    pub belly_height: f64,
     pub chest_scale: f64,
     pub leg_scale: f64,
 }
 
 impl Default for BodyParams {
     fn default() -> Self {
-        Self { height: 1.6, hip_scale: 1.0, waist_scale: 1.0, belly: 0.0, chest_scale: 1.0, leg_scale: 1.0 }
+        Self { height: 1.6, hip_scale: 1.0, waist_scale: 1.0, belly: 0.0, belly_height: 0.57, chest_scale: 1.0, leg_scale: 1.0 }
     }
 }
 
@@ -121,7 +123,7 @@ impl BodyParams {
         let lerp = |x: f64, y: f64| x + (y - x) * s;
         let mut front = lerp(a.2, b.2);
         // Belly: a bump on the front between hips and waist.
-        let bump = (-((h - 0.57) / 0.045).powi(2)).exp();
+        let bump = (-((h - self.belly_height) / 0.045).powi(2)).exp();
         front += self.belly * bump;
         (lerp(a.1, b.1), front, lerp(a.3, b.3))
     }

@@ -260,3 +260,6 @@ pub fn transfer(
 pub(crate) fn to_metres(p: DVec3) -> Vec3 {
     (p / INTERNAL_PER_METRE).as_vec3()
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,293 @@
+//! End-to-end properties of the pipeline on synthetic characters (ALGORITHM.md, "Properties
+//! that tests must check").
+
+use std::ops::ControlFlow;
+
+use glam::{DQuat, DVec3, Vec3};
+
+use super::*;
+use crate::baselines::{axis_aligned_scaling, proportional_scaling_only, skinning_transfer};
+use crate::character::Garment;
+use crate::metrics::{fit_error, normal_deviation, penetrating_layer_vertices, penetrating_vertices, relative_location_error};
+use crate::test_support::{a_line_skirt, tight_band, BodyParams};
+
+fn source_params() -> BodyParams {
+    BodyParams::default()
+}
+
+/// Shorter, wider hips and waist, a belly: collisions on the front.
+fn curvy_params() -> BodyParams {
+    BodyParams { height: 1.5, hip_scale: 1.15, waist_scale: 1.12, belly: 0.035, ..BodyParams::default() }
+}
+
+/// A low, large belly under the skirt's loose part: the skirt must get more fabric.
+fn pregnant_params() -> BodyParams {
+    BodyParams { belly: 0.06, belly_height: 0.45, hip_scale: 1.05, ..BodyParams::default() }
+}
+
+fn tall_params() -> BodyParams {
+    BodyParams { height: 1.8, hip_scale: 0.95, waist_scale: 1.05, leg_scale: 1.1, ..BodyParams::default() }
+}
+
+fn skirt() -> Garment {
+    a_line_skirt(&source_params(), 26, 48, 0.005, 1.5, 0.30)
+}
+
+fn run(target: &Character, layers: &[Garment], options: &TransferOptions) -> TransferResult {
+    transfer(&source_params().character(), target, layers, options, &mut |_| ControlFlow::Continue(())).expect("transfer")
+}
+
+fn size(p: &[Vec3]) -> f32 {
+    crate::mesh::Aabb::from_points(p.iter().copied()).size().length()
+}
+
+fn max_distance(a: &[Vec3], b: &[Vec3]) -> f32 {
+    a.iter().zip(b).map(|(x, y)| x.distance(*y)).fold(0.0, f32::max)
+}
+
+#[test]
+fn identity_transfer_gives_back_the_source_garment() {
+    let g = skirt();
+    let r = run(&source_params().character(), &[g.clone()], &TransferOptions::default());
+    let l = &r.layers[0];
+    let err = max_distance(&l.positions, &g.mesh.positions);
+    assert!(err <= 1e-6 * size(&g.mesh.positions), "identity error {err} m");
+    assert_eq!(l.collisions_left, 0);
+}
+
+#[test]
+fn rigid_motion_of_the_target_moves_the_result_rigidly() {
+    let g = skirt();
+    let target = curvy_params().character();
+    let base = run(&target, &[g.clone()], &TransferOptions::default());
+    let q = DQuat::from_axis_angle(DVec3::new(0.3, 1.0, -0.2).normalize(), 0.6);
+    let shift = DVec3::new(0.4, -0.1, 1.2);
+    let mv = |p: Vec3| (q * p.as_dvec3() + shift).as_vec3();
+    let mut moved = target.clone();
+    moved.body.positions.iter_mut().for_each(|p| *p = mv(*p));
+    moved.skeleton.joints.iter_mut().for_each(|j| j.position = mv(j.position));
+    let r = run(&moved, &[g.clone()], &TransferOptions::default());
+    let expect: Vec<Vec3> = base.layers[0].positions.iter().map(|&p| mv(p)).collect();
+    let err = max_distance(&r.layers[0].positions, &expect);
+    eprintln!("rigid motion error {err} m, size {}", size(&expect));
+    assert!(err <= 1e-4 * size(&expect), "rigid error {err}");
+    // And the identity under a rigid motion is exact to rounding.
+    let mut src_moved = source_params().character();
+    src_moved.body.positions.iter_mut().for_each(|p| *p = mv(*p));
+    src_moved.skeleton.joints.iter_mut().for_each(|j| j.position = mv(j.position));
+    let r = run(&src_moved, &[g.clone()], &TransferOptions::default());
+    let expect: Vec<Vec3> = g.mesh.positions.iter().map(|&p| mv(p)).collect();
+    let err = max_distance(&r.layers[0].positions, &expect);
+    assert!(err <= 1e-6 * size(&expect) * 4.0, "rigid identity error {err}");
+}
+
+fn assert_monotone(history: &[EnergyRecord]) {
+    for w in history.windows(2) {
+        if w[0].collision_step == w[1].collision_step {
+            let (a, b) = (w[0].energy.total, w[1].energy.total);
+            assert!(b <= a * (1.0 + 1e-9) + 1e-9, "energy rose {a} → {b} at step {}", w[1].collision_step);
+        }
+    }
+}
+
+#[test]
+fn energy_never_increases_within_a_constraint_set_with_both_solvers() {
+    for solver in [SolverKind::Cholesky, SolverKind::ConjugateGradient { relative_tolerance: 1e-10, max_iterations: 2000 }] {
+        let o = TransferOptions { solver, ..TransferOptions::default() };
+        let r = run(&curvy_params().character(), &[skirt()], &o);
+        let h = &r.layers[0].energy_history;
+        assert!(h.len() > 3);
+        assert_monotone(h);
+    }
+}
+
+#[test]
+fn cholesky_and_cg_agree() {
+    let mut o = TransferOptions::default();
+    o.collisions.enabled = false;
+    let chol = run(&tall_params().character(), &[skirt()], &o);
+    o.solver = SolverKind::ConjugateGradient { relative_tolerance: 1e-12, max_iterations: 5000 };
+    let cg = run(&tall_params().character(), &[skirt()], &o);
+    let err = max_distance(&chol.layers[0].positions, &cg.layers[0].positions);
+    eprintln!("cholesky vs cg: {err} m");
+    assert!(err < 1e-4, "{err}");
+}
+
+struct Report {
+    method_loose: f64,
+    scaling_loose: f64,
+    skinning_loose: f64,
+    axis_loose: f64,
+}
+
+fn deviation_report(target: &Character, g: &Garment, r: &LayerResult) -> Report {
+    let src = source_params().character();
+    let tri = &g.mesh.triangles;
+    // Tight set per original triangle: welded triangles keep the order of the non-degenerate ones.
+    let tight = &r.tight_initial;
+    let nd = |p: &[Vec3]| normal_deviation(&g.mesh.positions, p, tri, tight).loose.mean;
+    let scaling = proportional_scaling_only(&src, target, &[g.clone()], &TransferOptions::default()).unwrap();
+    let skin = skinning_transfer(&src.body, &target.body, &g.mesh.positions);
+    let axis = axis_aligned_scaling(&src.body, &target.body, &g.mesh.positions);
+    Report { method_loose: nd(&r.positions), scaling_loose: nd(&scaling[0]), skinning_loose: nd(&skin), axis_loose: nd(&axis) }
+}
+
+#[test]
+fn loose_skirt_keeps_its_shape_better_than_the_baselines_and_does_not_penetrate() {
+    let g = skirt();
+    for (name, params) in [("curvy", curvy_params()), ("tall", tall_params()), ("pregnant", pregnant_params())] {
+        let target = params.character();
+        let r = run(&target, &[g.clone()], &TransferOptions::default());
+        let l = &r.layers[0];
+        let rep = deviation_report(&target, &g, l);
+        let inside = penetrating_vertices(&target.body.positions, &target.body.triangles, &l.positions);
+        eprintln!(
+            "{name}: normal deviation (loose, mean °) method {:.2} / scaling {:.2} / skinning {:.2} / axis {:.2}; \
+             iterations {} collision steps {} resolved {} left {} inside {}",
+            rep.method_loose, rep.scaling_loose, rep.skinning_loose, rep.axis_loose, l.iterations, l.collision_steps,
+            l.collisions_resolved, l.collisions_left, inside.len()
+        );
+        assert!(inside.is_empty(), "{name}: {} vertices inside the body", inside.len());
+        assert!(rep.method_loose < 0.5 * rep.scaling_loose, "{name}: method {} vs scaling {}", rep.method_loose, rep.scaling_loose);
+        assert!(rep.method_loose < rep.skinning_loose, "{name}: method {} vs skinning {}", rep.method_loose, rep.skinning_loose);
+    }
+}
+
+#[test]
+fn hem_keeps_its_place_along_the_leg_and_the_waistband_its_fit() {
+    let g = skirt();
+    let src = source_params().character();
+    for (name, params) in [("curvy", curvy_params()), ("tall", tall_params()), ("pregnant", pregnant_params())] {
+        let target = params.character();
+        let r = run(&target, &[g.clone()], &TransferOptions::default());
+        let l = &r.layers[0];
+        // Hem = the lowest boundary loop; its height relative to the knee, as a parameter along
+        // the Hips→Knee bone, must be kept.
+        let knee_param = |ch: &Character, y: f32| {
+            let hips = ch.skeleton.joints[1].position.y;
+            let knee = ch.skeleton.joints[6].position.y;
+            (hips - y) / (hips - knee)
+        };
+        let hem_y_src = g.mesh.positions.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+        let hem: Vec<usize> = (0..g.mesh.vertex_count()).filter(|&i| (g.mesh.positions[i].y - hem_y_src).abs() < 1e-5).collect();
+        let leg_length = target.skeleton.joints[1].position.y - target.skeleton.joints[6].position.y;
+        let errors: Vec<f32> = hem
+            .iter()
+            .map(|&i| (knee_param(&target, l.positions[i].y) - knee_param(&src, g.mesh.positions[i].y)).abs() * leg_length)
+            .collect();
+        let mean = errors.iter().sum::<f32>() / errors.len() as f32;
+        let max = errors.iter().copied().fold(0.0, f32::max);
+        let heights: Vec<f32> = hem.iter().map(|&i| l.positions[i].y).collect();
+        let spread = heights.iter().copied().fold(f32::NEG_INFINITY, f32::max) - heights.iter().copied().fold(f32::INFINITY, f32::min);
+        let rle = relative_location_error(
+            &src.skeleton,
+            &target.skeleton,
+            &TransferOptions::default().bones,
+            &l.welded_source,
+            &l.welded_positions,
+            &l.primary_bone,
+            &l.feature_vertices,
+        );
+        let fit = fit_error(
+            (&src.body.positions, &src.body.triangles),
+            (&target.body.positions, &target.body.triangles),
+            &l.welded_source,
+            &l.welded_positions,
+            &l.welded_triangles,
+            &l.tight_initial,
+        );
+        eprintln!(
+            "{name}: hem along-leg error mean {:.1} mm max {:.1} mm, hem spread {:.1} mm; boundary relative location along {:.1} / around {:.1} mm (mean); \
+             fit error mean {:.2} mm p95 {:.2} mm over {} vertices, threshold {:.1} mm",
+            mean * 1000.0, max * 1000.0, spread * 1000.0, rle.along_mm.mean, rle.around_mm.mean,
+            fit.millimetres.mean, fit.millimetres.p95, fit.millimetres.count, l.tight_threshold * 1000.0
+        );
+        assert!(mean < 0.015, "{name}: hem moved {mean} m along the leg");
+        assert!(fit.millimetres.count > 0);
+        assert!(fit.millimetres.mean < 3.0, "{name}: fit error {} mm", fit.millimetres.mean);
+    }
+}
+
+#[test]
+fn two_layers_do_not_interpenetrate() {
+    let sp = source_params();
+    let inner = a_line_skirt(&sp, 22, 48, 0.003, 1.25, 0.36);
+    let mut outer = a_line_skirt(&sp, 26, 48, 0.010, 1.5, 0.30);
+    outer.name = "overskirt".into();
+    let target = pregnant_params().character();
+    let r = run(&target, &[inner, outer], &TransferOptions::default());
+    let (li, lo) = (&r.layers[0], &r.layers[1]);
+    let inside_body: usize = r.layers.iter().map(|l| penetrating_vertices(&target.body.positions, &target.body.triangles, &l.positions).len()).sum();
+    let behind = penetrating_layer_vertices(&li.welded_positions, &li.welded_triangles, &li.outward_winding, &lo.welded_positions, 0.05, 0.0005);
+    eprintln!("layers: inside body {inside_body}, outer behind inner {}, collisions left {}/{}", behind.len(), li.collisions_left, lo.collisions_left);
+    assert_eq!(inside_body, 0);
+    assert!(behind.is_empty(), "{} outer vertices behind the inner layer", behind.len());
+}
+
+#[test]
+fn band_is_tight_and_keeps_its_offset() {
+    let sp = source_params();
+    let band = tight_band(&sp, 8, 48, 0.004, 0.61, 0.53);
+    let target = curvy_params().character();
+    let r = run(&target, &[band], &TransferOptions::default());
+    let l = &r.layers[0];
+    let tight = l.tight_initial.iter().filter(|&&t| t).count();
+    assert!(tight * 10 >= l.tight_initial.len() * 9, "only {tight} of {} tight", l.tight_initial.len());
+    let src = sp.character();
+    let fit = fit_error(
+        (&src.body.positions, &src.body.triangles),
+        (&target.body.positions, &target.body.triangles),
+        &l.welded_source,
+        &l.welded_positions,
+        &l.welded_triangles,
+        &l.tight_initial,
+    );
+    eprintln!("band fit error mean {:.2} mm max {:.2} mm", fit.millimetres.mean, fit.millimetres.max);
+    assert!(fit.millimetres.mean < 2.0 && fit.millimetres.max < 5.0);
+}
+
+#[test]
+fn cancelling_returns_the_cancelled_error() {
+    let mut calls = 0;
+    let err = transfer(&source_params().character(), &curvy_params().character(), &[skirt()], &TransferOptions::default(), &mut |p| {
+        calls += 1;
+        if p.phase == Phase::Optimisation && p.iteration == 1 {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    })
+    .unwrap_err();
+    assert_eq!(err.code(), "cancelled");
+    assert!(calls > 2);
+}
+
+#[test]
+fn bad_inputs_are_typed_errors_not_panics() {
+    let src = source_params().character();
+    let mut other = src.clone();
+    other.body.triangles.pop();
+    let e = transfer(&src, &other, &[skirt()], &TransferOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
+    assert_eq!(e.code(), "topology_mismatch");
+    let mut renamed = src.clone();
+    renamed.skeleton.joints[6].name = "Kneecap".into();
+    let e = transfer(&src, &renamed, &[skirt()], &TransferOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
+    assert_eq!(e.code(), "skeleton_mismatch");
+    let empty = Character::default();
+    let e = transfer(&empty, &src, &[skirt()], &TransferOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
+    assert_eq!(e.code(), "no_body");
+    let mut g = skirt();
+    g.mesh.triangles.push([0, 1, 99_999]);
+    let e = transfer(&src, &src, &[g], &TransferOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
+    assert_eq!(e.code(), "bad_input");
+    let mut g = skirt();
+    g.uv = None;
+    let t0 = g.mesh.triangles[0];
+    let extra = g.mesh.positions.len() as u32;
+    g.mesh.positions.push(Vec3::new(0.0, 2.0, 0.0));
+    g.mesh.positions.push(Vec3::new(0.1, 2.0, 0.0));
+    g.mesh.triangles.push([t0[0], t0[1], extra]);
+    g.mesh.triangles.push([t0[1], t0[0], extra + 1]);
+    let e = transfer(&src, &src, &[g], &TransferOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
+    assert_eq!(e.code(), "non_manifold");
+}
