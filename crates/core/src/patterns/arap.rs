@@ -1,0 +1,158 @@
+//! As-rigid-as-possible parameterisation (Liu, Zhang, Xu, Gotsman, Gortler 2008): the
+//! stretch-minimising refinement of a panel's flattening.
+//!
+//! Minimises E = Σ_t A_t ‖J_t − R_t‖²_F over the 2D points and per-triangle rotations R_t,
+//! alternating a local step (R_t = the rotation nearest to J_t, closed form in 2D) and a
+//! global step (one sparse SPD solve with a matrix that never changes: factorised once).
+//! Notation: J_t = Σ_j u_j g_jᵀ (`triangle_frame`), K_t[j][k] = A_t g_j·g_k.
+//! One vertex is held by a weak spring to its start position, which fixes the translation
+//! without biasing the shape (E is translation invariant).
+
+use glam::{DMat2, DVec2, DVec3};
+
+use super::triangle_frame::TriangleFrame;
+use super::PatternError;
+use crate::linalg::SparseSpd;
+
+/// Options of the refinement.
+#[derive(Clone, Copy, Debug)]
+pub struct ArapOptions {
+    pub max_iterations: usize,
+    /// Stop when the energy decreases by less than this fraction in one iteration.
+    pub relative_tolerance: f64,
+}
+
+impl Default for ArapOptions {
+    fn default() -> Self {
+        Self { max_iterations: 200, relative_tolerance: 1e-9 }
+    }
+}
+
+/// The result of the refinement.
+#[derive(Clone, Debug)]
+pub struct ArapResult {
+    pub uv: Vec<DVec2>,
+    pub iterations: usize,
+    pub energy: f64,
+}
+
+/// The rotation nearest to a 2×2 matrix (polar decomposition; reflections are excluded).
+pub(crate) fn nearest_rotation(j: DMat2) -> DMat2 {
+    // J = [[a, b], [c, d]] (column-major in glam: x_axis = (a, c), y_axis = (b, d)).
+    let (a, c, b, d) = (j.x_axis.x, j.x_axis.y, j.y_axis.x, j.y_axis.y);
+    let angle = (c - b).atan2(a + d);
+    DMat2::from_angle(angle)
+}
+
+fn jacobian(frame: &TriangleFrame, uv: [DVec2; 3]) -> DMat2 {
+    // J = Σ_j u_j g_jᵀ: column c of J is Σ_j u_j g_j[c].
+    let col = |c: usize| (0..3).map(|j| uv[j] * frame.gradients[j][c]).sum::<DVec2>();
+    DMat2::from_cols(col(0), col(1))
+}
+
+/// Refines `start` (one 2D point per panel vertex) towards an isometry of the 3D panel.
+pub fn refine_arap(
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    start: &[DVec2],
+    options: &ArapOptions,
+    panel: usize,
+) -> Result<ArapResult, PatternError> {
+    let n = positions.len();
+    let fail = |reason: String| PatternError::Flattening { panel, reason };
+    if start.len() != n {
+        return Err(fail("start has the wrong number of points".into()));
+    }
+    let frames: Vec<Option<TriangleFrame>> = triangles.iter().map(|t| TriangleFrame::new(t.map(|v| positions[v as usize]))).collect();
+    let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(triangles.len() * 9 + 1);
+    let mut diagonal_scale = 0.0;
+    for (t, frame) in triangles.iter().zip(&frames) {
+        let Some(frame) = frame else { continue };
+        for j in 0..3 {
+            for k in 0..3 {
+                let value = frame.area * frame.gradients[j].dot(frame.gradients[k]);
+                if j == k {
+                    diagonal_scale += value;
+                }
+                entries.push((t[j] as usize, t[k] as usize, value));
+            }
+        }
+    }
+    let anchor_weight = 1e-6 * diagonal_scale / n as f64;
+    entries.push((0, 0, anchor_weight));
+    // Vertices only in degenerate triangles keep their start through a vanishing spring.
+    for i in 0..n {
+        entries.push((i, i, 1e-14 * diagonal_scale / n as f64));
+    }
+    let system = SparseSpd::new(n, &entries).map_err(|e| fail(e.to_string()))?;
+    let anchor = start[0];
+
+    let mut uv = start.to_vec();
+    let energy_of = |uv: &[DVec2], rotations: &[DMat2]| -> f64 {
+        triangles
+            .iter()
+            .zip(&frames)
+            .zip(rotations)
+            .filter_map(|((t, f), r)| f.as_ref().map(|f| (t, f, r)))
+            .map(|(t, f, r)| {
+                let d = jacobian(f, t.map(|v| uv[v as usize])) - *r;
+                f.area * (d.x_axis.length_squared() + d.y_axis.length_squared())
+            })
+            .sum()
+    };
+    let local_step = |uv: &[DVec2]| -> Vec<DMat2> {
+        triangles
+            .iter()
+            .zip(&frames)
+            .map(|(t, f)| f.as_ref().map_or(DMat2::IDENTITY, |f| nearest_rotation(jacobian(f, t.map(|v| uv[v as usize])))))
+            .collect()
+    };
+    let mut rotations = local_step(&uv);
+    let mut energy = energy_of(&uv, &rotations);
+    let mut iterations = 0;
+    let mut rhs = vec![0.0; 2 * n];
+    while iterations < options.max_iterations {
+        iterations += 1;
+        rhs.iter_mut().for_each(|x| *x = 0.0);
+        for ((t, frame), r) in triangles.iter().zip(&frames).zip(&rotations) {
+            let Some(frame) = frame else { continue };
+            for k in 0..3 {
+                // b_k = A_t R g_k, for the u (first n) and v (last n) right-hand sides.
+                let b = *r * frame.gradients[k] * frame.area;
+                rhs[t[k] as usize] += b.x;
+                rhs[n + t[k] as usize] += b.y;
+            }
+        }
+        rhs[0] += anchor_weight * anchor.x;
+        rhs[n] += anchor_weight * anchor.y;
+        for i in 0..n {
+            let spring = 1e-14 * diagonal_scale / n as f64;
+            rhs[i] += spring * uv[i].x;
+            rhs[n + i] += spring * uv[i].y;
+        }
+        system.solve_many_in_place(&mut rhs, 2);
+        for i in 0..n {
+            uv[i] = DVec2::new(rhs[i], rhs[n + i]);
+        }
+        rotations = local_step(&uv);
+        let next = energy_of(&uv, &rotations);
+        let converged = (energy - next) <= options.relative_tolerance * energy.max(1e-300);
+        energy = next;
+        if converged {
+            break;
+        }
+    }
+    Ok(ArapResult { uv, iterations, energy })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearest_rotation_of_a_scaled_rotation_is_the_rotation() {
+        let r = DMat2::from_angle(0.7);
+        let got = nearest_rotation(r * 2.5);
+        assert!((got.x_axis - r.x_axis).length() < 1e-12 && (got.y_axis - r.y_axis).length() < 1e-12);
+    }
+}

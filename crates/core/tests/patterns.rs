@@ -1,0 +1,154 @@
+//! Pattern flattening (paper §5.5): developable panels flatten exactly, curved ones with the
+//! expected distortion trend, seams keep matching lengths, identity gives the source back.
+
+use std::f64::consts::PI;
+
+use glam::{DVec2, DVec3, Vec2, Vec3};
+use regrade_core::patterns::arap::{refine_arap, ArapOptions};
+use regrade_core::patterns::lscm::flatten_lscm;
+use regrade_core::patterns::stretch::l2_stretch;
+use regrade_core::patterns::{grade_patterns, GradeOptions, PatternStart};
+
+/// A grid of (rows+1)×(cols+1) vertices mapped by `f(u, v)`, u, v ∈ [0, 1].
+fn grid(rows: usize, cols: usize, f: impl Fn(f64, f64) -> DVec3) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let mut positions = Vec::new();
+    for i in 0..=rows {
+        for j in 0..=cols {
+            positions.push(f(j as f64 / cols as f64, i as f64 / rows as f64));
+        }
+    }
+    let at = |i: usize, j: usize| (i * (cols + 1) + j) as u32;
+    let mut triangles = Vec::new();
+    for i in 0..rows {
+        for j in 0..cols {
+            triangles.push([at(i, j), at(i, j + 1), at(i + 1, j + 1)]);
+            triangles.push([at(i, j), at(i + 1, j + 1), at(i + 1, j)]);
+        }
+    }
+    (positions, triangles)
+}
+
+fn flatten(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<DVec2> {
+    let start = flatten_lscm(positions, triangles, 0).unwrap();
+    refine_arap(positions, triangles, &start, &ArapOptions::default(), 0).unwrap().uv
+}
+
+#[test]
+fn a_cylinder_cut_open_flattens_to_its_exact_rectangle() {
+    // Radius 0.15 m, height 0.6 m, 300° of arc: a skirt panel.
+    let (radius, height, arc) = (0.15, 0.6, 300f64.to_radians());
+    let (p, t) = grid(24, 60, |u, v| DVec3::new(radius * (u * arc).cos(), v * height, radius * (u * arc).sin()));
+    let uv = flatten(&p, &t);
+    let s = l2_stretch(&uv, &p, &t);
+    assert!(s.l2_normalised <= 1.0001, "{s:?}");
+    // The chordal mesh of the cylinder is itself developable: its true width is the chord sum.
+    let chord = 60.0 * 2.0 * radius * (arc / 120.0).sin();
+    let width = uv[60].distance(uv[0]);
+    let side = uv[24 * 61].distance(uv[0]);
+    assert!((width - chord).abs() < 1e-5, "width {width} vs {chord}");
+    assert!((side - height).abs() < 1e-5, "height {side}");
+    assert!((s.area_ratio - 1.0).abs() < 1e-5);
+    assert_eq!(s.flipped, 0);
+}
+
+#[test]
+fn a_cone_frustum_flattens_without_stretch() {
+    // An A-line skirt panel: radius 0.12 → 0.3 m over 0.55 m, 170° of arc.
+    let arc = 170f64.to_radians();
+    let (p, t) = grid(20, 40, |u, v| {
+        let r = 0.12 + 0.18 * v;
+        DVec3::new(r * (u * arc).cos(), -0.55 * v, r * (u * arc).sin())
+    });
+    let s = l2_stretch(&flatten(&p, &t), &p, &t);
+    assert!(s.l2_normalised <= 1.0001, "{s:?}");
+    assert!((s.area_ratio - 1.0).abs() < 1e-4, "{s:?}");
+}
+
+#[test]
+fn sphere_caps_distort_more_as_they_grow() {
+    let stretch_of_cap = |half_angle: f64| {
+        let (p, t) = grid(16, 32, |u, v| {
+            let (theta, phi) = (v * half_angle, u * 2.0 * PI);
+            DVec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin())
+        });
+        // The pole row collapses to one point: drop its degenerate triangles by welding.
+        let (p, t) = weld_pole(p, t, 33);
+        l2_stretch(&flatten(&p, &t), &p, &t).l2_normalised
+    };
+    let small = stretch_of_cap(0.3);
+    let medium = stretch_of_cap(0.6);
+    let large = stretch_of_cap(1.0);
+    assert!(small > 1.0 && small < medium && medium < large, "{small} {medium} {large}");
+    // The excess stretch grows much faster than the cap (≈ the fourth power of its angle):
+    // measured 7.0e-6 for a 17° cap and 8.8e-4 for a 57° one, a ratio of 126 where
+    // (1.0 / 0.3)⁴ = 123.
+    assert!(small < 1.0001 && large > 1.0005, "{small} {large}");
+    let ratio = (large - 1.0) / (small - 1.0);
+    assert!(ratio > 60.0 && ratio < 250.0, "excess ratio {ratio}");
+}
+
+/// Merges the first `count` vertices (the pole row) into vertex 0 and drops the
+/// triangles that collapse.
+fn weld_pole(p: Vec<DVec3>, t: Vec<[u32; 3]>, count: u32) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let map = |v: u32| if v < count { 0 } else { v - count + 1 };
+    let positions = std::iter::once(p[0]).chain(p[count as usize..].iter().copied()).collect();
+    let triangles = t.into_iter().map(|tri| tri.map(map)).filter(|tri| tri[0] != tri[1] && tri[1] != tri[2] && tri[0] != tri[2]).collect();
+    (positions, triangles)
+}
+
+/// A tube split into a front and a back panel along two side seams (split mesh + weld map).
+fn two_panel_tube(radius_x: f64, radius_z: f64) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
+    let (rows, cols) = (12, 24);
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    let mut weld = Vec::new();
+    for panel in 0..2u32 {
+        let base = positions.len() as u32;
+        for i in 0..=rows {
+            for j in 0..=cols {
+                let angle = PI * (panel as f64 + j as f64 / cols as f64);
+                let y = -0.5 * i as f64 / rows as f64;
+                positions.push(Vec3::new((radius_x * angle.cos()) as f32, y as f32, (radius_z * angle.sin()) as f32));
+                // Welded id: the ring position modulo the full turn.
+                let ring = (panel as usize * cols + j) % (2 * cols);
+                weld.push((i * 2 * cols + ring) as u32);
+            }
+        }
+        let at = |i: usize, j: usize| base + (i * (cols + 1) + j) as u32;
+        for i in 0..rows {
+            for j in 0..cols {
+                triangles.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+                triangles.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            }
+        }
+    }
+    (positions, triangles, weld)
+}
+
+#[test]
+fn graded_tube_panels_have_matching_side_seams_and_keep_their_source_shape_under_identity() {
+    let (source, triangles, weld) = two_panel_tube(0.16, 0.11);
+    let lscm = grade_patterns(&source, &triangles, &weld, None, &GradeOptions { start: PatternStart::Lscm, ..Default::default() }).unwrap();
+    assert_eq!(lscm.panels.len(), 2);
+    assert_eq!(lscm.seams.len(), 2, "two side seams");
+    for seam in &lscm.seams {
+        assert_eq!(seam.panels, (0, 1));
+        assert!(seam.mismatch < 1e-4, "{seam:?}");
+        assert!((seam.lengths.0 - 0.5).abs() < 1e-4);
+    }
+    for panel in &lscm.panels {
+        assert!(panel.stretch.l2_normalised < 1.0001);
+    }
+    // Identity: grading the garment against its own patterns returns them (0.1 mm).
+    let source_uv: Vec<Vec2> = lscm.uv.clone();
+    let again = grade_patterns(&source, &triangles, &weld, Some(&source_uv), &GradeOptions::default()).unwrap();
+    let worst = again.uv.iter().zip(&source_uv).map(|(a, b)| a.distance(*b)).fold(0.0f32, f32::max);
+    assert!(worst < 1e-4, "identity moved a pattern point by {worst} m");
+    // A wider graded tube: its patterns grow and stay aligned (same centre and orientation).
+    let (wider, _, _) = two_panel_tube(0.19, 0.13);
+    let graded = grade_patterns(&wider, &triangles, &weld, Some(&source_uv), &GradeOptions::default()).unwrap();
+    for panel in &graded.panels {
+        assert!(panel.area > panel.source_area.unwrap() * 1.1);
+        assert!(panel.stretch.l2_normalised < 1.0001);
+    }
+}
