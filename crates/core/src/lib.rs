@@ -22,7 +22,9 @@
 pub mod baselines;
 pub mod character;
 pub mod correspondence;
+pub mod linalg;
 pub mod mesh;
+pub mod patterns;
 pub mod metrics;
 pub mod skeleton;
 pub mod spatial;

@@ -20,18 +20,45 @@
 //!
 //! Margin ε = `margin_cm` = 0.3 cm by default.
 //!
+//! Default constraint: [`CollisionConstraint::HighestTriangleAtCurrent`]. The paper's
+//! literal reading ([`CollisionConstraint::HighestTriangle`]) pins the new tight triangle's
+//! other two vertices to their proportional-scaling p̂, which on a loose region is the
+//! offset surface of the *target* body: on the synthetic low-belly target that pulled the
+//! fabric back onto the body and cost 2.94° mean loose normal deviation, against 2.43° when
+//! those vertices are held where the optimisation put them (or just outside the skin if they
+//! collide as well); both leave 0 vertices inside (test `explore_collision_variants`).
+//!
 //! Notation: `bone_points[v]` ≙ p̂_b of v's primary reference; `height` ≙ ⟨p̃, up⟩.
 
 use glam::DVec3;
 
 use crate::spatial::{Bvh, SegmentHit};
 
+/// What a resolved collision constrains.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CollisionConstraint {
+    /// The paper: the vertex's p̂ moves outside the skin and the highest adjacent triangle
+    /// joins F (its other vertices keep their p̂ from the proportional scaling).
+    HighestTriangle,
+    /// As the paper, but the other vertices of the new tight triangle are held where they
+    /// are (their p̂ becomes their current position), not pulled back to the scaling.
+    HighestTriangleAtCurrent,
+    /// Only the colliding vertex is constrained (fit + strong relative location to its new
+    /// p̂); no triangle leaves the shape term.
+    VertexOnly,
+}
+
 /// Options of §5.3.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CollisionOptions {
+    pub constraint: CollisionConstraint,
     pub enabled: bool,
     /// Constraints added per step (2 in the paper).
     pub batch_size: usize,
+    /// Speed option: add max(`batch_size`, ⌈`batch_fraction` × colliding⌉) per step, so a
+    /// large initial collision front takes fewer re-factorisations. 0 = the paper's fixed
+    /// batch (default).
+    pub batch_fraction: f64,
     /// ε in centimetres.
     pub margin_cm: f64,
     pub max_steps: usize,
@@ -40,7 +67,7 @@ pub struct CollisionOptions {
 
 impl Default for CollisionOptions {
     fn default() -> Self {
-        Self { enabled: true, batch_size: 2, margin_cm: 0.3, max_steps: 400, stall_steps: 40 }
+        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, margin_cm: 0.3, max_steps: 400, stall_steps: 40 }
     }
 }
 

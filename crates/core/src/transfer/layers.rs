@@ -16,7 +16,7 @@ use std::ops::ControlFlow;
 use glam::{DVec3, Vec3};
 
 use super::alignment::{rigid_alignment, RigidMap};
-use super::collisions::{detect, highest_adjacent_triangle, CollisionSurface};
+use super::collisions::{detect, highest_adjacent_triangle, CollisionConstraint, CollisionSurface};
 use super::fit::tight_triangles;
 use super::problem::{refresh_frames, EnergyTerms, Problem, Weights};
 use super::proportional_scaling::proportional_scaling;
@@ -379,13 +379,32 @@ fn transfer_layer(
                     break;
                 }
             }
-            for c in found.iter().take(options.collisions.batch_size.max(1)) {
+            let batch = options
+                .collisions
+                .batch_size
+                .max((options.collisions.batch_fraction * found.len() as f64).ceil() as usize)
+                .max(1);
+            for c in found.iter().take(batch) {
                 problem.p_hat[c.vertex] = c.resolved;
                 let ph = c.resolved;
                 refresh_frames(&mut problem.frames[c.vertex], ph);
-                if let Some(t) =
+                if options.collisions.constraint == CollisionConstraint::VertexOnly {
+                    problem.pinned[c.vertex] = true;
+                } else if let Some(t) =
                     highest_adjacent_triangle(c.vertex, &topo.vertex_triangles, &problem.triangles, &problem.x, &problem.tight, up)
                 {
+                    if options.collisions.constraint == CollisionConstraint::HighestTriangleAtCurrent {
+                        let tight_v = problem.tight_vertices();
+                        for &v in &problem.triangles[t].clone() {
+                            let v = v as usize;
+                            if v != c.vertex && !tight_v[v] && !problem.pinned[v] {
+                                // Held where it is, or just outside the skin if it collides too.
+                                let ph = found.iter().find(|o| o.vertex == v).map(|o| o.resolved).unwrap_or(problem.x[v]);
+                                problem.p_hat[v] = ph;
+                                refresh_frames(&mut problem.frames[v], ph);
+                            }
+                        }
+                    }
                     problem.tight[t] = true;
                 }
                 resolved += 1;

@@ -28,7 +28,7 @@ use std::ops::ControlFlow;
 use glam::{DVec3, Vec3};
 
 pub use alignment::{rigid_alignment, RigidMap};
-pub use collisions::CollisionOptions;
+pub use collisions::{CollisionConstraint, CollisionOptions};
 pub use fit::TightThreshold;
 pub use problem::EnergyTerms;
 pub use proportional_scaling::ScalingOptions;

@@ -44,6 +44,9 @@ pub struct Problem {
     /// Vertices on a boundary or seam: α strong regardless of tightness.
     pub feature_vertex: Vec<bool>,
     pub tight: Vec<bool>,
+    /// Vertices constrained individually by a collision (fit + strong α) without their
+    /// triangles leaving the shape term.
+    pub pinned: Vec<bool>,
     pub weights: Weights,
     pub x: Vec<DVec3>,
     pub targets: Vec<DMat3>,
@@ -77,6 +80,7 @@ impl Problem {
             frames,
             feature_vertex,
             tight,
+            pinned: vec![false; n],
             weights,
             targets,
             pattern,
@@ -109,7 +113,10 @@ impl Problem {
     }
 
     fn vertex_forms(&self) -> Vec<(DMat3, DMat3)> {
-        let tight_v = self.tight_vertices();
+        let mut tight_v = self.tight_vertices();
+        for (t, &p) in tight_v.iter_mut().zip(&self.pinned) {
+            *t |= p;
+        }
         (0..self.p_hat.len())
             .map(|v| {
                 let alpha = if self.feature_vertex[v] || tight_v[v] { self.weights.alpha_strong } else { self.weights.alpha_loose };

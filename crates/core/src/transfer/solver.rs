@@ -57,10 +57,19 @@ pub struct SystemPattern {
     /// For each triangle edge (0-1, 1-2, 2-0): index of the smaller vertex in the larger
     /// vertex's `neighbours_below`.
     edge_slots: Vec<[u32; 3]>,
+    /// Rows stored per off-diagonal neighbour and column: 3 (full blocks) or 1.
+    block: usize,
 }
 
 impl SystemPattern {
     pub fn new(vertex_count: usize, triangles: &[[u32; 3]]) -> SystemPattern {
+        Self::with_blocks(vertex_count, triangles, true)
+    }
+
+    /// `full_blocks`: store the off-diagonal 3×3 blocks in full (explicit zeros off their
+    /// diagonal). The three unknowns of a vertex then have identical columns, which the
+    /// supernodal factorisation exploits (measured faster, see the timing test).
+    pub fn with_blocks(vertex_count: usize, triangles: &[[u32; 3]], full_blocks: bool) -> SystemPattern {
         let mut neighbours_below: Vec<Vec<u32>> = vec![Vec::new(); vertex_count];
         for t in triangles {
             for e in 0..3 {
@@ -81,7 +90,13 @@ impl SystemPattern {
         for j in 0..vertex_count {
             for b in 0..3 {
                 for &i in &neighbours_below[j] {
-                    row_idx.push(3 * i as usize + b);
+                    if full_blocks {
+                        for a in 0..3 {
+                            row_idx.push(3 * i as usize + a);
+                        }
+                    } else {
+                        row_idx.push(3 * i as usize + b);
+                    }
                 }
                 for a in 0..=b {
                     row_idx.push(3 * j + a);
@@ -101,7 +116,7 @@ impl SystemPattern {
                 slots
             })
             .collect();
-        SystemPattern { vertex_count, neighbours_below, col_ptr, row_idx, edge_slots }
+        SystemPattern { vertex_count, neighbours_below, col_ptr, row_idx, edge_slots, block: if full_blocks { 3 } else { 1 } }
     }
 
     pub fn dofs(&self) -> usize {
@@ -114,7 +129,7 @@ impl SystemPattern {
 
     #[inline]
     fn diagonal_offset(&self, j: usize, a: usize, b: usize) -> usize {
-        self.col_ptr[3 * j + b] + self.neighbours_below[j].len() + a
+        self.col_ptr[3 * j + b] + self.block * self.neighbours_below[j].len() + a
     }
 
     /// Adds (weight · I₃) coupling between vertices i ≠ j (both orders implied).
@@ -123,8 +138,9 @@ impl SystemPattern {
         let (lo, hi) = (i.min(j) as usize, i.max(j) as usize);
         let slot = self.edge_slots[t][edge] as usize;
         for k in 0..3 {
-            values[self.col_ptr[3 * hi + k] + slot] += weight;
-            debug_assert_eq!(self.row_idx[self.col_ptr[3 * hi + k] + slot], 3 * lo + k);
+            let offset = self.col_ptr[3 * hi + k] + self.block * slot + if self.block == 3 { k } else { 0 };
+            values[offset] += weight;
+            debug_assert_eq!(self.row_idx[offset], 3 * lo + k);
         }
     }
 
@@ -343,5 +359,53 @@ mod tests {
         cg.solve(&pattern, &b, &mut x2).unwrap();
         let diff: f64 = x1.iter().zip(&x2).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(diff < 1e-8, "diff {diff}");
+    }
+}
+
+#[cfg(test)]
+mod timing {
+    use super::*;
+    use crate::test_support::{a_line_skirt, BodyParams};
+
+    #[test]
+    #[ignore = "timing: prints factorisation and solve times for an 8k-triangle skirt"]
+    fn factorisation_and_solve_times() {
+        let g = a_line_skirt(&BodyParams::default(), 60, 72, 0.005, 1.5, 0.30);
+        let w = crate::mesh::weld(&g.mesh, None, 1e-6);
+        let n = w.mesh.vertex_count();
+        for full in [false, true] {
+        let pattern = SystemPattern::with_blocks(n, &w.mesh.triangles, full);
+        let mut values = vec![0.0; pattern.nonzeros()];
+        for (t, tri) in w.mesh.triangles.iter().enumerate() {
+            for e in 0..3 {
+                pattern.add_off_diagonal(&mut values, t, e, tri[e], tri[(e + 1) % 3], -1.0);
+                pattern.add_diagonal_block(&mut values, tri[e] as usize, &(DMat3::IDENTITY * 2.0));
+            }
+        }
+        for j in 0..n {
+            pattern.add_diagonal_block(&mut values, j, &(DMat3::IDENTITY * 0.5));
+        }
+        let b = vec![1.0; 3 * n];
+        let now = std::time::Instant::now;
+        let t0 = now();
+        let mut s = GlobalSolver::new(&pattern, SolverKind::Cholesky);
+        s.set_matrix(&pattern, values.clone()).unwrap();
+        let t1 = now();
+        s.set_matrix(&pattern, values.clone()).unwrap();
+        let t2 = now();
+        let mut x = vec![0.0; 3 * n];
+        for _ in 0..10 {
+            s.solve(&pattern, &b, &mut x).unwrap();
+        }
+        let t3 = now();
+        eprintln!(
+            "full blocks {full}: n={n} dofs={} nnz(A upper)={}: symbolic+numeric {:?}, numeric {:?}, solve {:?}",
+            3 * n,
+            pattern.nonzeros(),
+            t1 - t0,
+            t2 - t1,
+            (t3 - t2) / 10
+        );
+        }
     }
 }
