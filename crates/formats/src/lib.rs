@@ -4,6 +4,8 @@
 
 mod error;
 pub mod gltf_read;
+pub mod gltf_write;
 
 pub use error::FormatError;
 pub use gltf_read::{read_gltf, GltfMesh, GltfScene};
+pub use gltf_write::{write_glb, GlbJoint, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights, GltfWriteError};
