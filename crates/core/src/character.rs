@@ -27,6 +27,22 @@ impl Character {
     pub fn new(body: TriMesh, skeleton: Skeleton) -> Self {
         Self { body, skeleton, skin_weights: None }
     }
+
+    /// From the flat arrays the bindings hand over: body positions `xyz…` (metres) and
+    /// triangle indices, joint names, parent indices (−1 for none) and joint positions
+    /// `xyz…` (metres). `None` when lengths or indices are inconsistent.
+    pub fn from_flat(
+        positions: &[f32],
+        indices: &[u32],
+        joint_names: &[String],
+        joint_parents: &[i32],
+        joint_positions: &[f32],
+    ) -> Option<Self> {
+        Some(Self::new(
+            TriMesh::from_flat(positions, indices)?,
+            Skeleton::from_flat(joint_names, joint_parents, joint_positions)?,
+        ))
+    }
 }
 
 /// One garment layer as authored: the mesh may be split at UV seams (one vertex per pattern
@@ -47,6 +63,17 @@ pub struct Garment {
 impl Garment {
     pub fn new(name: impl Into<String>, mesh: TriMesh) -> Self {
         Self { name: name.into(), mesh, uv: None, seam_vertices: Vec::new() }
+    }
+
+    /// From flat arrays: positions `xyz…` (metres), indices, optional UVs `uv…` (metres).
+    pub fn from_flat(name: impl Into<String>, positions: &[f32], indices: &[u32], uv: Option<&[f32]>) -> Option<Self> {
+        let mesh = TriMesh::from_flat(positions, indices)?;
+        let uv = match uv {
+            Some(uv) if uv.len() == 2 * mesh.vertex_count() => Some(uv.chunks_exact(2).map(|c| Vec2::new(c[0], c[1])).collect()),
+            Some(_) => return None,
+            None => None,
+        };
+        Some(Self { name: name.into(), mesh, uv, seam_vertices: Vec::new() })
     }
 
     /// Garment with its pattern coordinates.

@@ -6,11 +6,13 @@ mod fit_error;
 mod normal_deviation;
 mod penetration;
 mod relative_location;
+mod report;
 
 pub use fit_error::{fit_error, FitError};
 pub use normal_deviation::{normal_deviation, NormalDeviation};
 pub use penetration::{penetrating_layer_vertices, penetrating_vertices};
 pub use relative_location::{relative_location_error, RelativeLocationError};
+pub use report::{layer_metrics, LayerMetrics};
 
 /// Area-weighted mean and 95th percentile of per-item values.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -208,6 +208,53 @@ fn inside_fallback(pg: DVec3, surface: &ReferenceSurface<'_>, closest: &[(f64, D
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::skeleton::Bone;
+    use crate::test_support::uv_sphere;
+
+    /// Two "legs": ellipsoids around two vertical bones at x = ±12.
+    fn legs() -> (Bvh, Bones) {
+        let (p, t) = uv_sphere(1.0, 32, 24);
+        let mut positions = Vec::new();
+        let mut triangles = Vec::new();
+        for side in [-1.0, 1.0] {
+            let base = positions.len() as u32;
+            positions.extend(p.iter().map(|q| DVec3::new(side * 12.0 + 7.0 * q.x, 40.0 * q.y, 7.0 * q.z)));
+            triangles.extend(t.iter().map(|tri| tri.map(|i| i + base)));
+        }
+        let bone = |x: f64| Bone { parent: 0, child: 1, name: format!("leg{x}"), head: DVec3::new(x, 30.0, 0.0), tail: DVec3::new(x, -30.0, 0.0) };
+        (Bvh::new(positions, triangles), Bones { bones: vec![bone(-12.0), bone(12.0)] })
+    }
+
+    #[test]
+    fn a_point_beside_one_leg_has_one_reference_with_the_skin_offset() {
+        let (bvh, bones) = legs();
+        let surface = ReferenceSurface { bvh: &bvh, body_triangles: bvh.triangles.len() };
+        let pg = DVec3::new(22.0, 0.0, 0.0);
+        let r = reference_points(&[pg], &surface, &bones, &ReferenceOptions::default()).unwrap();
+        assert_eq!(r[0].refs.len(), 1);
+        let f = r[0].refs[0];
+        assert_eq!(f.bone, 1);
+        assert!((f.offset - 3.0).abs() < 0.05, "offset {}", f.offset);
+        assert!((f.tau - 0.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn between_the_legs_two_references_blend_continuously() {
+        let (bvh, bones) = legs();
+        let surface = ReferenceSurface { bvh: &bvh, body_triangles: bvh.triangles.len() };
+        let points: Vec<DVec3> = (0..=40).map(|k| DVec3::new(-2.0 + 0.1 * k as f64, 0.0, 9.0)).collect();
+        let refs = reference_points(&points, &surface, &bones, &ReferenceOptions::default()).unwrap();
+        let weight_right = |vr: &VertexReferences| vr.refs.iter().filter(|r| r.bone == 1).map(|r| r.weight).sum::<f64>();
+        let mid = &refs[20];
+        assert_eq!(mid.refs.len(), 2);
+        assert!((weight_right(mid) - 0.5).abs() < 0.05, "{}", weight_right(mid));
+        for w in refs.windows(2) {
+            let (a, b) = (weight_right(&w[0]), weight_right(&w[1]));
+            assert!((a - b).abs() < 0.2, "jump {a} → {b}");
+            assert!(b >= a - 1e-9, "weights of the right leg grow to the right");
+        }
+        assert!(weight_right(&refs[0]) < 0.2 && weight_right(&refs[40]) > 0.8);
+    }
 
     #[test]
     fn blend_spans_zero_to_one_and_is_odd_symmetric() {

@@ -1,0 +1,62 @@
+//! All metrics of one transferred layer in one call, for reports (CLI `report.json`, the
+//! app's quality panel). Baselines are measured by passing their positions as `positions`.
+
+use glam::Vec3;
+
+use super::{
+    fit_error, normal_deviation, penetrating_layer_vertices, penetrating_vertices, relative_location_error, FitError,
+    NormalDeviation, RelativeLocationError,
+};
+use crate::character::Character;
+use crate::transfer::{LayerResult, TransferOptions};
+
+/// Quality numbers of one layer (angles in degrees, lengths in millimetres).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LayerMetrics {
+    pub normal_deviation: NormalDeviation,
+    /// Vertices inside the target body (winding number > ½).
+    pub inside_body: usize,
+    /// Vertices behind one of the inner layers.
+    pub behind_inner_layers: usize,
+    pub relative_location: RelativeLocationError,
+    pub fit: FitError,
+}
+
+/// Metrics of `layer` (or of other `positions` for the same welded garment, e.g. a baseline),
+/// against the target body and the already transferred `inner` layers.
+pub fn layer_metrics(
+    source: &Character,
+    target: &Character,
+    layer: &LayerResult,
+    positions: Option<&[Vec3]>,
+    inner: &[&LayerResult],
+    options: &TransferOptions,
+) -> LayerMetrics {
+    let result = positions.unwrap_or(&layer.welded_positions);
+    let normal_deviation = normal_deviation(&layer.welded_source, result, &layer.welded_triangles, &layer.tight_initial);
+    let inside_body = penetrating_vertices(&target.body.positions, &target.body.triangles, result).len();
+    let behind_inner_layers = inner
+        .iter()
+        .map(|l| {
+            penetrating_layer_vertices(&l.welded_positions, &l.welded_triangles, &l.outward_winding, result, 0.05, 0.0005).len()
+        })
+        .sum();
+    let relative_location = relative_location_error(
+        &source.skeleton,
+        &target.skeleton,
+        &options.bones,
+        &layer.welded_source,
+        result,
+        &layer.primary_bone,
+        &layer.feature_vertices,
+    );
+    let fit = fit_error(
+        (&source.body.positions, &source.body.triangles),
+        (&target.body.positions, &target.body.triangles),
+        &layer.welded_source,
+        result,
+        &layer.welded_triangles,
+        &layer.tight_initial,
+    );
+    LayerMetrics { normal_deviation, inside_body, behind_inner_layers, relative_location, fit }
+}
