@@ -1,0 +1,34 @@
+//! Smooth vertex normals: at each vertex the normalised sum of the unnormalised normals
+//! `(b − a) × (c − a)` of its triangles, so each triangle counts by its area.
+
+use glam::DVec3;
+
+/// Unit normals; a vertex with no area around it gets +Y.
+pub fn vertex_normals(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<DVec3> {
+    let mut sums = vec![DVec3::ZERO; positions.len()];
+    for t in triangles {
+        let [a, b, c] = t.map(|i| positions[i as usize]);
+        let n = (b - a).cross(c - a);
+        for &i in t {
+            sums[i as usize] += n;
+        }
+    }
+    sums.into_iter().map(|n| n.try_normalize().unwrap_or(DVec3::Y)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tent_gets_area_weighted_normals() {
+        // Two triangles sharing edge 0–1: one in the z = 0 plane (normal +Z), one twice as
+        // large in the x = 0 plane (normal +X).
+        let positions = [DVec3::ZERO, DVec3::Y, DVec3::X, DVec3::new(0.0, 0.0, -2.0)];
+        let normals = vertex_normals(&positions, &[[0, 2, 1], [0, 3, 1]]);
+        let expected = DVec3::new(2.0, 0.0, 1.0).normalize();
+        assert!((normals[0] - expected).length() < 1e-12);
+        assert!((normals[2] - DVec3::Z).length() < 1e-12);
+        assert!((normals[3] - DVec3::X).length() < 1e-12);
+    }
+}
