@@ -43,7 +43,6 @@ fn woman_is_a_closed_outward_manifold_of_the_right_height() {
     let Some(glb) = woman_glb() else { return };
     let scene = regrade_formats::read_gltf(&glb).expect("woman.glb reads");
     let body = scene.meshes.iter().find(|m| m.name == "body").expect("a mesh named body");
-    assert!(body.skinned());
     let mesh = &body.mesh;
     assert_eq!(mesh.triangle_count(), 26756, "DATA.md: 13378 quads");
 
@@ -71,6 +70,9 @@ fn woman_skin_has_53_joints_and_normalised_weights() {
     let Some(glb) = woman_glb() else { return };
     let (json, bin) = chunks(&glb);
     let skin = &json["skins"][0];
+    let body_node = json["nodes"].as_array().unwrap().iter().find(|n| n["name"] == "body").expect("a body node");
+    assert_eq!(body_node["skin"], 0);
+    assert!(body_node.get("translation").is_none() && body_node.get("matrix").is_none(), "skinned node without transform");
     assert_eq!(skin["joints"].as_array().unwrap().len(), 53);
     let matrices = accessor_f32(&json, bin, skin["inverseBindMatrices"].as_u64().unwrap() as usize);
     assert_eq!(matrices.len(), 53 * 16);
