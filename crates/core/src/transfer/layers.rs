@@ -18,6 +18,7 @@ use glam::{DVec3, Vec3};
 use super::alignment::{rigid_alignment, RigidMap};
 use super::collisions::{detect, highest_adjacent_triangle, CollisionConstraint, CollisionSurface};
 use super::fit::tight_triangles;
+use super::hem::HemTerm;
 use super::problem::{refresh_frames, EnergyTerms, Problem, Weights};
 use super::proportional_scaling::proportional_scaling;
 use super::reference_points::{reference_points, ReferenceSurface};
@@ -337,6 +338,8 @@ fn transfer_layer(
     };
     let mut problem =
         Problem::new(triangles.clone(), shape, p_hat.clone(), frames, feature_vertex.clone(), tight_initial.clone(), weights, options.solver);
+    let tight_vertex = problem.tight_vertices();
+    problem.hem = HemTerm::new(&topo.boundary_loops, &source, &distances, &tight_vertex, up, &options.hem);
     let mut history = Vec::new();
     let mut iterations = 0;
     if options.optimise {

@@ -15,6 +15,7 @@
 mod alignment;
 pub mod collisions;
 pub mod fit;
+pub mod hem;
 mod layers;
 pub mod problem;
 pub mod proportional_scaling;
@@ -30,6 +31,7 @@ use glam::{DVec3, Vec3};
 pub use alignment::{rigid_alignment, RigidMap};
 pub use collisions::{CollisionConstraint, CollisionOptions};
 pub use fit::TightThreshold;
+pub use hem::HemOptions;
 pub use problem::EnergyTerms;
 pub use proportional_scaling::ScalingOptions;
 pub use reference_points::{ReferenceOptions, VertexReferences};
@@ -64,6 +66,8 @@ pub struct TransferOptions {
     /// Stop when the relative energy decrease of one iteration is below this.
     pub relative_tolerance: f64,
     pub collisions: CollisionOptions,
+    /// Level-hem remedy (beyond the paper, off by default; see `hem`).
+    pub hem: HemOptions,
     /// Run §5 at all; `false` returns the proportional scaling of §4 (a baseline).
     pub optimise: bool,
     /// ε of the regulariser ε Σ ‖p̃ − p̂‖² (cm⁻²).
@@ -94,6 +98,7 @@ impl Default for TransferOptions {
             relative_tolerance: 1e-4,
             collisions: CollisionOptions::default(),
             optimise: true,
+            hem: HemOptions::default(),
             regularisation: 1e-6,
             weld_tolerance: 1e-5,
             rigid_alignment: true,

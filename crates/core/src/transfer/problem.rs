@@ -13,6 +13,7 @@
 use glam::{DMat3, DVec3};
 
 use super::fit::fit_form;
+use super::hem::{free_vertical_form, HemTerm};
 use super::relative_location::{form_energy, relative_location_form, Frame};
 use super::shape::ShapeTerm;
 use super::solver::{flatten, unflatten, GlobalSolver, SolveFailure, SolverKind, SystemPattern};
@@ -48,6 +49,8 @@ pub struct Problem {
     /// triangles leaving the shape term.
     pub pinned: Vec<bool>,
     pub weights: Weights,
+    /// The optional level-hem term (hem.rs); empty when disabled.
+    pub hem: HemTerm,
     pub x: Vec<DVec3>,
     pub targets: Vec<DMat3>,
     pattern: SystemPattern,
@@ -82,6 +85,7 @@ impl Problem {
             tight,
             pinned: vec![false; n],
             weights,
+            hem: HemTerm::default(),
             targets,
             pattern,
             solver,
@@ -120,7 +124,12 @@ impl Problem {
         (0..self.p_hat.len())
             .map(|v| {
                 let alpha = if self.feature_vertex[v] || tight_v[v] { self.weights.alpha_strong } else { self.weights.alpha_loose };
-                let rl = relative_location_form(&self.frames[v], alpha);
+                let free = self.hem.free_vertical.get(v).copied().unwrap_or(false) && !tight_v[v];
+                let rl = if free {
+                    free_vertical_form(&self.frames[v], self.hem.up, self.weights.alpha_loose, self.weights.alpha_strong)
+                } else {
+                    relative_location_form(&self.frames[v], alpha)
+                };
                 let fit = if tight_v[v] { fit_form(&self.frames[v], self.weights.beta) } else { DMat3::ZERO };
                 (rl, fit)
             })
@@ -147,6 +156,12 @@ impl Problem {
             for k in 0..3 {
                 self.pattern.add_diagonal_block(&mut values, tri[k] as usize, &(DMat3::IDENTITY * g[k].dot(g[k])));
             }
+        }
+        let hem_block = self.hem.block();
+        for &(i, j, _) in &self.hem.pairs {
+            self.pattern.add_diagonal_block(&mut values, i as usize, &hem_block);
+            self.pattern.add_diagonal_block(&mut values, j as usize, &hem_block);
+            self.pattern.add_off_diagonal_block(&mut values, i, j, &(-hem_block));
         }
         let reg = DMat3::IDENTITY * self.weights.regularisation;
         for v in 0..self.p_hat.len() {
@@ -187,6 +202,11 @@ impl Problem {
             let (rl, fit) = self.forms[v];
             b[v] += (rl + fit) * self.p_hat[v] + self.weights.regularisation * self.p_hat[v];
         }
+        for &(i, j, c) in &self.hem.pairs {
+            let g = self.hem.up * (self.hem.weight * c);
+            b[i as usize] += g;
+            b[j as usize] -= g;
+        }
         let b = flatten(&b);
         let mut x = flatten(&self.x);
         self.solver.solve(&self.pattern, &b, &mut x)?;
@@ -213,6 +233,8 @@ impl Problem {
             e.fit += form_energy(fit, d);
             reg += self.weights.regularisation * d.length_squared();
         }
+        // The hem profile term (when enabled) is reported with the relative location.
+        e.relative_location += self.hem.energy(&self.x);
         e.total = e.shape + e.relative_location + e.fit + reg;
         e
     }

@@ -144,6 +144,21 @@ impl SystemPattern {
         }
     }
 
+    /// Adds a general 3×3 coupling block M between mesh neighbours i ≠ j (energy-wise the
+    /// pair (i, j) gets M and (j, i) gets Mᵀ). Needs full blocks; ignored for non-neighbours.
+    pub fn add_off_diagonal_block(&self, values: &mut [f64], i: u32, j: u32, m: &DMat3) {
+        if self.block != 3 || i == j {
+            return;
+        }
+        let (lo, hi, m) = if i < j { (i as usize, j as usize, *m) } else { (j as usize, i as usize, m.transpose()) };
+        let Ok(slot) = self.neighbours_below[hi].binary_search(&(lo as u32)) else { return };
+        for b in 0..3 {
+            for a in 0..3 {
+                values[self.col_ptr[3 * hi + b] + 3 * slot + a] += m.col(b)[a];
+            }
+        }
+    }
+
     /// Adds a symmetric 3×3 block on vertex j's diagonal.
     #[inline]
     pub fn add_diagonal_block(&self, values: &mut [f64], j: usize, m: &DMat3) {

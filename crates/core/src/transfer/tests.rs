@@ -357,3 +357,23 @@ fn eight_thousand_triangle_skirt_is_fast() {
     assert!(inside.is_empty());
     assert!(t.total < 20.0);
 }
+
+#[test]
+fn level_hem_option_keeps_identity_and_a_level_hem() {
+    let g = skirt();
+    let mut o = TransferOptions::default();
+    o.hem.enabled = true;
+    let r = run(&source_params().character(), &[g.clone()], &o);
+    let err = max_distance(&r.layers[0].positions, &g.mesh.positions);
+    assert!(err <= 1e-6 * size(&g.mesh.positions), "identity with the hem term: {err}");
+    let target = pregnant_params().character();
+    let r = run(&target, &[g.clone()], &o);
+    let l = &r.layers[0];
+    let hem_y = g.mesh.positions.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+    let ys: Vec<f32> = (0..g.mesh.vertex_count()).filter(|&i| (g.mesh.positions[i].y - hem_y).abs() < 1e-5).map(|i| l.positions[i].y).collect();
+    let spread = ys.iter().copied().fold(f32::NEG_INFINITY, f32::max) - ys.iter().copied().fold(f32::INFINITY, f32::min);
+    let inside = penetrating_vertices(&target.body.positions, &target.body.triangles, &l.positions);
+    assert!(spread < 0.002, "hem spread {spread} m");
+    assert!(inside.is_empty());
+    assert_monotone(&l.energy_history);
+}
