@@ -145,16 +145,21 @@ impl BodyParams {
     }
 
     pub fn body(&self) -> TriMesh {
+        self.body_with(BODY_RINGS, BODY_SEGMENTS)
+    }
+
+    /// The body at another resolution (a different topology).
+    pub fn body_with(&self, rings: usize, segments: usize) -> TriMesh {
         let mut p = vec![Vec3::new(0.0, 0.0, 0.0)];
-        for i in 0..BODY_RINGS {
-            let h = (i as f64 + 0.5) / BODY_RINGS as f64;
-            for j in 0..BODY_SEGMENTS {
-                let th = 2.0 * std::f64::consts::PI * j as f64 / BODY_SEGMENTS as f64;
+        for i in 0..rings {
+            let h = (i as f64 + 0.5) / rings as f64;
+            for j in 0..segments {
+                let th = 2.0 * std::f64::consts::PI * j as f64 / segments as f64;
                 p.push(self.surface(h, th).as_vec3());
             }
         }
         p.push(Vec3::new(0.0, self.height as f32, 0.0));
-        let (t, _) = tube_triangles(BODY_RINGS, BODY_SEGMENTS, true);
+        let (t, _) = tube_triangles(rings, segments, true);
         orient_outward(TriMesh::new(p, t))
     }
 

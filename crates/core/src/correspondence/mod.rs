@@ -4,14 +4,16 @@
 //! source surface triangle) and a bone point p_b (a parameter along a source bone). The
 //! [`Correspondence`] trait is that interface; [`SameTopology`] implements it by identity of
 //! barycentric coordinates, valid when source and target share the mesh topology (all
-//! MakeHuman characters do). A skeleton-driven correspondence for different topologies
-//! (ALGORITHM.md, last section) can implement the same trait.
+//! MakeHuman characters do); [`SkeletonDriven`] maps by bone frames and ray casts for
+//! characters of different topology (ALGORITHM.md, last section).
 //!
 //! Notation: `SkinPoint { triangle, barycentric }` ≙ p_m; `bone_point(i, τ)` ≙ p̂_b.
 
 mod same_topology;
+mod skeleton_driven;
 
 pub use same_topology::SameTopology;
+pub use skeleton_driven::SkeletonDriven;
 
 use glam::DVec3;
 

@@ -26,10 +26,10 @@ use super::relative_location::Frame;
 use super::shape::ShapeTerm;
 use super::{
     to_metres, EnergyRecord, LayerResult, Phase, Progress, Timings, TransferError, TransferOptions, TransferResult,
-    INTERNAL_PER_METRE,
+    CorrespondenceKind, INTERNAL_PER_METRE,
 };
 use crate::character::{Character, Garment};
-use crate::correspondence::{Correspondence, SameTopology};
+use crate::correspondence::{Correspondence, SameTopology, SkeletonDriven};
 use crate::mesh::{topology, weld, TriMesh};
 use crate::skeleton::{Bone, Bones};
 use crate::spatial::Bvh;
@@ -62,26 +62,65 @@ fn match_bones(source: &Bones, target: &Bones) -> Result<Vec<Bone>, TransferErro
 }
 
 /// The accumulated "character" surface: body + finished layers (source and target side).
+/// With the identity correspondence both sides share their triangles; otherwise the target
+/// body has its own and only the layers' triangles match.
 struct Surfaces {
+    /// Identity correspondence (same topology), else skeleton-driven.
+    identity: bool,
+    target_weights: Option<Vec<crate::character::SkinWeights>>,
     source_positions: Vec<DVec3>,
+    source_triangles: Vec<[u32; 3]>,
     target_positions: Vec<DVec3>,
-    triangles: Vec<[u32; 3]>,
+    target_triangles: Vec<[u32; 3]>,
     /// Outward unit normal of each source surface triangle.
     source_outward: Vec<DVec3>,
+    /// How many leading triangles are the body, on each side.
     body_triangles: usize,
+    target_body_triangles: usize,
 }
 
 impl Surfaces {
     fn add_layer(&mut self, source: &[DVec3], target: &[DVec3], triangles: &[[u32; 3]], outward: &[bool]) {
-        let base = self.source_positions.len() as u32;
+        let source_base = self.source_positions.len() as u32;
+        let target_base = self.target_positions.len() as u32;
         self.source_positions.extend_from_slice(source);
         self.target_positions.extend_from_slice(target);
         for (t, o) in triangles.iter().zip(outward) {
             let [a, b, c] = t.map(|i| source[i as usize]);
             let n = (b - a).cross(c - a).normalize_or_zero();
             self.source_outward.push(if *o { n } else { -n });
-            self.triangles.push(t.map(|i| i + base));
+            self.source_triangles.push(t.map(|i| i + source_base));
+            self.target_triangles.push(t.map(|i| i + target_base));
         }
+    }
+
+    fn correspondence(&self, source_bones: &Bones, target_bones: &[Bone]) -> Box<dyn Correspondence> {
+        if self.identity {
+            return Box::new(SameTopology {
+                target_positions: self.target_positions.clone(),
+                triangles: self.target_triangles.clone(),
+                target_bones: target_bones.to_vec(),
+            });
+        }
+        let body_vertices = self.target_triangles[..self.target_body_triangles]
+            .iter()
+            .flat_map(|t| t.iter().copied())
+            .max()
+            .map(|m| m as usize + 1)
+            .unwrap_or(0);
+        Box::new(SkeletonDriven {
+            source_bones: source_bones.bones.clone(),
+            target_bones: target_bones.to_vec(),
+            target_body: Bvh::new(
+                self.target_positions[..body_vertices.min(self.target_positions.len())].to_vec(),
+                self.target_triangles[..self.target_body_triangles].to_vec(),
+            ),
+            target_weights: self.target_weights.clone(),
+            target_surface_positions: self.target_positions.clone(),
+            surface_triangles: self.target_triangles.clone(),
+            source_body_triangles: self.body_triangles,
+            target_body_triangles: self.target_body_triangles,
+        })
     }
 }
 
@@ -110,7 +149,13 @@ pub(super) fn transfer_layers(
     }
     check_mesh(&source.body, "source body")?;
     check_mesh(&target.body, "target body")?;
-    if source.body.vertex_count() != target.body.vertex_count() || source.body.triangles != target.body.triangles {
+    let same_topology = source.body.vertex_count() == target.body.vertex_count() && source.body.triangles == target.body.triangles;
+    let identity = match options.correspondence {
+        CorrespondenceKind::Auto => same_topology,
+        CorrespondenceKind::SameTopology => true,
+        CorrespondenceKind::SkeletonDriven => false,
+    };
+    if identity && !same_topology {
         return Err(TransferError::TopologyMismatch {
             source_vertices: source.body.vertex_count(),
             source_triangles: source.body.triangle_count(),
@@ -120,6 +165,11 @@ pub(super) fn transfer_layers(
     }
     if options.references.sigma <= 0.0 || !options.alpha_loose.is_finite() || options.alpha_loose < 0.0 {
         return Err(TransferError::BadInput("sigma must be positive and alpha non-negative".into()));
+    }
+    for (which, ch) in [("source", source), ("target", target)] {
+        if ch.skeleton.joints.iter().any(|j| !j.position.is_finite()) {
+            return Err(TransferError::BadInput(format!("{which} skeleton: non-finite joint position")));
+        }
     }
     let source_bones = Bones::new(&source.skeleton, &options.bones, SCALE);
     if source_bones.is_empty() {
@@ -162,11 +212,15 @@ pub(super) fn transfer_layers(
         })
         .collect();
     let mut surfaces = Surfaces {
+        identity,
+        target_weights: target.skin_weights.clone(),
         source_positions: source_body,
+        source_triangles: source.body.triangles.clone(),
         target_positions: target_body,
-        triangles: source.body.triangles.clone(),
+        target_triangles: target.body.triangles.clone(),
         source_outward,
         body_triangles: source.body.triangle_count(),
+        target_body_triangles: target.body.triangle_count(),
     };
     let up = options.up.as_dvec3().normalize_or(DVec3::Y);
     // The optimisation runs in the source frame, where `up` is the source's up.
@@ -255,8 +309,8 @@ fn transfer_layer(
         }
     }
     let source: Vec<DVec3> = welded.mesh.positions.iter().map(|p| p.as_dvec3() * SCALE).collect();
-    let source_bvh = Bvh::new(surfaces.source_positions.clone(), surfaces.triangles.clone());
-    let target_bvh = Bvh::new(surfaces.target_positions.clone(), surfaces.triangles.clone());
+    let source_bvh = Bvh::new(surfaces.source_positions.clone(), surfaces.source_triangles.clone());
+    let target_bvh = Bvh::new(surfaces.target_positions.clone(), surfaces.target_triangles.clone());
     let mut report = |phase: Phase, iteration: usize, step: usize, x: &[DVec3], energy: EnergyTerms, left: usize| {
         let positions: Vec<Vec3> = x.iter().map(|&p| to_output(p)).collect();
         progress(&Progress {
@@ -283,12 +337,8 @@ fn transfer_layer(
     timings.reference_points = t2 - t1;
 
     // §4.2
-    let correspondence = SameTopology {
-        target_positions: surfaces.target_positions.clone(),
-        triangles: surfaces.triangles.clone(),
-        target_bones: target_bones.to_vec(),
-    };
-    let scaled = proportional_scaling(&references, &correspondence, &options.scaling);
+    let correspondence = surfaces.correspondence(source_bones, target_bones);
+    let scaled = proportional_scaling(&references, correspondence.as_ref(), &options.scaling);
     let p_hat: Vec<DVec3> = scaled.iter().map(|s| s.position).collect();
     if p_hat.iter().any(|p| !p.is_finite()) {
         return Err(TransferError::BadInput(format!("garment {:?}: proportional scaling is not finite", garment.name)));
@@ -350,7 +400,7 @@ fn transfer_layer(
     timings.optimisation = t4 - t3;
 
     // §5.3
-    let collision_surface = CollisionSurface { bvh: &target_bvh, body_triangles: surfaces.body_triangles };
+    let collision_surface = CollisionSurface { bvh: &target_bvh, body_triangles: surfaces.target_body_triangles };
     let margin = options.collisions.margin_cm;
     let mut steps = 0;
     let mut resolved = 0;

@@ -43,9 +43,22 @@ use crate::skeleton::BoneOptions;
 /// Internal length unit per metre: centimetres.
 pub const INTERNAL_PER_METRE: f64 = 100.0;
 
+/// Which source ↔ target correspondence to use (`correspondence`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum CorrespondenceKind {
+    /// Identity when the bodies share their topology, skeleton-driven otherwise.
+    #[default]
+    Auto,
+    /// Identity by barycentric coordinates; different topologies are an error.
+    SameTopology,
+    /// Bone frames and ray casts (works for any topology).
+    SkeletonDriven,
+}
+
 /// Every tunable of the method.
 #[derive(Clone, Debug)]
 pub struct TransferOptions {
+    pub correspondence: CorrespondenceKind,
     pub bones: BoneOptions,
     pub references: ReferenceOptions,
     pub scaling: ScalingOptions,
@@ -84,6 +97,7 @@ pub struct TransferOptions {
 impl Default for TransferOptions {
     fn default() -> Self {
         Self {
+            correspondence: CorrespondenceKind::Auto,
             bones: BoneOptions::default(),
             references: ReferenceOptions::default(),
             scaling: ScalingOptions::default(),

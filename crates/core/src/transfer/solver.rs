@@ -35,6 +35,13 @@ pub enum SolverKind {
     ConjugateGradient { relative_tolerance: f64, max_iterations: usize },
 }
 
+impl SolverKind {
+    /// CG with the tolerances used in the tests (relative residual 1e-8, 2000 iterations).
+    pub fn conjugate_gradient() -> SolverKind {
+        SolverKind::ConjugateGradient { relative_tolerance: 1e-8, max_iterations: 2000 }
+    }
+}
+
 impl Default for SolverKind {
     fn default() -> Self {
         SolverKind::Cholesky

@@ -377,3 +377,41 @@ fn level_hem_option_keeps_identity_and_a_level_hem() {
     assert!(inside.is_empty());
     assert_monotone(&l.energy_history);
 }
+
+#[test]
+fn skeleton_driven_correspondence_matches_identity_and_handles_other_topologies() {
+    let g = skirt();
+    for (name, params) in [("curvy", curvy_params()), ("pregnant", pregnant_params())] {
+        let target = params.character();
+        let identity = run(&target, &[g.clone()], &TransferOptions::default());
+        let o = TransferOptions { correspondence: CorrespondenceKind::SkeletonDriven, ..TransferOptions::default() };
+        let driven = run(&target, &[g.clone()], &o);
+        let stats = |a: &[Vec3], b: &[Vec3]| {
+            let gaps: Vec<f32> = a.iter().zip(b).map(|(x, y)| x.distance(*y)).collect();
+            (gaps.iter().sum::<f32>() / gaps.len() as f32, gaps.iter().copied().fold(0.0, f32::max))
+        };
+        let (scaled_mean, scaled_max) = stats(&identity.layers[0].welded_scaled, &driven.layers[0].welded_scaled);
+        let (mean, max) = stats(&identity.layers[0].positions, &driven.layers[0].positions);
+        eprintln!(
+            "{name}: skeleton-driven vs identity: scaling mean {:.2} max {:.2} mm, result mean {:.2} max {:.2} mm",
+            scaled_mean * 1e3, scaled_max * 1e3, mean * 1e3, max * 1e3
+        );
+        // The two correspondences legitimately differ where the body widens unevenly (the
+        // identity follows the surface parameterisation, the ray keeps the direction), and
+        // collision steps may then pick other vertices: compare means.
+        assert!(scaled_mean < 0.005 && mean < 0.005, "{name}: scaling {scaled_mean}, result {mean}");
+    }
+    // A target body meshed differently: the identity is impossible, Auto switches.
+    let params = pregnant_params();
+    let target = Character::new(params.body_with(61, 37), params.skeleton());
+    let forced = TransferOptions { correspondence: CorrespondenceKind::SameTopology, ..TransferOptions::default() };
+    let e = transfer(&source_params().character(), &target, &[g.clone()], &forced, &mut |_| ControlFlow::Continue(())).unwrap_err();
+    assert_eq!(e.code(), "topology_mismatch");
+    let r = run(&target, &[g.clone()], &TransferOptions::default());
+    let l = &r.layers[0];
+    let inside = penetrating_vertices(&target.body.positions, &target.body.triangles, &l.positions);
+    let rep = deviation_report(&params.character(), &g, l);
+    eprintln!("other topology: inside {}, loose deviation {:.2}° (scaling {:.2}°)", inside.len(), rep.method_loose, rep.scaling_loose);
+    assert!(inside.is_empty());
+    assert!(rep.method_loose < 0.5 * rep.scaling_loose);
+}
