@@ -17,7 +17,7 @@ import { fileURLToPath } from 'node:url';
 
 export const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 export const generatedDir = join(root, 'web', 'generated');
-const wasmCrates = ['crates/core', 'crates/formats', 'crates/wasm'];
+const wasmCrates = ['crates/core', 'crates/formats', 'crates/job', 'crates/wasm'];
 const wasmTarget = 'wasm32-unknown-unknown';
 
 export function step(message) {

@@ -40,7 +40,7 @@ describe('inspect (wasm in node)', () => {
       expect(body.max[c]).toBeCloseTo(accessor.max![c], 6);
     }
     // A real adult woman: about 1.59 m tall, 1.4–1.8 m² of skin, a closed outward body.
-    expect(body.max[1] - body.min[1]).toBeCloseTo(source().height_m ?? 1.59, 2);
+    expect(body.max[1] - body.min[1]).toBeCloseTo(source().height, 2);
     expect(body.area).toBeGreaterThan(1.3);
     expect(body.area).toBeLessThan(1.9);
     expect(body.signedVolume).toBeGreaterThan(0.03);

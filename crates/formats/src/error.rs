@@ -11,6 +11,9 @@ pub enum FormatError {
     /// The glTF parsed but holds content Regrade cannot use.
     #[error("unsupported glTF content: {0}")]
     Unsupported(String),
+    /// No skinned mesh: Regrade needs a rigged character body.
+    #[error("no skinned body mesh: the character must be a rigged (skinned) mesh; export it with its armature")]
+    NoBody,
 }
 
 impl FormatError {
@@ -19,6 +22,7 @@ impl FormatError {
         match self {
             FormatError::BadGltf(_) => "bad_gltf",
             FormatError::Unsupported(_) => "unsupported_gltf",
+            FormatError::NoBody => "no_body",
         }
     }
 }

@@ -3,9 +3,12 @@
 //! Everything here turns bytes into `regrade-core` types and back; no algorithm lives here.
 
 mod error;
+pub mod character;
 pub mod gltf_read;
 pub mod gltf_write;
+pub mod svg;
 
+pub use character::{character_from_scene, read_character, DressedCharacter};
 pub use error::FormatError;
-pub use gltf_read::{read_gltf, GltfMesh, GltfScene};
+pub use gltf_read::{read_gltf, GltfMesh, GltfScene, GltfSkin};
 pub use gltf_write::{write_glb, GlbJoint, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights, GltfWriteError};

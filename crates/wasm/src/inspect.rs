@@ -27,7 +27,7 @@ pub fn inspect_gltf(bytes: &[u8]) -> Result<Object, JsValue> {
         let summary = m.mesh.summary();
         let entry = Object::new();
         set(&entry, "name", m.name.as_str());
-        set(&entry, "skinned", m.skinned);
+        set(&entry, "skinned", m.skinned());
         set(&entry, "vertices", summary.vertices as u32);
         set(&entry, "triangles", summary.triangles as u32);
         set(&entry, "area", summary.area);

@@ -1,0 +1,332 @@
+//! Sewing patterns as SVG at true scale (paper §5.5, Fig. 1 and 11).
+//!
+//! The document's `width`/`height` are in millimetres with a matching `viewBox`, so one
+//! user unit is one millimetre on paper. Each panel is a group (`<g id=… data-panel=…>`)
+//! with its sewing line, its cutting line (the sewing line offset outwards by the seam
+//! allowance), a grain line arrow (the pattern's +v axis: graded panels are aligned to
+//! their source panels, so the grain is kept), notches where seams end and in their
+//! middle, and seam labels that match across the two panels sewn together. A 100 mm
+//! scale square checks the print. Panels are laid out on shelves by their bounding boxes
+//! (cutting line included), so they never overlap. Pattern space is y-up; SVG is y-down.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use glam::{DVec2, Vec2};
+
+/// One panel to draw: its pattern (metres) and triangles (local indices).
+#[derive(Clone, Debug)]
+pub struct SvgPanel {
+    pub name: String,
+    /// The garment's split vertices in this panel (sorted); seams refer to them.
+    pub vertices: Vec<u32>,
+    pub triangles: Vec<[u32; 3]>,
+    pub uv: Vec<Vec2>,
+    /// The source panel's pattern, same vertices, for the optional overlay.
+    pub source_uv: Option<Vec<Vec2>>,
+}
+
+/// One seam: panel indices and the sewn edges of each side, as the garment's split
+/// vertices (the ones listed in [`SvgPanel::vertices`]).
+#[derive(Clone, Debug)]
+pub struct SvgSeam {
+    pub label: String,
+    pub panels: (usize, usize),
+    pub edges: Vec<([u32; 2], [u32; 2])>,
+}
+
+#[derive(Clone, Debug)]
+pub struct SvgOptions {
+    /// Seam allowance, mm; 0 draws no cutting line.
+    pub seam_allowance_mm: f64,
+    /// Draw the source panel outlines too.
+    pub source_overlay: bool,
+    /// Space between panels and around the sheet, mm.
+    pub margin_mm: f64,
+    /// Width of a shelf row, mm (a roll of fabric or a plotter width).
+    pub sheet_width_mm: f64,
+}
+
+impl Default for SvgOptions {
+    fn default() -> Self {
+        Self { seam_allowance_mm: 10.0, source_overlay: true, margin_mm: 20.0, sheet_width_mm: 1500.0 }
+    }
+}
+
+/// A panel's layout box on the sheet, mm (for tests and callers that check overlap).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacedBox {
+    pub min: DVec2,
+    pub max: DVec2,
+}
+
+/// Boundary loops of a triangle mesh (local indices), each in triangle winding order,
+/// longest first.
+pub fn boundary_loops(triangles: &[[u32; 3]]) -> Vec<Vec<u32>> {
+    let mut uses: BTreeMap<(u32, u32), u32> = BTreeMap::new();
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            *uses.entry((a.min(b), a.max(b))).or_default() += 1;
+        }
+    }
+    let mut next: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            if uses[&(a.min(b), a.max(b))] == 1 {
+                next.entry(a).or_default().push(b);
+            }
+        }
+    }
+    let mut loops = Vec::new();
+    while let Some((&start, _)) = next.iter().find(|(_, v)| !v.is_empty()) {
+        let mut current = start;
+        let mut path = vec![start];
+        loop {
+            let Some(following) = next.get_mut(&current).and_then(|v| v.pop()) else { break };
+            if following == start {
+                break;
+            }
+            path.push(following);
+            current = following;
+            if path.len() > triangles.len() * 3 {
+                break;
+            }
+        }
+        loops.push(path);
+    }
+    loops.sort_by_key(|l| std::cmp::Reverse(l.len()));
+    loops
+}
+
+fn signed_area(points: &[DVec2]) -> f64 {
+    (0..points.len()).map(|i| points[i].perp_dot(points[(i + 1) % points.len()])).sum::<f64>() / 2.0
+}
+
+/// The polygon offset outwards by `distance` (miter joins, limited to 3× the distance).
+fn offset_polygon(points: &[DVec2], distance: f64) -> Vec<DVec2> {
+    let n = points.len();
+    let orientation = signed_area(points).signum();
+    (0..n)
+        .map(|i| {
+            let (prev, here, next) = (points[(i + n - 1) % n], points[i], points[(i + 1) % n]);
+            // Outward normal of an edge of a counter-clockwise polygon is its direction rotated −90°.
+            let normal = |a: DVec2, b: DVec2| {
+                let d = (b - a).normalize_or_zero();
+                DVec2::new(d.y, -d.x) * orientation
+            };
+            let (n1, n2) = (normal(prev, here), normal(here, next));
+            let bisector = (n1 + n2).normalize_or(n1);
+            let cos_half = bisector.dot(n1).max(1.0 / 3.0);
+            here + bisector * (distance / cos_half)
+        })
+        .collect()
+}
+
+fn path_data(points: &[DVec2]) -> String {
+    let mut d = String::with_capacity(points.len() * 16);
+    for (i, p) in points.iter().enumerate() {
+        let _ = write!(d, "{}{:.2} {:.2}", if i == 0 { "M" } else { " L" }, p.x, p.y);
+    }
+    d.push_str(" Z");
+    d
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// Lays out and writes the patterns; also returns each panel's box on the sheet (mm).
+pub fn layout_patterns_svg(panels: &[SvgPanel], seams: &[SvgSeam], options: &SvgOptions) -> (String, Vec<PlacedBox>) {
+    let allowance = options.seam_allowance_mm.max(0.0);
+    let margin = options.margin_mm.max(0.0);
+    // Panel outlines in mm, y flipped to SVG's down axis (before placement).
+    struct Shape {
+        loops: Vec<Vec<u32>>,
+        sewing: Vec<Vec<DVec2>>,
+        cutting: Vec<Vec<DVec2>>,
+        source: Vec<Vec<DVec2>>,
+        min: DVec2,
+        max: DVec2,
+    }
+    let to_mm = |p: Vec2| DVec2::new(p.x as f64 * 1000.0, -(p.y as f64) * 1000.0);
+    let shapes: Vec<Shape> = panels
+        .iter()
+        .map(|panel| {
+            let loops = boundary_loops(&panel.triangles);
+            let sewing: Vec<Vec<DVec2>> = loops.iter().map(|l| l.iter().map(|&v| to_mm(panel.uv[v as usize])).collect()).collect();
+            let cutting: Vec<Vec<DVec2>> = if allowance > 0.0 { sewing.iter().take(1).map(|s| offset_polygon(s, allowance)).collect() } else { Vec::new() };
+            let source: Vec<Vec<DVec2>> = match (&panel.source_uv, options.source_overlay) {
+                (Some(uv), true) => loops.iter().map(|l| l.iter().map(|&v| to_mm(uv[v as usize])).collect()).collect(),
+                _ => Vec::new(),
+            };
+            let all = sewing.iter().chain(&cutting).chain(&source).flatten();
+            let (min, max) = all.fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+            let (min, max) = if min.is_finite() { (min, max) } else { (DVec2::ZERO, DVec2::ZERO) };
+            Shape { loops, sewing, cutting, source, min, max }
+        })
+        .collect();
+
+    // Shelf packing: tallest first, rows of at most the sheet width.
+    let scale_square = 100.0;
+    let mut order: Vec<usize> = (0..shapes.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (ha, hb) = (shapes[a].max.y - shapes[a].min.y, shapes[b].max.y - shapes[b].min.y);
+        hb.total_cmp(&ha).then(a.cmp(&b))
+    });
+    let mut offsets = vec![DVec2::ZERO; shapes.len()];
+    let (mut x, mut y, mut row_height, mut width) = (margin, margin + scale_square + margin, 0.0f64, margin + scale_square + margin);
+    for &i in &order {
+        let size = shapes[i].max - shapes[i].min;
+        if x > margin && x + size.x + margin > options.sheet_width_mm {
+            x = margin;
+            y += row_height + margin;
+            row_height = 0.0;
+        }
+        offsets[i] = DVec2::new(x, y) - shapes[i].min;
+        x += size.x + margin;
+        row_height = row_height.max(size.y);
+        width = width.max(x);
+    }
+    let height = y + row_height + margin;
+    let boxes: Vec<PlacedBox> = shapes.iter().zip(&offsets).map(|(s, o)| PlacedBox { min: s.min + *o, max: s.max + *o }).collect();
+
+    let mut svg = String::new();
+    let _ = writeln!(svg, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.1}mm" height="{height:.1}mm" viewBox="0 0 {width:.1} {height:.1}" font-family="sans-serif">"#
+    );
+    let _ = writeln!(svg, "  <title>Regrade graded patterns (true scale, mm)</title>");
+    let _ = writeln!(
+        svg,
+        r##"  <defs><marker id="grain-arrow" viewBox="0 0 10 10" refX="5" refY="5" markerWidth="6" markerHeight="6" orient="auto-start-reverse"><path d="M0 0 L10 5 L0 10 z" fill="#333"/></marker></defs>"##
+    );
+    let _ = writeln!(
+        svg,
+        r##"  <g id="scale-square"><rect x="{margin:.1}" y="{margin:.1}" width="100" height="100" fill="none" stroke="#000" stroke-width="0.5"/><text x="{:.1}" y="{:.1}" font-size="8" text-anchor="middle">100 mm</text></g>"##,
+        margin + 50.0,
+        margin + 54.0
+    );
+
+    // Which side of which seam runs along each panel, for labels and notches.
+    let local_index = |panel: usize, vertex: u32| panels[panel].vertices.binary_search(&vertex).ok();
+    for (index, (shape, offset)) in shapes.iter().zip(&offsets).enumerate() {
+        let place = |p: &DVec2| *p + *offset;
+        let _ = writeln!(svg, r#"  <g id="panel-{index}" data-panel="{}">"#, escape(&panels[index].name));
+        for loop_points in &shape.source {
+            let placed: Vec<DVec2> = loop_points.iter().map(place).collect();
+            let _ = writeln!(svg, r##"    <path class="source-line" d="{}" fill="none" stroke="#2a7fd4" stroke-width="0.4" stroke-dasharray="3 2"/>"##, path_data(&placed));
+        }
+        for loop_points in &shape.cutting {
+            let placed: Vec<DVec2> = loop_points.iter().map(place).collect();
+            let _ = writeln!(svg, r##"    <path class="cutting-line" d="{}" fill="none" stroke="#000" stroke-width="0.5"/>"##, path_data(&placed));
+        }
+        for loop_points in &shape.sewing {
+            let placed: Vec<DVec2> = loop_points.iter().map(place).collect();
+            let _ = writeln!(svg, r##"    <path class="sewing-line" d="{}" fill="#f4efe6" fill-opacity="0.6" stroke="#c0392b" stroke-width="0.4" stroke-dasharray="4 1.5"/>"##, path_data(&placed));
+        }
+        // Grain line: vertical through the centre, 60 % of the panel's height.
+        let (lo, hi) = (shape.min + *offset, shape.max + *offset);
+        let centre = (lo + hi) / 2.0;
+        let half = (hi.y - lo.y) * 0.3;
+        let _ = writeln!(
+            svg,
+            r##"    <line class="grain-line" x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#333" stroke-width="0.5" marker-start="url(#grain-arrow)" marker-end="url(#grain-arrow)"/>"##,
+            centre.x, centre.y - half, centre.x, centre.y + half
+        );
+        let _ = writeln!(
+            svg,
+            r#"    <text class="panel-name" x="{:.2}" y="{:.2}" font-size="9" text-anchor="middle">{}</text>"#,
+            centre.x + 6.0,
+            centre.y,
+            escape(&panels[index].name)
+        );
+        // Seam sides on this panel: notches at the ends and the middle, the label by the middle.
+        for seam in seams {
+            let sides: Vec<Vec<[u32; 2]>> = [(seam.panels.0, 0), (seam.panels.1, 1)]
+                .iter()
+                .filter(|(p, _)| *p == index)
+                .map(|&(_, side)| seam.edges.iter().map(|e| if side == 0 { e.0 } else { e.1 }).collect())
+                .collect();
+            for edges in sides {
+                let points: Vec<DVec2> = edges
+                    .iter()
+                    .flat_map(|e| e.iter())
+                    .filter_map(|&v| local_index(index, v))
+                    .map(|l| place(&to_mm(panels[index].uv[l])))
+                    .collect();
+                if points.len() < 2 {
+                    continue;
+                }
+                let mut notches = vec![points[0], points[points.len() - 1], points[points.len() / 2]];
+                notches.dedup_by(|a, b| a.distance(*b) < 1e-6);
+                for notch in &notches {
+                    let inward = (centre - *notch).normalize_or(DVec2::Y);
+                    let (a, b) = (*notch - inward * allowance.max(4.0) * 0.6, *notch + inward * 3.0);
+                    let _ = writeln!(svg, r##"    <line class="notch" x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#000" stroke-width="0.6"/>"##, a.x, a.y, b.x, b.y);
+                }
+                let mid = points[points.len() / 2];
+                let label_at = mid + (centre - mid).normalize_or(DVec2::Y) * 8.0;
+                let _ = writeln!(
+                    svg,
+                    r##"    <text class="seam-label" x="{:.2}" y="{:.2}" font-size="6" text-anchor="middle" fill="#c0392b">{}</text>"##,
+                    label_at.x,
+                    label_at.y,
+                    escape(&seam.label)
+                );
+            }
+        }
+        let _ = writeln!(svg, "  </g>");
+        let _ = shape.loops.len();
+    }
+    let _ = writeln!(svg, "</svg>");
+    (svg, boxes)
+}
+
+/// Writes the patterns as one SVG document (see the module docs).
+pub fn write_patterns_svg(panels: &[SvgPanel], seams: &[SvgSeam], options: &SvgOptions) -> String {
+    layout_patterns_svg(panels, seams, options).0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(size: f32, at: Vec2) -> SvgPanel {
+        SvgPanel {
+            name: format!("square {size}"),
+            vertices: vec![0, 1, 2, 3],
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+            uv: vec![at, at + Vec2::new(size, 0.0), at + Vec2::new(size, size), at + Vec2::new(0.0, size)],
+            source_uv: None,
+        }
+    }
+
+    #[test]
+    fn boundary_loop_of_a_quad_is_its_four_corners() {
+        let loops = boundary_loops(&[[0, 1, 2], [0, 2, 3]]);
+        assert_eq!(loops.len(), 1);
+        assert_eq!(loops[0].len(), 4);
+    }
+
+    #[test]
+    fn panels_do_not_overlap_and_units_are_millimetres() {
+        let panels: Vec<SvgPanel> = (0..7).map(|i| square(0.2 + 0.05 * i as f32, Vec2::ZERO)).collect();
+        let (svg, boxes) = layout_patterns_svg(&panels, &[], &SvgOptions::default());
+        for i in 0..boxes.len() {
+            for j in i + 1..boxes.len() {
+                let (a, b) = (boxes[i], boxes[j]);
+                let apart = a.max.x <= b.min.x || b.max.x <= a.min.x || a.max.y <= b.min.y || b.max.y <= a.min.y;
+                assert!(apart, "{a:?} overlaps {b:?}");
+            }
+        }
+        // A 0.2 m square with a 10 mm allowance is 220 mm wide on paper.
+        // (f32 patterns: 0.2 m is 200.000003 mm.)
+        assert!(boxes.iter().any(|b| ((b.max.x - b.min.x) - 220.0).abs() < 1e-3), "{boxes:?}");
+        assert!(svg.contains("mm\" height=") && svg.contains("viewBox=\"0 0 "));
+        assert_eq!(svg.matches("class=\"sewing-line\"").count(), 7);
+        assert_eq!(svg.matches("class=\"grain-line\"").count(), 7);
+    }
+}

@@ -1,0 +1,67 @@
+//! The garment layers of a job: the source's garment meshes plus separate garment files,
+//! ordered inner to outer (§5.4) by `extras.layer` when given, else by their mean distance
+//! to the source body.
+
+use glam::DVec3;
+use regrade_core::spatial::Bvh;
+use regrade_core::{Garment, TriMesh};
+use regrade_formats::{DressedCharacter, GltfMesh, GltfScene};
+
+/// One source garment with what the output keeps of its glTF mesh.
+#[derive(Clone, Debug)]
+pub(crate) struct SourceGarment {
+    pub garment: Garment,
+    pub material: Option<String>,
+    pub material_color: Option<[f32; 4]>,
+    pub extras: Option<serde_json::Value>,
+}
+
+fn from_mesh(mesh: &GltfMesh) -> SourceGarment {
+    let garment = Garment::new(mesh.name.clone(), mesh.mesh.clone());
+    SourceGarment {
+        garment: match &mesh.uv {
+            Some(uv) => garment.with_uv(uv.clone()),
+            None => garment,
+        },
+        material: mesh.material.clone(),
+        material_color: mesh.material_color,
+        extras: mesh.extras.clone(),
+    }
+}
+
+pub(crate) fn garments_of(dressed: &DressedCharacter) -> Vec<SourceGarment> {
+    dressed.garment_meshes.iter().map(from_mesh).collect()
+}
+
+/// Every mesh of a garment file is a garment (skinned or not).
+pub(crate) fn garments_of_scene(scene: GltfScene) -> Vec<SourceGarment> {
+    scene.meshes.iter().filter(|m| m.mesh.triangle_count() > 0).map(from_mesh).collect()
+}
+
+fn declared_layer(g: &SourceGarment) -> Option<f64> {
+    g.extras.as_ref()?.get("layer")?.as_f64()
+}
+
+fn mean_distance(bvh: &Bvh, mesh: &TriMesh) -> f64 {
+    let step = (mesh.positions.len() / 500).max(1);
+    let distances: Vec<f64> = mesh
+        .positions
+        .iter()
+        .step_by(step)
+        .filter_map(|p| bvh.closest_point(p.as_dvec3()).map(|c| c.distance_squared.sqrt()))
+        .collect();
+    distances.iter().sum::<f64>() / distances.len().max(1) as f64
+}
+
+/// Sorts inner to outer: declared layers first by their number, then by distance.
+pub(crate) fn order_inner_to_outer(garments: &mut [SourceGarment], body: &TriMesh) {
+    let bvh = Bvh::new(body.positions.iter().map(|p| p.as_dvec3()).collect::<Vec<DVec3>>(), body.triangles.clone());
+    let mut keyed: Vec<(f64, f64, usize)> = garments
+        .iter()
+        .enumerate()
+        .map(|(i, g)| (declared_layer(g).unwrap_or(f64::INFINITY), mean_distance(&bvh, &g.garment.mesh), i))
+        .collect();
+    keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let sorted: Vec<SourceGarment> = keyed.iter().map(|&(_, _, i)| garments[i].clone()).collect();
+    garments.clone_from_slice(&sorted);
+}

@@ -1,0 +1,136 @@
+//! One Regrade job, bytes in and bytes out: read the dressed source and the target (glTF),
+//! transfer every garment layer (`regrade-core`), measure the result and the baselines with
+//! the same metrics, grade the sewing patterns (§5.5), and write the graded glTF, the SVG
+//! patterns and the report. The `regrade` command and the wasm bindings are thin wrappers
+//! around [`run_job`], so native and wasm runs do exactly the same work.
+
+mod error;
+mod layers;
+mod options;
+mod output;
+mod report;
+
+use std::ops::ControlFlow;
+
+use glam::Vec3;
+use regrade_core::patterns::{grade_patterns, GradedPatterns};
+use regrade_core::transfer::{transfer, Progress, TransferResult};
+use regrade_core::Garment;
+
+pub use error::JobError;
+pub use options::{JobOptions, Method};
+pub use regrade_core::transfer::Phase;
+
+/// The inputs of one job, as glTF bytes.
+#[derive(Clone, Copy, Debug)]
+pub struct JobInput<'a> {
+    /// The dressed source character: its skinned body plus the garment meshes it wears.
+    pub source: &'a [u8],
+    /// The target character (meshes other than its body are ignored).
+    pub target: &'a [u8],
+    /// Further garments on the source character, one glTF each.
+    pub garments: &'a [&'a [u8]],
+}
+
+/// What the job hands out.
+#[derive(Clone, Debug)]
+pub struct JobOutput {
+    /// The graded garments on the target, `.glb`.
+    pub glb: Vec<u8>,
+    /// The graded patterns, SVG at true scale (mm); `None` when patterns were not asked for.
+    pub svg: Option<String>,
+    /// The report (`regrade transfer --report`).
+    pub report: serde_json::Value,
+}
+
+/// Progress of a job: the transfer's own progress, then one step per graded garment.
+#[derive(Clone, Copy, Debug)]
+pub enum JobProgress<'a> {
+    Transfer(&'a Progress<'a>),
+    Patterns { garment: usize, garment_count: usize },
+}
+
+/// Runs one job. `progress` sees every phase change and iteration; returning
+/// `ControlFlow::Break(())` cancels the job (`JobError` with code `cancelled`).
+pub fn run_job(
+    input: &JobInput<'_>,
+    options: &JobOptions,
+    progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
+) -> Result<JobOutput, JobError> {
+    let clock = options.transfer.clock;
+    let started = clock.map(|c| c());
+    let source = regrade_formats::read_character(input.source).map_err(|e| JobError::input("source", e))?;
+    let target = regrade_formats::read_character(input.target).map_err(|e| JobError::input("target", e))?;
+    let mut garments: Vec<layers::SourceGarment> = layers::garments_of(&source);
+    for (index, bytes) in input.garments.iter().enumerate() {
+        let scene = regrade_formats::read_gltf(bytes).map_err(|e| JobError::input(&format!("garment file {}", index + 1), e))?;
+        garments.extend(layers::garments_of_scene(scene));
+    }
+    if garments.is_empty() {
+        return Err(JobError::NoGarment);
+    }
+    layers::order_inner_to_outer(&mut garments, &source.character.body);
+    let layer_inputs: Vec<Garment> = garments.iter().map(|g| g.garment.clone()).collect();
+
+    let result: TransferResult = {
+        let mut transfer_options = options.transfer.clone();
+        transfer_options.optimise = options.method == Method::Regrade;
+        transfer(&source.character, &target.character, &layer_inputs, &transfer_options, &mut |p| progress(&JobProgress::Transfer(p)))?
+    };
+    // Baselines replace the positions of every layer for their method, and are measured
+    // beside the method's own result in the report.
+    let baselines = if options.baselines || options.method != Method::Regrade {
+        Some(report::baseline_positions(&source.character, &target.character, &layer_inputs, &result, &options.transfer)?)
+    } else {
+        None
+    };
+    let chosen: Vec<Vec<Vec3>> = match options.method {
+        Method::Regrade | Method::Proportional => result.layers.iter().map(|l| l.positions.clone()).collect(),
+        Method::Skinning => baselines.as_ref().map(|b| b.skinning.clone()).unwrap_or_default(),
+        Method::Axis => baselines.as_ref().map(|b| b.axis.clone()).unwrap_or_default(),
+    };
+
+    let patterns_started = clock.map(|c| c());
+    let mut patterns: Vec<Option<GradedPatterns>> = Vec::with_capacity(garments.len());
+    for (index, (garment, positions)) in garments.iter().zip(&chosen).enumerate() {
+        if progress(&JobProgress::Patterns { garment: index, garment_count: garments.len() }).is_break() {
+            return Err(JobError::Cancelled);
+        }
+        let graded = match (&garment.garment.uv, options.patterns) {
+            (Some(source_uv), true) => Some(
+                grade_patterns(positions, &garment.garment.mesh.triangles, &result.layers[index].welded_from, Some(source_uv), &options.grade)
+                    .map_err(|e| JobError::Patterns { garment: garment.garment.name.clone(), message: e.to_string() })?,
+            ),
+            _ => None,
+        };
+        patterns.push(graded);
+    }
+    let patterns_ms = match (patterns_started, clock) {
+        (Some(s), Some(c)) => Some((c() - s) * 1000.0),
+        _ => None,
+    };
+
+    let glb = output::graded_glb(&garments, &chosen, &patterns, &target, &result, options)?;
+    let svg = if options.patterns && patterns.iter().any(Option::is_some) {
+        Some(output::patterns_svg(&garments, &patterns, options))
+    } else {
+        None
+    };
+    let total_ms = match (started, clock) {
+        (Some(s), Some(c)) => Some((c() - s) * 1000.0),
+        _ => None,
+    };
+    let report = report::build(&report::ReportInputs {
+        source: &source,
+        target: &target,
+        garments: &garments,
+        result: &result,
+        chosen: &chosen,
+        baselines: baselines.as_ref(),
+        patterns: &patterns,
+        options,
+        total_ms,
+        patterns_ms,
+    });
+    Ok(JobOutput { glb, svg, report })
+}

@@ -1,0 +1,160 @@
+//! Job options, with defaults, readable from JSON (the wasm API and `regrade --options`).
+
+use regrade_core::patterns::{GradeOptions, PatternStart};
+use regrade_core::transfer::{SolverKind, TightThreshold, TransferOptions};
+use serde_json::{json, Value};
+
+use crate::JobError;
+
+/// Which transfer produces the output garment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// The paper's method (§4 + §5).
+    Regrade,
+    /// Proportional scaling alone (§4).
+    Proportional,
+    /// Skinning-like binding to the nearest body triangle.
+    Skinning,
+    /// Axis-aligned scaling by height and hip girth (Cordier et al. 2003).
+    Axis,
+}
+
+impl Method {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Regrade => "regrade",
+            Method::Proportional => "proportional",
+            Method::Skinning => "skinning",
+            Method::Axis => "axis",
+        }
+    }
+
+    pub fn parse(name: &str) -> Result<Method, JobError> {
+        Ok(match name {
+            "regrade" => Method::Regrade,
+            "proportional" => Method::Proportional,
+            "skinning" => Method::Skinning,
+            "axis" => Method::Axis,
+            other => return Err(JobError::BadOption(format!("unknown method '{other}' (regrade, proportional, skinning, axis)"))),
+        })
+    }
+}
+
+/// Everything a job can be told.
+#[derive(Clone, Debug)]
+pub struct JobOptions {
+    pub method: Method,
+    pub transfer: TransferOptions,
+    /// Grade the sewing patterns (§5.5) of garments that have source patterns (UVs).
+    pub patterns: bool,
+    pub grade: GradeOptions,
+    /// Measure the baselines beside the result.
+    pub baselines: bool,
+    /// Seam allowance drawn around each SVG panel, mm (0 for none).
+    pub seam_allowance_mm: f64,
+    /// Overlay the source panel outlines in the SVG.
+    pub svg_source_overlay: bool,
+    /// Write the target body into the output glTF too.
+    pub include_body: bool,
+}
+
+impl Default for JobOptions {
+    fn default() -> Self {
+        Self {
+            method: Method::Regrade,
+            transfer: TransferOptions::default(),
+            patterns: true,
+            grade: GradeOptions::default(),
+            baselines: true,
+            seam_allowance_mm: 10.0,
+            svg_source_overlay: true,
+            include_body: false,
+        }
+    }
+}
+
+fn number(value: &Value, key: &str) -> Result<f64, JobError> {
+    value.as_f64().filter(|v| v.is_finite()).ok_or_else(|| JobError::BadOption(format!("'{key}' must be a finite number")))
+}
+
+fn boolean(value: &Value, key: &str) -> Result<bool, JobError> {
+    value.as_bool().ok_or_else(|| JobError::BadOption(format!("'{key}' must be true or false")))
+}
+
+impl JobOptions {
+    /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
+    /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
+    /// "auto"), alpha_loose, alpha_strong, beta, max_iterations, relative_tolerance,
+    /// collision_batch, max_collision_steps, patterns, pattern_start ("source" | "lscm"),
+    /// baselines, seam_allowance_mm, svg_source_overlay, include_body.
+    pub fn from_json(value: &Value) -> Result<JobOptions, JobError> {
+        let mut options = JobOptions::default();
+        let Some(object) = value.as_object() else {
+            return Err(JobError::BadOption("options must be a JSON object".into()));
+        };
+        for (key, v) in object {
+            let t = &mut options.transfer;
+            match key.as_str() {
+                "method" => options.method = Method::parse(v.as_str().unwrap_or(""))?,
+                "solver" => {
+                    t.solver = match v.as_str() {
+                        Some("cholesky") => SolverKind::Cholesky,
+                        Some("cg") => SolverKind::ConjugateGradient { relative_tolerance: 1e-8, max_iterations: 2000 },
+                        _ => return Err(JobError::BadOption("'solver' must be \"cholesky\" or \"cg\"".into())),
+                    }
+                }
+                "tight_threshold_cm" => {
+                    t.tight_threshold = match v.as_str() {
+                        Some("auto") => TightThreshold::default(),
+                        _ => TightThreshold::Fixed { cm: number(v, key)? },
+                    }
+                }
+                "alpha_loose" => t.alpha_loose = number(v, key)?,
+                "alpha_strong" => t.alpha_strong = number(v, key)?,
+                "beta" => t.beta = number(v, key)?,
+                "max_iterations" => t.max_iterations = number(v, key)?.max(0.0) as usize,
+                "relative_tolerance" => t.relative_tolerance = number(v, key)?,
+                "collision_batch" => t.collisions.batch_size = number(v, key)?.max(1.0) as usize,
+                "max_collision_steps" => t.collisions.max_steps = number(v, key)?.max(0.0) as usize,
+                "patterns" => options.patterns = boolean(v, key)?,
+                "pattern_start" => {
+                    options.grade.start = match v.as_str() {
+                        Some("source") => PatternStart::Source,
+                        Some("lscm") => PatternStart::Lscm,
+                        _ => return Err(JobError::BadOption("'pattern_start' must be \"source\" or \"lscm\"".into())),
+                    }
+                }
+                "baselines" => options.baselines = boolean(v, key)?,
+                "seam_allowance_mm" => options.seam_allowance_mm = number(v, key)?.max(0.0),
+                "svg_source_overlay" => options.svg_source_overlay = boolean(v, key)?,
+                "include_body" => options.include_body = boolean(v, key)?,
+                other => return Err(JobError::BadOption(format!("unknown option '{other}'"))),
+            }
+        }
+        Ok(options)
+    }
+
+    /// The options as they were used, for the report.
+    pub fn to_json(&self) -> Value {
+        let t = &self.transfer;
+        json!({
+            "method": self.method.name(),
+            "solver": match t.solver { SolverKind::Cholesky => "cholesky", SolverKind::ConjugateGradient { .. } => "cg" },
+            "tight_threshold_cm": match t.tight_threshold { TightThreshold::Fixed { cm } => json!(cm), TightThreshold::Auto { .. } => json!("auto") },
+            "alpha_loose": t.alpha_loose,
+            "alpha_strong": t.alpha_strong,
+            "beta": t.beta,
+            "max_iterations": t.max_iterations,
+            "relative_tolerance": t.relative_tolerance,
+            "collision_batch": t.collisions.batch_size,
+            "max_collision_steps": t.collisions.max_steps,
+            "patterns": self.patterns,
+            "pattern_start": match self.grade.start { PatternStart::Source => "source", PatternStart::Lscm => "lscm" },
+            "baselines": self.baselines,
+            "seam_allowance_mm": self.seam_allowance_mm,
+            "svg_source_overlay": self.svg_source_overlay,
+            "include_body": self.include_body,
+            "length_unit_internal": "cm",
+        })
+    }
+}

@@ -1,0 +1,170 @@
+//! The job's files: the graded garments as glTF (skinned to the target skeleton, names,
+//! materials and patterns kept) and the graded patterns as SVG.
+
+use glam::{DVec3, Vec2, Vec3};
+use regrade_core::patterns::GradedPatterns;
+use regrade_core::spatial::Bvh;
+use regrade_core::transfer::TransferResult;
+use regrade_core::Character;
+use regrade_formats::svg::{write_patterns_svg, SvgOptions, SvgPanel, SvgSeam};
+use regrade_formats::{write_glb, DressedCharacter, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights};
+use serde_json::json;
+
+use crate::layers::SourceGarment;
+use crate::{JobError, JobOptions};
+
+/// Smooth vertex normals of a split mesh, computed on its welded form so seams do not
+/// show as creases.
+fn welded_normals(positions: &[Vec3], triangles: &[[u32; 3]], welded_from: &[u32]) -> Vec<Vec3> {
+    let welded_count = welded_from.iter().map(|&w| w as usize + 1).max().unwrap_or(0);
+    let mut sums = vec![DVec3::ZERO; welded_count];
+    for t in triangles {
+        let [a, b, c] = t.map(|v| positions[v as usize].as_dvec3());
+        let n = (b - a).cross(c - a); // area-weighted
+        for &v in t {
+            sums[welded_from[v as usize] as usize] += n;
+        }
+    }
+    welded_from.iter().map(|&w| sums[w as usize].normalize_or(DVec3::Y).as_vec3()).collect()
+}
+
+/// Skin influences of garment vertices taken from the nearest point of the target body:
+/// the three corners' influences blended by barycentrics, the four largest kept.
+fn transferred_skin(target: &Character, bvh: &Bvh, positions: &[Vec3]) -> Option<GlbSkinWeights> {
+    let weights = target.skin_weights.as_ref()?;
+    let mut out = GlbSkinWeights { joints: Vec::with_capacity(positions.len()), weights: Vec::with_capacity(positions.len()) };
+    for p in positions {
+        let closest = bvh.closest_point(p.as_dvec3())?;
+        let corners = target.body.triangles[closest.triangle as usize];
+        let mut accumulated: Vec<(u16, f32)> = Vec::with_capacity(12);
+        for (k, &v) in corners.iter().enumerate() {
+            for &(joint, w) in &weights[v as usize] {
+                let w = w * closest.barycentric[k] as f32;
+                if w <= 0.0 {
+                    continue;
+                }
+                match accumulated.iter_mut().find(|(j, _)| *j == joint) {
+                    Some(entry) => entry.1 += w,
+                    None => accumulated.push((joint, w)),
+                }
+            }
+        }
+        accumulated.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        accumulated.resize(4, (0, 0.0));
+        if accumulated[0].1 <= 0.0 {
+            accumulated[0] = (0, 1.0);
+        }
+        out.joints.push(accumulated.iter().map(|a| a.0).collect::<Vec<_>>().try_into().ok()?);
+        out.weights.push(accumulated.iter().map(|a| a.1).collect::<Vec<_>>().try_into().ok()?);
+    }
+    Some(out)
+}
+
+fn target_skeleton(target: &DressedCharacter) -> GlbSkeleton {
+    let joints: Vec<(String, Option<usize>, Vec3)> =
+        target.character.skeleton.joints.iter().map(|j| (j.name.clone(), j.parent, j.position)).collect();
+    GlbSkeleton::from_world_heads("target-skeleton", &joints)
+}
+
+pub(crate) fn graded_glb(
+    garments: &[SourceGarment],
+    positions: &[Vec<Vec3>],
+    patterns: &[Option<GradedPatterns>],
+    target: &DressedCharacter,
+    result: &TransferResult,
+    options: &JobOptions,
+) -> Result<Vec<u8>, JobError> {
+    let body = &target.character.body;
+    let bvh = Bvh::new(body.positions.iter().map(|p| p.as_dvec3()).collect(), body.triangles.clone());
+    let skinned = target.character.skin_weights.is_some();
+    let mut meshes = Vec::new();
+    if options.include_body {
+        meshes.push(GlbMesh {
+            name: target.body_name.clone(),
+            positions: body.positions.clone(),
+            normals: welded_normals(&body.positions, &body.triangles, &(0..body.positions.len() as u32).collect::<Vec<_>>()),
+            uvs: None,
+            skin: target.character.skin_weights.as_ref().map(|w| GlbSkinWeights {
+                joints: w.iter().map(|i| i.map(|(j, _)| j)).collect(),
+                weights: w.iter().map(|i| i.map(|(_, w)| w)).collect(),
+            }),
+            triangles: body.triangles.clone(),
+            material: GlbMaterial { name: "skin".into(), base_color: [0.8, 0.62, 0.5, 1.0], ..Default::default() },
+            extras: target.body_extras.clone(),
+            node_extras: None,
+        });
+    }
+    for (index, garment) in garments.iter().enumerate() {
+        let p = &positions[index];
+        let uvs: Option<Vec<Vec2>> = patterns[index].as_ref().map(|g| g.uv.clone()).or_else(|| garment.garment.uv.clone());
+        let mut extras = garment.extras.clone().unwrap_or_else(|| json!({}));
+        if let Some(object) = extras.as_object_mut() {
+            object.insert("regrade".into(), json!({ "method": options.method.name(), "layer": index }));
+        }
+        meshes.push(GlbMesh {
+            name: garment.garment.name.clone(),
+            positions: p.clone(),
+            normals: welded_normals(p, &garment.garment.mesh.triangles, &result.layers[index].welded_from),
+            uvs,
+            skin: if skinned { transferred_skin(&target.character, &bvh, p) } else { None },
+            triangles: garment.garment.mesh.triangles.clone(),
+            material: GlbMaterial {
+                name: garment.material.clone().unwrap_or_else(|| format!("{}-fabric", garment.garment.name)),
+                base_color: garment.material_color.unwrap_or([0.55, 0.6, 0.75, 1.0]),
+                double_sided: true,
+                ..Default::default()
+            },
+            extras: Some(extras),
+            node_extras: None,
+        });
+    }
+    let scene = GlbScene {
+        name: "regrade-graded".into(),
+        copyright: None,
+        extras: Some(json!({ "generator": "regrade", "method": options.method.name() })),
+        skeleton: skinned.then(|| target_skeleton(target)),
+        meshes,
+    };
+    Ok(write_glb(&scene)?)
+}
+
+fn panel_name(garment: &SourceGarment, index: usize) -> String {
+    garment
+        .extras
+        .as_ref()
+        .and_then(|e| e.get("panels"))
+        .and_then(|p| p.get(index))
+        .and_then(|p| p.get("name").and_then(|n| n.as_str()).or_else(|| p.as_str()))
+        .map(|n| format!("{}: {n}", garment.garment.name))
+        .unwrap_or_else(|| format!("{} panel {}", garment.garment.name, index + 1))
+}
+
+pub(crate) fn patterns_svg(garments: &[SourceGarment], patterns: &[Option<GradedPatterns>], options: &JobOptions) -> String {
+    let mut panels = Vec::new();
+    let mut seams = Vec::new();
+    for (g, (garment, graded)) in garments.iter().zip(patterns).enumerate() {
+        let Some(graded) = graded else { continue };
+        let first_panel = panels.len();
+        for (index, panel) in graded.panels.iter().enumerate() {
+            panels.push(SvgPanel {
+                name: panel_name(garment, index),
+                vertices: panel.vertices.clone(),
+                triangles: panel.triangles.clone(),
+                uv: panel.uv.clone(),
+                source_uv: garment.garment.uv.as_ref().map(|uv| panel.vertices.iter().map(|&v| uv[v as usize]).collect()),
+            });
+        }
+        for seam in &graded.seams {
+            seams.push(SvgSeam {
+                label: format!("{}{}", (b'A' + (g % 26) as u8) as char, seam.id + 1),
+                panels: (first_panel + seam.panels.0, first_panel + seam.panels.1),
+                edges: seam.edges.clone(),
+            });
+        }
+    }
+    write_patterns_svg(
+        &panels,
+        &seams,
+        &SvgOptions { seam_allowance_mm: options.seam_allowance_mm, source_overlay: options.svg_source_overlay, ..Default::default() },
+    )
+}
