@@ -270,8 +270,13 @@ fn bad_inputs_are_typed_errors_not_panics() {
     let src = source_params().character();
     let mut other = src.clone();
     other.body.triangles.pop();
-    let e = transfer(&src, &other, &[skirt()], &TransferOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
+    let identity_only = TransferOptions { correspondence: CorrespondenceKind::SameTopology, ..TransferOptions::default() };
+    let e = transfer(&src, &other, &[skirt()], &identity_only, &mut |_| ControlFlow::Continue(())).unwrap_err();
     assert_eq!(e.code(), "topology_mismatch");
+    let mut nan = src.clone();
+    nan.skeleton.joints[2].position.x = f32::NAN;
+    let e = transfer(&src, &nan, &[skirt()], &TransferOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
+    assert_eq!(e.code(), "bad_input");
     let mut renamed = src.clone();
     renamed.skeleton.joints[6].name = "Kneecap".into();
     let e = transfer(&src, &renamed, &[skirt()], &TransferOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
