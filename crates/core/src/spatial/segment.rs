@@ -38,7 +38,7 @@ pub fn segment_triangle(a: DVec3, d: DVec3, p0: DVec3, p1: DVec3, p2: DVec3) -> 
     let inv = 1.0 / det;
     let s0 = a - p0;
     let u = s0.dot(h) * inv;
-    if u < -EDGE_EPS || u > 1.0 + EDGE_EPS {
+    if !(-EDGE_EPS..=1.0 + EDGE_EPS).contains(&u) {
         return None;
     }
     let q = s0.cross(e1);

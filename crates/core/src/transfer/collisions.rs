@@ -129,7 +129,7 @@ pub fn test_vertex(
     let layer_h = hits
         .iter()
         .filter(|h| !is_body(h))
-        .map(|h| at(h))
+        .map(at)
         .filter(|&hh| hh < lobe_end)
         .fold(f64::NEG_INFINITY, f64::max);
     let body_collides = w_at_point > 0;

@@ -61,6 +61,7 @@ pub struct Problem {
 }
 
 impl Problem {
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         triangles: Vec<[u32; 3]>,
         shape: ShapeTerm,

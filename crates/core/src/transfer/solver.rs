@@ -27,9 +27,10 @@ use faer::{MatMut, Side};
 use glam::{DMat3, DVec3};
 
 /// Which linear solver the global step uses.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum SolverKind {
     /// Sparse Cholesky (LLᵀ): symbolic once, numeric per constraint change, solve per iteration.
+    #[default]
     Cholesky,
     /// Jacobi-preconditioned conjugate gradients, warm-started.
     ConjugateGradient { relative_tolerance: f64, max_iterations: usize },
@@ -42,11 +43,6 @@ impl SolverKind {
     }
 }
 
-impl Default for SolverKind {
-    fn default() -> Self {
-        SolverKind::Cholesky
-    }
-}
 
 /// Why a solve failed.
 #[derive(Clone, Debug, PartialEq)]

@@ -420,3 +420,51 @@ fn skeleton_driven_correspondence_matches_identity_and_handles_other_topologies(
     assert!(inside.is_empty());
     assert!(rep.method_loose < 0.5 * rep.scaling_loose);
 }
+
+#[test]
+fn messy_inputs_do_not_panic() {
+    use crate::test_support::lcg;
+    let src = source_params().character();
+    let mut rng = lcg(11);
+    // A jittered skirt with collapsed and flipped triangles, some vertices inside the body.
+    let mut g = skirt();
+    for p in &mut g.mesh.positions {
+        *p += Vec3::new(rng() as f32 - 0.5, rng() as f32 - 0.5, rng() as f32 - 0.5) * 0.04;
+    }
+    for k in (0..g.mesh.triangles.len()).step_by(37) {
+        g.mesh.triangles[k].swap(1, 2);
+    }
+    let t0 = g.mesh.triangles[5];
+    g.mesh.positions[t0[1] as usize] = g.mesh.positions[t0[0] as usize];
+    // A target with flipped body triangles and a crushed region.
+    let mut target = curvy_params().character();
+    for k in (0..target.body.triangles.len()).step_by(97) {
+        target.body.triangles[k].swap(0, 1);
+    }
+    for k in 0..40 {
+        let i = (k * 53) % target.body.positions.len();
+        target.body.positions[i] *= 0.8;
+    }
+    for options in [TransferOptions::default(), TransferOptions { solver: SolverKind::conjugate_gradient(), ..TransferOptions::default() }] {
+        let src_c = src.clone();
+        let target_c = target.clone();
+        let g_c = g.clone();
+        let outcome = std::panic::catch_unwind(move || {
+            transfer(&src_c, &target_c, &[g_c], &options, &mut |_| ControlFlow::Continue(())).map(|r| r.layers[0].positions.len())
+        });
+        let outcome = outcome.expect("no panic on messy input");
+        match outcome {
+            Ok(n) => assert_eq!(n, g.mesh.vertex_count()),
+            Err(e) => eprintln!("messy input: {} ({e})", e.code()),
+        }
+    }
+    // Degenerate skeletons: a single joint, or all joints at one point.
+    let mut one = src.clone();
+    one.skeleton.joints.truncate(1);
+    let e = transfer(&one, &one, &[skirt()], &TransferOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
+    assert_eq!(e.code(), "no_bones");
+    let mut collapsed = src.clone();
+    collapsed.skeleton.joints.iter_mut().for_each(|j| j.position = Vec3::ZERO);
+    let e = transfer(&collapsed, &collapsed, &[skirt()], &TransferOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
+    assert_eq!(e.code(), "no_bones");
+}
