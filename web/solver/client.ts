@@ -1,28 +1,54 @@
 // The page's side of the solver: one worker, one job at a time, queued. Cancelling a job
 // (AbortSignal) terminates the worker; the next job starts a fresh one. A crashed worker
-// is replaced the same way.
+// (or one whose wasm instance panicked) is replaced the same way. An idle worker can be
+// dropped after `idleTimeoutMs`.
 
 import { RegradeError } from './errors';
-import type { Inspection, SolverRequest, SolverResponse } from './protocol';
+import {
+  transferables,
+  type Inspection,
+  type SolverRequest,
+  type SolverResponse,
+  type TransferOutput,
+  type TransferProgress,
+  type TransferRequestBody,
+} from './protocol';
 
 type Job = {
   request: SolverRequest;
   resolve: (response: SolverResponse) => void;
   reject: (error: RegradeError) => void;
+  onProgress?: (progress: TransferProgress) => void;
   signal?: AbortSignal;
 };
+
+export interface SolverClientOptions {
+  /** Terminate the worker after this long without a job (ms); 0 keeps it. */
+  idleTimeoutMs?: number;
+}
 
 export class SolverClient {
   private worker: Worker | null = null;
   private queue: Job[] = [];
   private running: Job | null = null;
   private nextId = 1;
+  private idleTimer: ReturnType<typeof setTimeout> | null = null;
 
-  constructor(private readonly createWorker: () => Worker) {}
+  constructor(
+    private readonly createWorker: () => Worker,
+    private readonly options: SolverClientOptions = {},
+  ) {}
 
   inspect(bytes: ArrayBuffer, signal?: AbortSignal): Promise<Inspection> {
     return this.submit({ type: 'inspect', id: this.nextId++, bytes }, signal).then((response) => {
       if (response.type !== 'inspected') throw new RegradeError('internal', 'regrade: unexpected worker response');
+      return response.result;
+    });
+  }
+
+  transfer(body: TransferRequestBody, { signal, onProgress }: { signal?: AbortSignal; onProgress?: (p: TransferProgress) => void } = {}): Promise<TransferOutput> {
+    return this.submit({ type: 'transfer', id: this.nextId++, ...body }, signal, onProgress).then((response) => {
+      if (response.type !== 'transferred') throw new RegradeError('internal', 'regrade: unexpected worker response');
       return response.result;
     });
   }
@@ -35,10 +61,10 @@ export class SolverClient {
     this.running = null;
   }
 
-  private submit(request: SolverRequest, signal?: AbortSignal): Promise<SolverResponse> {
+  private submit(request: SolverRequest, signal?: AbortSignal, onProgress?: (p: TransferProgress) => void): Promise<SolverResponse> {
     return new Promise((resolve, reject) => {
       if (signal?.aborted) return reject(new RegradeError('cancelled', 'regrade: job cancelled'));
-      const job: Job = { request, resolve, reject, signal };
+      const job: Job = { request, resolve, reject, signal, onProgress };
       signal?.addEventListener('abort', () => this.cancel(job), { once: true });
       this.queue.push(job);
       this.pump();
@@ -48,6 +74,7 @@ export class SolverClient {
   private cancel(job: Job): void {
     const queued = this.queue.indexOf(job);
     if (queued >= 0) this.queue.splice(queued, 1);
+    else if (this.running !== job) return; // already finished
     if (this.running === job) {
       this.stopWorker();
       this.running = null;
@@ -57,11 +84,22 @@ export class SolverClient {
   }
 
   private pump(): void {
-    if (this.running || this.queue.length === 0) return;
-    const job = this.queue.shift()!;
+    if (this.running) return;
+    const job = this.queue.shift();
+    if (!job) return this.armIdleTimer();
+    if (this.idleTimer) clearTimeout(this.idleTimer);
     this.running = job;
     const worker = this.ensureWorker();
-    worker.postMessage(job.request, 'bytes' in job.request ? [job.request.bytes] : []);
+    worker.postMessage(job.request, transferables(job.request));
+  }
+
+  private armIdleTimer(): void {
+    const timeout = this.options.idleTimeoutMs ?? 0;
+    if (!timeout || !this.worker) return;
+    if (this.idleTimer) clearTimeout(this.idleTimer);
+    this.idleTimer = setTimeout(() => {
+      if (!this.running && this.queue.length === 0) this.stopWorker();
+    }, timeout);
   }
 
   private ensureWorker(): Worker {
@@ -69,12 +107,17 @@ export class SolverClient {
     const worker = this.createWorker();
     worker.onmessage = (event: MessageEvent<SolverResponse>) => {
       const job = this.running;
-      if (!job || job.request.id !== event.data.id) return;
+      const message = event.data;
+      if (!job || job.request.id !== message.id) return;
+      if (message.type === 'progress') {
+        job.onProgress?.(message.progress);
+        return;
+      }
       this.running = null;
       // After a panic the wasm instance is unusable: the next job gets a fresh worker.
-      if (event.data.type === 'error' && event.data.code === 'panic') this.stopWorker();
-      if (event.data.type === 'error') job.reject(new RegradeError(event.data.code, event.data.message));
-      else job.resolve(event.data);
+      if (message.type === 'error' && message.code === 'panic') this.stopWorker();
+      if (message.type === 'error') job.reject(new RegradeError(message.code, message.message));
+      else job.resolve(message);
       this.pump();
     };
     worker.onerror = (event) => {

@@ -21,14 +21,61 @@ export interface Inspection {
   meshes: MeshInfo[];
 }
 
-export type SolverRequest = { type: 'inspect'; id: number; bytes: ArrayBuffer };
+/** One progress report of a transfer (see `transferGarment` in crates/wasm). */
+export interface TransferProgress {
+  phase: 'prepare' | 'reference_points' | 'proportional_scaling' | 'optimisation' | 'collisions' | 'done' | 'patterns';
+  layer: number;
+  layerCount: number;
+  iteration?: number;
+  collisionStep?: number;
+  collisionsLeft?: number;
+  energy?: { shape: number; relativeLocation: number; fit: number; total: number };
+  /** The current layer's positions (metres, the garment's own vertex order). Attached at
+   * most every `positionsIntervalMs`, and always to the last report of a phase. */
+  positions?: Float32Array;
+}
+
+export interface TransferRequestBody {
+  source: ArrayBuffer;
+  target: ArrayBuffer;
+  garments: ArrayBuffer[];
+  /** JobOptions as JSON (see the README). */
+  options: Record<string, unknown>;
+  /** Minimum time between two progress reports that carry positions, ms (0: every one). */
+  positionsIntervalMs: number;
+}
+
+export interface TransferOutput {
+  glb: Uint8Array;
+  svg?: string;
+  /** The report, as `regrade transfer --report` writes it. */
+  report: Record<string, unknown> & { garments: Record<string, unknown>[] };
+}
+
+export type SolverRequest =
+  | { type: 'inspect'; id: number; bytes: ArrayBuffer }
+  | ({ type: 'transfer'; id: number } & TransferRequestBody);
 
 export type SolverResponse =
   | { type: 'inspected'; id: number; result: Inspection }
+  | { type: 'progress'; id: number; progress: TransferProgress }
+  | { type: 'transferred'; id: number; result: TransferOutput }
   | { type: 'error'; id: number; code: RegradeErrorCode; message: string };
 
-/** The buffers of a response that can be transferred rather than copied. */
-export function transferables(response: SolverResponse): Transferable[] {
-  if (response.type !== 'inspected') return [];
-  return response.result.meshes.flatMap((m) => [m.positions.buffer, m.indices.buffer]);
+/** The buffers of a message that can be transferred rather than copied. */
+export function transferables(message: SolverResponse | SolverRequest): Transferable[] {
+  switch (message.type) {
+    case 'inspected':
+      return message.result.meshes.flatMap((m) => [m.positions.buffer, m.indices.buffer]);
+    case 'progress':
+      return message.progress.positions ? [message.progress.positions.buffer] : [];
+    case 'transferred':
+      return [message.result.glb.buffer];
+    case 'inspect':
+      return [message.bytes];
+    case 'transfer':
+      return [message.source, message.target, ...message.garments];
+    default:
+      return [];
+  }
 }

@@ -3,10 +3,21 @@
 
 import { loadRaw } from './raw';
 import { toRegradeError } from './errors';
-import { transferables, type Inspection, type SolverRequest, type SolverResponse } from './protocol';
+import {
+  transferables,
+  type Inspection,
+  type SolverRequest,
+  type SolverResponse,
+  type TransferOutput,
+  type TransferProgress,
+  type TransferRequestBody,
+} from './protocol';
+
+type WasmSource = BufferSource | WebAssembly.Module;
+const now = () => (typeof performance !== 'undefined' ? performance.now() : Date.now());
 
 /** Reads a glTF file's meshes with their measures. */
-export async function inspect(bytes: ArrayBuffer | Uint8Array, wasmModule?: BufferSource | WebAssembly.Module): Promise<Inspection> {
+export async function inspect(bytes: ArrayBuffer | Uint8Array, wasmModule?: WasmSource): Promise<Inspection> {
   const raw = await loadRaw(wasmModule);
   try {
     return raw.inspectGltf(bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes)) as Inspection;
@@ -15,24 +26,65 @@ export async function inspect(bytes: ArrayBuffer | Uint8Array, wasmModule?: Buff
   }
 }
 
+/**
+ * Runs one transfer in this thread. `onProgress` gets every report (positions attached at
+ * most every `positionsIntervalMs`, and always on the last report before a phase change);
+ * returning `false` cancels.
+ */
+export async function transfer(
+  request: TransferRequestBody,
+  onProgress?: (progress: TransferProgress) => boolean | void,
+  wasmModule?: WasmSource,
+): Promise<TransferOutput> {
+  const raw = await loadRaw(wasmModule);
+  let lastPositionsAt = -Infinity;
+  const callback = onProgress
+    ? (progress: TransferProgress) => {
+        const t = now();
+        const changing = progress.phase === 'done' || progress.phase === 'patterns' || progress.phase === 'collisions';
+        if (progress.positions && !changing && t - lastPositionsAt < request.positionsIntervalMs) delete progress.positions;
+        else if (progress.positions) lastPositionsAt = t;
+        return onProgress(progress) !== false;
+      }
+    : undefined;
+  try {
+    const result = raw.transferGarment(
+      new Uint8Array(request.source),
+      new Uint8Array(request.target),
+      request.garments.map((g) => new Uint8Array(g)),
+      JSON.stringify(request.options ?? {}),
+      callback,
+      now,
+    ) as { glb: Uint8Array; svg?: string; report: string };
+    return { glb: result.glb, svg: result.svg, report: JSON.parse(result.report) };
+  } catch (error) {
+    throw toRegradeError(error, () => raw.lastPanicMessage());
+  }
+}
+
 /** Handles one request; never throws (errors become an `error` response). */
-export async function handle(request: SolverRequest): Promise<SolverResponse> {
+export async function handle(request: SolverRequest, post: (response: SolverResponse) => void): Promise<void> {
   try {
     switch (request.type) {
       case 'inspect':
-        return { type: 'inspected', id: request.id, result: await inspect(request.bytes) };
+        post({ type: 'inspected', id: request.id, result: await inspect(request.bytes) });
+        return;
+      case 'transfer': {
+        const result = await transfer(request, (progress) => post({ type: 'progress', id: request.id, progress }));
+        post({ type: 'transferred', id: request.id, result });
+        return;
+      }
     }
   } catch (error) {
     const e = toRegradeError(error);
-    return { type: 'error', id: request.id, code: e.code, message: e.message };
+    post({ type: 'error', id: request.id, code: e.code, message: e.message });
   }
 }
 
 declare const WorkerGlobalScope: { new (): unknown } | undefined;
 if (typeof WorkerGlobalScope !== 'undefined' && self instanceof WorkerGlobalScope) {
   const scope = self as unknown as DedicatedWorkerGlobalScope;
-  scope.onmessage = async (event: MessageEvent<SolverRequest>) => {
-    const response = await handle(event.data);
-    scope.postMessage(response, transferables(response));
+  scope.onmessage = (event: MessageEvent<SolverRequest>) => {
+    void handle(event.data, (response) => scope.postMessage(response, transferables(response)));
   };
 }

@@ -129,7 +129,7 @@ fn transfer(args: &[String]) -> Result<(), Failure> {
     let output = run_job(&input, &options, &mut |p| {
         if !quiet {
             let line = match p {
-                JobProgress::Transfer(t) => format!("layer {}/{}: {}", t.layer + 1, t.layer_count, t.phase.name()),
+                JobProgress::Transfer { progress: t, .. } => format!("layer {}/{}: {}", t.layer + 1, t.layer_count, t.phase.name()),
                 JobProgress::Patterns { garment, garment_count } => format!("patterns {}/{}", garment + 1, garment_count),
             };
             if line != last_phase {

@@ -15,6 +15,7 @@ use std::ops::ControlFlow;
 use glam::Vec3;
 use regrade_core::patterns::{grade_patterns, GradedPatterns};
 use regrade_core::transfer::{transfer, Progress, TransferResult};
+use regrade_core::mesh::weld;
 use regrade_core::Garment;
 
 pub use error::JobError;
@@ -46,7 +47,9 @@ pub struct JobOutput {
 /// Progress of a job: the transfer's own progress, then one step per graded garment.
 #[derive(Clone, Copy, Debug)]
 pub enum JobProgress<'a> {
-    Transfer(&'a Progress<'a>),
+    /// `garment_positions` are the current layer's positions in the garment's own vertex
+    /// order (the order of its glTF mesh), ready to display.
+    Transfer { progress: &'a Progress<'a>, garment_positions: &'a [Vec3] },
     Patterns { garment: usize, garment_count: usize },
 }
 
@@ -71,11 +74,21 @@ pub fn run_job(
     }
     layers::order_inner_to_outer(&mut garments, &source.character.body);
     let layer_inputs: Vec<Garment> = garments.iter().map(|g| g.garment.clone()).collect();
+    // The same welding as the transfer's, to hand out positions in each garment's own order.
+    let weld_maps: Vec<Vec<u32>> =
+        layer_inputs.iter().map(|g| weld(&g.mesh, g.uv.as_deref(), options.transfer.weld_tolerance).welded_from).collect();
+    let mut display: Vec<Vec3> = Vec::new();
 
     let result: TransferResult = {
         let mut transfer_options = options.transfer.clone();
         transfer_options.optimise = options.method == Method::Regrade;
-        transfer(&source.character, &target.character, &layer_inputs, &transfer_options, &mut |p| progress(&JobProgress::Transfer(p)))?
+        transfer(&source.character, &target.character, &layer_inputs, &transfer_options, &mut |p| {
+            display.clear();
+            if let Some(map) = weld_maps.get(p.layer).filter(|m| m.iter().all(|&w| (w as usize) < p.positions.len())) {
+                display.extend(map.iter().map(|&w| p.positions[w as usize]));
+            }
+            progress(&JobProgress::Transfer { progress: p, garment_positions: &display })
+        })?
     };
     // Baselines replace the positions of every layer for their method, and are measured
     // beside the method's own result in the report.

@@ -1,0 +1,101 @@
+//! `transferGarment`: one whole Regrade job (`regrade-job`) from GLB bytes to the graded
+//! GLB, the SVG patterns and the report, with a progress callback.
+
+use std::ops::ControlFlow;
+
+use js_sys::{Array, Float32Array, Function, Object, Reflect, Uint8Array};
+use regrade_job::{run_job, JobInput, JobOptions, JobProgress};
+use wasm_bindgen::prelude::*;
+
+use crate::errors::coded_error;
+
+fn set(object: &Object, key: &str, value: impl Into<JsValue>) {
+    let _ = Reflect::set(object, &JsValue::from_str(key), &value.into());
+}
+
+fn progress_object(p: &JobProgress<'_>) -> Object {
+    let o = Object::new();
+    match p {
+        JobProgress::Transfer { progress, garment_positions } => {
+            set(&o, "phase", progress.phase.name());
+            set(&o, "layer", progress.layer as u32);
+            set(&o, "layerCount", progress.layer_count as u32);
+            set(&o, "iteration", progress.iteration as u32);
+            set(&o, "collisionStep", progress.collision_step as u32);
+            set(&o, "collisionsLeft", progress.collisions_left as u32);
+            let energy = Object::new();
+            set(&energy, "shape", progress.energy.shape);
+            set(&energy, "relativeLocation", progress.energy.relative_location);
+            set(&energy, "fit", progress.energy.fit);
+            set(&energy, "total", progress.energy.total);
+            set(&o, "energy", energy);
+            let flat: Vec<f32> = garment_positions.iter().flat_map(|p| p.to_array()).collect();
+            // A copy owned by JS (never a view into wasm memory): safe to transfer.
+            set(&o, "positions", Float32Array::from(&flat[..]));
+        }
+        JobProgress::Patterns { garment, garment_count } => {
+            set(&o, "phase", "patterns");
+            set(&o, "layer", *garment as u32);
+            set(&o, "layerCount", *garment_count as u32);
+        }
+    }
+    o
+}
+
+/// Runs one transfer. `source` is the dressed source character, `target` the target
+/// character, `garments` an array of further garment GLBs (`Uint8Array`), `options` a JSON
+/// string (see `JobOptions::from_json`; `"{}"` for the defaults). `onProgress`, when given,
+/// is called at every phase change and iteration with `{ phase, layer, layerCount,
+/// iteration, collisionStep, collisionsLeft, energy, positions }`; returning `false` from it
+/// cancels the job. Resolves to `{ glb: Uint8Array, svg?: string, report: string }` (the
+/// report as JSON text). Throws an `Error` with a `code` on failure.
+#[wasm_bindgen(js_name = transferGarment)]
+pub fn transfer_garment(
+    source: &[u8],
+    target: &[u8],
+    garments: Array,
+    options: &str,
+    on_progress: Option<Function>,
+    clock: Option<Function>,
+) -> Result<Object, JsValue> {
+    let options_json: serde_json::Value =
+        serde_json::from_str(if options.trim().is_empty() { "{}" } else { options }).map_err(|e| coded_error("bad_option", &format!("options are not valid JSON: {e}")))?;
+    let mut job_options = JobOptions::from_json(&options_json).map_err(|e| coded_error(e.code(), &e.to_string()))?;
+    if let Some(clock) = clock {
+        CLOCK.with(|c| *c.borrow_mut() = Some(clock));
+        job_options.transfer.clock = Some(js_clock);
+    }
+    let garment_bytes: Vec<Vec<u8>> = garments.iter().map(|g| Uint8Array::new(&g).to_vec()).collect();
+    let garment_refs: Vec<&[u8]> = garment_bytes.iter().map(Vec::as_slice).collect();
+    let input = JobInput { source, target, garments: &garment_refs };
+    let result = run_job(&input, &job_options, &mut |p| {
+        if let Some(callback) = &on_progress {
+            match callback.call1(&JsValue::NULL, &progress_object(p)) {
+                Ok(answer) if answer == JsValue::FALSE => return ControlFlow::Break(()),
+                Err(_) => return ControlFlow::Break(()),
+                _ => {}
+            }
+        }
+        ControlFlow::Continue(())
+    });
+    CLOCK.with(|c| *c.borrow_mut() = None);
+    let output = result.map_err(|e| coded_error(e.code(), &e.to_string()))?;
+    let o = Object::new();
+    set(&o, "glb", Uint8Array::from(&output.glb[..]));
+    if let Some(svg) = output.svg {
+        set(&o, "svg", svg);
+    }
+    set(&o, "report", output.report.to_string());
+    Ok(o)
+}
+
+thread_local! {
+    static CLOCK: std::cell::RefCell<Option<Function>> = const { std::cell::RefCell::new(None) };
+}
+
+/// The caller's clock (milliseconds, e.g. `performance.now`) in seconds.
+fn js_clock() -> f64 {
+    CLOCK.with(|c| {
+        c.borrow().as_ref().and_then(|f| f.call0(&JsValue::NULL).ok()).and_then(|v| v.as_f64()).map_or(0.0, |ms| ms / 1000.0)
+    })
+}

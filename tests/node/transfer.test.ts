@@ -1,0 +1,82 @@
+// The transfer through the embeddable API, headless in node with the real wasm: the
+// shipped source character and MakeHuman's own helper-skirt onto shipped targets.
+import { describe, expect, it } from 'vitest';
+import { transferGarment, RegradeError } from '../../web/lib/index';
+import { parseGlb, readVec3 } from '../support/glb';
+import { publicFile, wasmBytes } from '../support/wasm';
+
+const source = publicFile('characters/woman.glb');
+const skirt = publicFile('baselines/woman/helper-skirt.glb');
+const wasm = wasmBytes();
+
+type Metrics = { penetrating_vertices: number; normal_deviation_all_deg: { mean: number } };
+
+describe('transferGarment (wasm in node)', () => {
+  for (const target of ['man', 'girl', 'fat-man']) {
+    it(`puts the skirt on the ${target} outside the body and closer to the design than the baselines`, async () => {
+      const result = await transferGarment({ source, target: publicFile(`characters/${target}.glb`), garments: [skirt], wasm });
+      const garment = result.report.garments[0] as Metrics & { baselines: Record<string, Metrics>; name: string };
+      expect(garment.name).toBe('helper-skirt');
+      expect(garment.penetrating_vertices).toBe(0);
+      const deviation = garment.normal_deviation_all_deg.mean;
+      expect(deviation).toBeLessThan(garment.baselines.proportional.normal_deviation_all_deg.mean);
+      expect(deviation).toBeLessThan(garment.baselines.skinning.normal_deviation_all_deg.mean);
+      // The graded GLB holds the garment with as many vertices as the source garment.
+      const glb = parseGlb(result.glb);
+      const mesh = glb.json.meshes!.find((m) => m.name === 'helper-skirt')!;
+      expect(glb.json.accessors[mesh.primitives[0].attributes.POSITION].count).toBe(parseGlb(skirt).json.accessors[0].count);
+    });
+  }
+
+  it('reports every iteration in order and its last positions are the result', async () => {
+    const reports: { phase: string; iteration?: number; positions?: Float32Array }[] = [];
+    const result = await transferGarment({
+      source,
+      target: publicFile('characters/man.glb'),
+      garments: [skirt],
+      options: { baselines: false },
+      wasm,
+      onIteration: (p) => reports.push({ phase: p.phase, iteration: p.iteration, positions: p.positions }),
+    });
+    const optimising = reports.filter((r) => r.phase === 'optimisation');
+    expect(optimising.length).toBeGreaterThan(3);
+    for (let i = 1; i < optimising.length; i++) expect(optimising[i].iteration!).toBeGreaterThan(optimising[i - 1].iteration!);
+    const last = reports.filter((r) => r.positions && r.positions.length > 0).at(-1)!.positions!;
+    const glb = parseGlb(result.glb);
+    const mesh = glb.json.meshes!.find((m) => m.name === 'helper-skirt')!;
+    const final = readVec3(glb, mesh.primitives[0].attributes.POSITION);
+    expect(last.length).toBe(final.length);
+    let worst = 0;
+    for (let i = 0; i < final.length; i++) worst = Math.max(worst, Math.abs(final[i] - last[i]));
+    expect(worst).toBeLessThan(1e-6);
+  });
+
+  it('cancels between iterations with the code cancelled, and the next job works', async () => {
+    const controller = new AbortController();
+    const cancelled = await transferGarment({
+      source,
+      target: publicFile('characters/girl.glb'),
+      garments: [skirt],
+      wasm,
+      signal: controller.signal,
+      onIteration: (p) => {
+        if (p.phase === 'optimisation' && (p.iteration ?? 0) >= 2) controller.abort();
+      },
+    }).catch((e) => e);
+    expect(cancelled).toBeInstanceOf(RegradeError);
+    expect(cancelled.code).toBe('cancelled');
+    const next = await transferGarment({ source, target: publicFile('characters/girl.glb'), garments: [skirt], wasm, options: { baselines: false } });
+    expect((next.report.garments[0] as Metrics).penetrating_vertices).toBe(0);
+  });
+
+  it('rejects bad input with the right code', async () => {
+    const notGltf = await transferGarment({ source: new TextEncoder().encode('nope'), target: source, wasm }).catch((e) => e);
+    expect(notGltf.code).toBe('bad_gltf');
+    const noGarment = await transferGarment({ source, target: source, wasm }).catch((e) => e);
+    expect(noGarment.code).toBe('no_garment');
+    const noBody = await transferGarment({ source: skirt, target: source, garments: [skirt], wasm }).catch((e) => e);
+    expect(noBody.code).toBe('no_body');
+    const badOption = await transferGarment({ source, target: source, garments: [skirt], options: { bogus: 1 }, wasm }).catch((e) => e);
+    expect(badOption.code).toBe('bad_option');
+  });
+});

@@ -1,0 +1,75 @@
+// Regrade's embeddable API: the package's main export.
+//
+//   import { transferGarment } from 'regrade';
+//   const { glb, svg, report } = await transferGarment({ source, target });
+//
+// In a browser page the job runs in a Web Worker (the page stays responsive, and
+// `signal` cancels it at once by terminating the worker). In node it runs in the calling
+// thread with the same wasm core; `signal` is then checked between iterations.
+
+import { RegradeError } from '../solver/errors';
+import { SolverClient } from '../solver/client';
+import type { TransferOutput, TransferProgress } from '../solver/protocol';
+
+export { RegradeError } from '../solver/errors';
+export type { RegradeErrorCode } from '../solver/errors';
+export type { TransferOutput, TransferProgress } from '../solver/protocol';
+
+export type Bytes = ArrayBuffer | Uint8Array;
+
+export interface TransferGarmentRequest {
+  /** The dressed source character (`.glb`): its skinned body and the garments it wears. */
+  source: Bytes;
+  /** The target character (`.glb`). */
+  target: Bytes;
+  /** Further garments on the source character, one `.glb` each. */
+  garments?: Bytes[];
+  /** Job options (see the README: method, solver, tight_threshold_cm, …). */
+  options?: Record<string, unknown>;
+  /** Called at every iteration (and phase change) with the current garment positions. */
+  onIteration?: (progress: TransferProgress) => void;
+  /** Cancels the job; the promise rejects with a RegradeError of code `cancelled`. */
+  signal?: AbortSignal;
+  /** Node only: the wasm module's bytes, when not next to this file. */
+  wasm?: BufferSource | WebAssembly.Module;
+}
+
+/** Owned copies: the request's buffers are transferred to the worker, so copy them first. */
+function copy(bytes: Bytes): ArrayBuffer {
+  const view = bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes);
+  return view.slice().buffer as ArrayBuffer;
+}
+
+const inBrowser = typeof window !== 'undefined' && typeof Worker !== 'undefined';
+let client: SolverClient | null = null;
+
+async function nodeWasm(): Promise<Uint8Array> {
+  const { readFile } = await import(/* @vite-ignore */ 'node:fs/promises');
+  return readFile(new URL('../generated/regrade_wasm_bg.wasm', import.meta.url));
+}
+
+/** Transfers the source's garments onto the target. */
+export async function transferGarment(request: TransferGarmentRequest): Promise<TransferOutput> {
+  const body = {
+    source: copy(request.source),
+    target: copy(request.target),
+    garments: (request.garments ?? []).map(copy),
+    options: request.options ?? {},
+    positionsIntervalMs: 0,
+  };
+  if (request.signal?.aborted) throw new RegradeError('cancelled', 'regrade: job cancelled');
+  if (inBrowser) {
+    client ??= new SolverClient(() => new Worker(new URL('../solver/worker.ts', import.meta.url), { type: 'module' }), { idleTimeoutMs: 60_000 });
+    return client.transfer(body, { signal: request.signal, onProgress: request.onIteration });
+  }
+  const { transfer } = await import('../solver/worker');
+  const result = await transfer(
+    body,
+    (progress) => {
+      request.onIteration?.(progress);
+      return !request.signal?.aborted;
+    },
+    request.wasm ?? (await nodeWasm()),
+  );
+  return result;
+}
