@@ -116,7 +116,7 @@ impl Default for TransferOptions {
             regularisation: 1e-6,
             weld_tolerance: 1e-5,
             rigid_alignment: true,
-            rigid_snap_degrees: 2.0,
+            rigid_snap_degrees: 5.0,
             clock: None,
         }
     }
