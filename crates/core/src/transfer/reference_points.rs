@@ -42,11 +42,13 @@ pub struct ReferenceOptions {
     pub single_crossing: bool,
     /// Second reference fades in below this score ratio (≥ 1; 1 disables two references).
     pub tie_ratio: f64,
+    /// k of the arctan blend b(t) ∝ atan(k(t − ½)) (5 in the paper; smaller is smoother).
+    pub blend_steepness: f64,
 }
 
 impl Default for ReferenceOptions {
     fn default() -> Self {
-        Self { sigma: 0.1, candidate_distance_factor: 2.0, single_crossing: true, tie_ratio: 1.25 }
+        Self { sigma: 0.1, candidate_distance_factor: 2.0, single_crossing: true, tie_ratio: 1.25, blend_steepness: 5.0 }
     }
 }
 
@@ -86,10 +88,16 @@ pub struct ReferenceSurface<'a> {
     pub body_triangles: usize,
 }
 
-/// Normalised arctan blend b(t) ∈ [0, 1], b(½) = ½.
+/// Normalised arctan blend b(t) ∈ [0, 1], b(½) = ½, paper steepness 5.
 pub fn blend(t: f64) -> f64 {
-    let k = (2.5f64).atan();
-    ((5.0 * (t - 0.5)).atan() + k) / (2.0 * k)
+    blend_with(t, 5.0)
+}
+
+/// b(t) = (atan(k(t − ½)) + atan(k/2)) / (2 atan(k/2)).
+pub fn blend_with(t: f64, steepness: f64) -> f64 {
+    let k = steepness.max(1e-6);
+    let half = (0.5 * k).atan();
+    ((k * (t - 0.5)).atan() + half) / (2.0 * half)
 }
 
 fn smoothstep(x: f64) -> f64 {
@@ -175,7 +183,7 @@ pub fn reference_points(
                 } else {
                     0.5
                 };
-                let w2 = lambda * blend(t);
+                let w2 = lambda * blend_with(t, options.blend_steepness);
                 refs[0].weight = 1.0 - w2;
                 refs.push(Reference { weight: w2, ..second });
             }
