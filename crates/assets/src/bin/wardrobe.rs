@@ -1,0 +1,124 @@
+//! Regrade's wardrobe: plausible source garments modelled on the shipped source woman
+//! (public/characters/woman.glb), with their sewing patterns, for the transfer demos
+//! (Brouet et al. 2012, Fig. 3 skirt, Fig. 12/13 dress, Fig. 10 layered ruffled skirt).
+//!
+//! Regenerate (deterministic, byte-identical output):
+//!
+//! ```text
+//! cargo run --release -p regrade-assets --bin wardrobe -- --body public/characters/woman.glb --out public/garments
+//! ```
+//!
+//! Pipeline per layer: horizontal convex body sections read as radial functions around a
+//! vertical axis (`section`) → the design's ease and flare profile (`profile`) on a
+//! rows × angles grid (`tube`), pushed out to a clearance with exact closest points and
+//! winding numbers → panels cut at the seam angles and rows (`panels`, `seams`) → each
+//! panel flattened with LSCM + ARAP at true scale, grain line vertical (`flatten`) → GLB
+//! with extras (`output`), and `index.json` listing the garments for the manifest.
+//! The verification of every shipped file lives in `crates/assets/tests/wardrobe.rs`.
+
+#[path = "wardrobe/body.rs"]
+mod body;
+#[path = "wardrobe/error.rs"]
+mod error;
+#[path = "wardrobe/flatten.rs"]
+mod flatten;
+#[path = "wardrobe/glb.rs"]
+mod glb;
+#[path = "wardrobe/garments.rs"]
+mod garments;
+#[path = "wardrobe/output.rs"]
+mod output;
+#[path = "wardrobe/panels.rs"]
+mod panels;
+#[path = "wardrobe/profile.rs"]
+mod profile;
+#[path = "wardrobe/section.rs"]
+mod section;
+#[path = "wardrobe/seams.rs"]
+mod seams;
+#[path = "wardrobe/tube.rs"]
+mod tube;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use serde_json::json;
+
+use error::WardrobeError;
+
+struct Arguments {
+    body: PathBuf,
+    out: PathBuf,
+}
+
+fn arguments() -> Result<Arguments, WardrobeError> {
+    let mut body = None;
+    let mut out = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--body" => body = args.next().map(PathBuf::from),
+            "--out" => out = args.next().map(PathBuf::from),
+            other => return Err(WardrobeError::Arguments(format!("unknown argument {other}; usage: wardrobe --body woman.glb --out dir"))),
+        }
+    }
+    Ok(Arguments {
+        body: body.ok_or_else(|| WardrobeError::Arguments("--body is required".into()))?,
+        out: out.ok_or_else(|| WardrobeError::Arguments("--out is required".into()))?,
+    })
+}
+
+fn run() -> Result<(), WardrobeError> {
+    let args = arguments()?;
+    let io = |path: &std::path::Path| { let p = path.display().to_string(); move |source| WardrobeError::Io { path: p, source } };
+    let bytes = std::fs::read(&args.body).map_err(io(&args.body))?;
+    let body = body::Body::from_glb(&bytes)?;
+    std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
+    let builders: [fn(&body::Body) -> Result<garments::Garment, WardrobeError>; 4] =
+        [garments::a_line_skirt, garments::dress, garments::layered_skirts, garments::flamenco];
+    let mut index = Vec::new();
+    for build in builders {
+        let garment = build(&body)?;
+        let mut meshes = Vec::new();
+        let (mut triangles, mut vertices) = (0, 0);
+        for (k, layer) in garment.layers.iter().enumerate() {
+            let mesh = panels::cut(&layer.tube, &layer.cuts);
+            let flat = flatten::flatten(&mesh)?;
+            for ((name, _, _), s) in mesh.panels.iter().zip(&flat.stretch) {
+                eprintln!("{} {}: L2 {:.5} normalised {:.5} flipped {}", layer.name, name, s.l2, s.l2_normalised, s.flipped);
+            }
+            triangles += mesh.triangles.len();
+            vertices += mesh.positions.len();
+            meshes.push(output::layer_mesh(&garment, k, layer, &mesh, &flat));
+        }
+        let glb = output::write(&garment, meshes)?;
+        let file = format!("{}.glb", garment.id);
+        let path = args.out.join(&file);
+        std::fs::write(&path, &glb).map_err(io(&path))?;
+        eprintln!("wrote {} ({} bytes, {} triangles)", path.display(), glb.len(), triangles);
+        index.push(json!({
+            "id": garment.id,
+            "name": garment.name,
+            "file": format!("garments/{file}"),
+            "character": "woman",
+            "role": "source-garment",
+            "layers": garment.layers.iter().map(|l| l.name.clone()).collect::<Vec<_>>(),
+            "triangles": triangles,
+            "vertices": vertices,
+        }));
+    }
+    let path = args.out.join("index.json");
+    let text = serde_json::to_string_pretty(&json!({ "garments": index }))? + "\n";
+    std::fs::write(&path, text).map_err(io(&path))?;
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{e}");
+            ExitCode::FAILURE
+        }
+    }
+}

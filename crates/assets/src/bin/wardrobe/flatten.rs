@@ -1,0 +1,68 @@
+//! The source sewing pattern of every panel (paper §5.5): LSCM start, ARAP refinement
+//! (`regrade_core::patterns`), then a rigid rotation that puts the grain line (the panel's
+//! vertical centre line, top to bottom) along −V, at true scale in metres. Reports the
+//! Sander L² stretch of the pattern against the 3D panel, plain and normalised.
+
+use glam::{DVec2, DVec3};
+use regrade_core::patterns::arap::{refine_arap, ArapOptions};
+use regrade_core::patterns::lscm::flatten_lscm;
+use regrade_core::patterns::stretch::{l2_stretch, Stretch};
+
+use crate::error::WardrobeError;
+use crate::panels::SplitMesh;
+
+pub struct Flattened {
+    pub uv: Vec<DVec2>,
+    pub stretch: Vec<Stretch>,
+}
+
+pub fn flatten(mesh: &SplitMesh) -> Result<Flattened, WardrobeError> {
+    let mut uv = vec![DVec2::ZERO; mesh.positions.len()];
+    let mut stretch = Vec::new();
+    for (index, (_, vertices, triangles)) in mesh.panels.iter().enumerate() {
+        let p3: Vec<DVec3> = mesh.positions[vertices.clone()].to_vec();
+        let local: Vec<[u32; 3]> =
+            mesh.triangles[triangles.clone()].iter().map(|t| t.map(|v| v - vertices.start as u32)).collect();
+        let mut start = flatten_lscm(&p3, &local, index)?;
+        let signed: f64 = local
+            .iter()
+            .map(|t| (start[t[1] as usize] - start[t[0] as usize]).perp_dot(start[t[2] as usize] - start[t[0] as usize]))
+            .sum();
+        if signed < 0.0 {
+            start.iter_mut().for_each(|p| p.x = -p.x);
+        }
+        let options = ArapOptions { max_iterations: 300, relative_tolerance: 1e-10 };
+        let mut flat = refine_arap(&p3, &local, &start, &options, index)?.uv;
+        // Grain: the mean of the bottom row minus the mean of the top row (the panel's
+        // vertical, hanging direction) is turned to −V; the top row's mean goes to the origin.
+        let mut grain = DVec2::ZERO;
+        let ys: Vec<f64> = p3.iter().map(|p| p.y).collect();
+        let y_max = ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let y_min = ys.iter().cloned().fold(f64::INFINITY, f64::min);
+        let (mut top_sum, mut top_n, mut bottom_sum, mut bottom_n) = (DVec2::ZERO, 0.0, DVec2::ZERO, 0.0);
+        for (i, &y) in ys.iter().enumerate() {
+            if (y - y_max).abs() < 1e-6 {
+                top_sum += flat[i];
+                top_n += 1.0;
+            } else if (y - y_min).abs() < 1e-6 {
+                bottom_sum += flat[i];
+                bottom_n += 1.0;
+            }
+        }
+        if top_n > 0.0 && bottom_n > 0.0 {
+            grain = bottom_sum / bottom_n - top_sum / top_n;
+        }
+        if grain.length() > 0.0 {
+            let angle = (-std::f64::consts::FRAC_PI_2) - grain.y.atan2(grain.x);
+            let (s, c) = angle.sin_cos();
+            let origin = top_sum / top_n.max(1.0);
+            flat.iter_mut().for_each(|p| {
+                let q = *p - origin;
+                *p = DVec2::new(c * q.x - s * q.y, s * q.x + c * q.y);
+            });
+        }
+        stretch.push(l2_stretch(&flat, &p3, &local));
+        uv[vertices.clone()].copy_from_slice(&flat);
+    }
+    Ok(Flattened { uv, stretch })
+}

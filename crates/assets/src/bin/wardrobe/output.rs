@@ -1,0 +1,76 @@
+//! Writes a garment as GLB: one glTF mesh per layer (split at the seams: every panel has its
+//! own vertices), NORMAL (area-weighted over the welded surface, so seams shade smoothly),
+//! TEXCOORD_0 = the sewing pattern in metres, u32 indices, a named material, and mesh extras
+//! naming the garment, its panels (vertex and triangle ranges, measured stretch), its seams,
+//! its layer index and its design numbers.
+
+use std::collections::BTreeMap;
+
+use glam::DVec3;
+use serde_json::{json, Value};
+
+use crate::error::WardrobeError;
+use crate::flatten::Flattened;
+use crate::garments::{Garment, Layer};
+use crate::glb::LayerGlb;
+use crate::panels::SplitMesh;
+
+fn smooth_normals(mesh: &SplitMesh) -> Vec<DVec3> {
+    let mut sum: BTreeMap<(usize, usize), DVec3> = BTreeMap::new();
+    for t in &mesh.triangles {
+        let p = t.map(|v| mesh.positions[v as usize]);
+        let n = (p[1] - p[0]).cross(p[2] - p[0]);
+        for &v in t {
+            *sum.entry(mesh.keys[v as usize]).or_insert(DVec3::ZERO) += n;
+        }
+    }
+    mesh.keys.iter().map(|k| sum.get(k).copied().unwrap_or(DVec3::Y).normalize_or(DVec3::Y)).collect()
+}
+
+pub fn layer_mesh(garment: &Garment, index: usize, layer: &Layer, mesh: &SplitMesh, flat: &Flattened) -> LayerGlb {
+    let panels: Vec<Value> = mesh
+        .panels
+        .iter()
+        .zip(&flat.stretch)
+        .map(|((name, vertices, triangles), s)| {
+            json!({
+                "name": name,
+                "first_vertex": vertices.start,
+                "vertex_count": vertices.len(),
+                "first_triangle": triangles.start,
+                "triangle_count": triangles.len(),
+                "l2_stretch": s.l2,
+                "l2_stretch_normalised": s.l2_normalised,
+            })
+        })
+        .collect();
+    let seams: Vec<Value> = layer.seams.iter().map(|s| json!({ "name": s.name, "panels": s.panels })).collect();
+    LayerGlb {
+        name: layer.name.clone(),
+        positions: mesh.positions.iter().map(|p| p.as_vec3().to_array()).collect(),
+        normals: smooth_normals(mesh).iter().map(|n| n.as_vec3().to_array()).collect(),
+        uvs: flat.uv.iter().map(|p| [p.x as f32, p.y as f32]).collect(),
+        triangles: mesh.triangles.clone(),
+        material_name: layer.material.0.clone(),
+        base_color: layer.material.1,
+        extras: json!({
+            "garment": garment.id,
+            "name": garment.name,
+            "layer": index,
+            "layer_name": layer.name,
+            "panels": panels,
+            "seams": seams,
+            "design": layer.design,
+            "uv_units": "m",
+        }),
+    }
+}
+
+pub fn write(garment: &Garment, meshes: Vec<LayerGlb>) -> Result<Vec<u8>, WardrobeError> {
+    crate::glb::write(
+        &garment.name,
+        "CC0: Regrade wardrobe, modelled on the MakeHuman (anny 0.6.2) source woman",
+        json!({ "garment": garment.id, "character": "woman", "units": "m", "up": "+Y", "forward": "+Z" }),
+        &meshes,
+    )
+}

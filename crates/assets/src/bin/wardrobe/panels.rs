@@ -1,0 +1,63 @@
+//! Cutting a tube into sewing panels: each panel is a grid of rows × columns of the tube,
+//! with its own vertices (split at the seams, as glTF stores a garment with patterns), so
+//! seams are where vertices of two panels coincide in 3D. Triangles are counter-clockwise
+//! seen from outside (normals away from the body); the quad diagonals are mirrored between
+//! her left and right halves so the triangulation itself is mirror symmetric.
+
+use glam::DVec3;
+
+use crate::tube::Tube;
+
+/// A panel of a tube: columns `first_column..=last_column` (may pass N: wraps around) and
+/// rows `first_row..=last_row`.
+#[derive(Clone, Debug)]
+pub struct PanelCut {
+    pub name: String,
+    pub first_column: usize,
+    pub last_column: usize,
+    pub first_row: usize,
+    pub last_row: usize,
+}
+
+/// A garment layer split into panels.
+#[derive(Clone, Debug, Default)]
+pub struct SplitMesh {
+    pub positions: Vec<DVec3>,
+    pub triangles: Vec<[u32; 3]>,
+    /// Grid key (row, column mod N) of every vertex: equal keys weld.
+    pub keys: Vec<(usize, usize)>,
+    /// Per panel: name, vertex range, triangle range.
+    pub panels: Vec<(String, std::ops::Range<usize>, std::ops::Range<usize>)>,
+}
+
+pub fn cut(tube: &Tube, cuts: &[PanelCut]) -> SplitMesh {
+    let mut mesh = SplitMesh::default();
+    let n = tube.columns;
+    for cut in cuts {
+        let first_vertex = mesh.positions.len();
+        let first_triangle = mesh.triangles.len();
+        let width = cut.last_column - cut.first_column + 1;
+        for row in cut.first_row..=cut.last_row {
+            for column in cut.first_column..=cut.last_column {
+                mesh.positions.push(tube.position(row, column));
+                mesh.keys.push((row, column % n));
+            }
+        }
+        let id = |row: usize, column: usize| (first_vertex + (row - cut.first_row) * width + (column - cut.first_column)) as u32;
+        for row in cut.first_row..cut.last_row {
+            for column in cut.first_column..cut.last_column {
+                let (a, b, c, d) = (id(row, column), id(row, column + 1), id(row + 1, column + 1), id(row + 1, column));
+                // Her left half (0 < θ < π) uses diagonal a–c, her right half b–d.
+                if column % n < n / 2 {
+                    mesh.triangles.push([a, c, b]);
+                    mesh.triangles.push([a, d, c]);
+                } else {
+                    mesh.triangles.push([a, d, b]);
+                    mesh.triangles.push([b, d, c]);
+                }
+            }
+        }
+        mesh.panels.push((cut.name.clone(), first_vertex..mesh.positions.len(), first_triangle..mesh.triangles.len()));
+    }
+    mesh
+}
