@@ -1,11 +1,14 @@
-//! Skeletons as glTF gives them (joints with a parent and a rest position) and the bones the
-//! method uses: every parent → child pair (ALGORITHM.md, "Inputs").
+//! Skeletons as glTF gives them (joints with a parent and a rest position), the bones the
+//! method uses (every parent → child pair, ALGORITHM.md "Inputs"), bone frames, and skin
+//! weights for the transferred garment.
 
 mod bones;
 mod frame;
+mod skin_weights;
 
 pub use bones::{Bone, BoneOptions, Bones};
-pub use frame::{BoneFrame, BoneCoordinates};
+pub use frame::{BoneCoordinates, BoneFrame};
+pub use skin_weights::garment_skin_weights;
 
 use glam::Vec3;
 
