@@ -1,10 +1,13 @@
-// The first vertical slice in a real browser: the built app loads the shipped source
-// character, the wasm core in the worker measures it, the page lists the numbers and
-// three.js draws the body.
+// The app in a real browser (Debian's Chromium through playwright-core) against the built
+// app served on localhost: the demo loads, a transfer runs in the worker with the garment
+// updating on screen, the downloads are valid, errors are recoverable, cancel works.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launchBrowser, screenshot, servePreview, type Browser, type Served } from '../support/browser';
 import { parseGlb } from '../support/glb';
 import { manifest, publicFile } from '../support/wasm';
+import validator from 'gltf-validator';
+
+type Log = { text: string; checksum: number | null }[];
 
 describe('the app in Chromium', () => {
   let served: Served;
@@ -12,43 +15,111 @@ describe('the app in Chromium', () => {
   beforeAll(async () => {
     served = await servePreview();
     browser = await launchBrowser();
+    await browser.page.goto(served.url);
+    await browser.page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
   });
   afterAll(async () => {
     await browser?.close();
     await served?.stop();
   });
 
-  it('shows the demo character with the measures computed by the wasm worker', async () => {
+  it('opens on the demo: the source with its garment and the measures computed by the wasm worker', async () => {
     const { page, errors } = browser;
-    await page.goto(served.url);
-    await page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
-    const source = manifest().characters.find((c: { source?: boolean }) => c.source) ?? manifest().characters[0];
+    const source = manifest().characters.find((c: { source?: boolean }) => c.source);
     const glb = parseGlb(publicFile(source.file));
-    const triangles = glb.json.meshes!.map((m) => m.primitives.reduce((n, p) => n + glb.json.accessors[p.indices!].count / 3, 0));
+    const bodyTriangles = glb.json.accessors[glb.json.meshes![0].primitives[0].indices!].count / 3;
     const rows = await page.locator('[data-testid="mesh-summary"] tbody tr').allTextContents();
-    expect(rows).toHaveLength(triangles.length);
-    for (const [i, count] of triangles.entries()) expect(rows[i]).toContain(String(count));
-    await expect(page.locator('[data-testid="error"]').isHidden()).resolves.toBe(true);
-    expect(errors).toEqual([]);
-
-    // three.js drew the body: enough skin-coloured pixels on the canvas.
-    const shot = await screenshot(page, 'demo-loaded');
-    const canvas = page.locator('[data-testid="viewport-canvas"]');
-    const pixels = await canvas.evaluate((element: HTMLCanvasElement) => {
+    expect(rows[0]).toContain('body');
+    expect(rows[0]).toContain(String(bodyTriangles));
+    expect(rows.length).toBeGreaterThan(1); // a garment beside the body
+    expect(await page.locator('[data-testid="target-select"] option').count()).toBeGreaterThanOrEqual(manifest().characters.length - 1);
+    expect(await page.locator('[data-testid="error"]').isHidden()).toBe(true);
+    await screenshot(page, 'demo-loaded');
+    // three.js drew the characters: enough skin-coloured pixels on the canvas.
+    const skinShare = await page.locator('[data-testid="viewport-canvas"]').evaluate((element: HTMLCanvasElement) => {
       const probe = document.createElement('canvas');
       probe.width = element.width;
       probe.height = element.height;
       const context = probe.getContext('2d')!;
       context.drawImage(element, 0, 0);
       const { data } = context.getImageData(0, 0, probe.width, probe.height);
-      // The background and the floor grid are grey-blue (blue ≥ red); the skin material is
-      // warm (red well above blue) under every light.
-      let body = 0;
-      for (let i = 0; i < data.length; i += 4) if (data[i] - data[i + 2] > 25) body++;
-      return body / (data.length / 4);
+      // Background and grid are grey-blue (blue ≥ red); skin is warm (red well above blue).
+      let skin = 0;
+      for (let i = 0; i < data.length; i += 4) if (data[i] - data[i + 2] > 25 && data[i + 1] > data[i + 2]) skin++;
+      return skin / (data.length / 4);
     });
-    expect(shot.byteLength).toBeGreaterThan(1000);
-    // The figure covers a real part of the view (a few percent at least), not a blank frame.
-    expect(pixels).toBeGreaterThan(0.02);
+    expect(skinShare).toBeGreaterThan(0.02);
+    expect(errors).toEqual([]);
+  });
+
+  it('runs the demo transfer with live updates and offers valid downloads', async () => {
+    const { page, errors } = browser;
+    const garmentName = (await page.locator('[data-testid="mesh-summary"] tbody tr').nth(1).getAttribute('data-mesh'))!;
+    await page.evaluate((name) => {
+      const log: Log = [];
+      (window as unknown as { progressLog: Log }).progressLog = log;
+      const target = document.querySelector('[data-testid="progress"]')!;
+      const api = (window as unknown as { regrade: { garmentChecksum(n: string): number | null } }).regrade;
+      new MutationObserver(() => log.push({ text: target.textContent ?? '', checksum: api.garmentChecksum(name) })).observe(target, {
+        childList: true,
+        characterData: true,
+        subtree: true,
+      });
+    }, garmentName);
+    await page.click('[data-testid="transfer-button"]');
+    await page.waitForSelector('body[data-state="running"]');
+    await screenshot(page, 'transfer-running');
+    await page.waitForSelector('body[data-state="done"]', { timeout: 120_000 });
+    await screenshot(page, 'transfer-done');
+    const log = (await page.evaluate(() => (window as unknown as { progressLog: Log }).progressLog)) as Log;
+    const withIteration = log.filter((l) => /iteration \d+/.test(l.text));
+    expect(withIteration.length).toBeGreaterThanOrEqual(3);
+    const checksums = new Set(withIteration.map((l) => l.checksum).filter((c) => c !== null));
+    expect(checksums.size).toBeGreaterThanOrEqual(2); // the garment moved on screen between updates
+
+    const fetchDownload = (testId: string) =>
+      page.evaluate(async (id) => {
+        const href = document.querySelector<HTMLAnchorElement>(`[data-testid="${id}"]`)?.getAttribute('href');
+        if (!href) return null;
+        return [...new Uint8Array(await (await fetch(href)).arrayBuffer())];
+      }, testId);
+    const glb = new Uint8Array((await fetchDownload('download-glb'))!);
+    const validation = await validator.validateBytes(glb);
+    expect(validation.issues.numErrors, JSON.stringify(validation.issues.messages.slice(0, 5))).toBe(0);
+    const report = JSON.parse(new TextDecoder().decode(new Uint8Array((await fetchDownload('download-report'))!)));
+    for (const g of report.garments) expect(g.penetrating_vertices).toBe(0);
+    if (report.garments.some((g: { patterns?: unknown }) => g.patterns)) {
+      const svg = new TextDecoder().decode(new Uint8Array((await fetchDownload('download-svg'))!));
+      expect(svg).toMatch(/<svg[^>]+width="[\d.]+mm"/);
+      expect(svg).toContain('class="sewing-line"');
+    }
+    expect(await page.locator('[data-testid="metrics"] tbody tr').count()).toBeGreaterThanOrEqual(2);
+    expect(errors).toEqual([]);
+  });
+
+  it('shows a readable error for a corrupt file and keeps working', async () => {
+    const { page } = browser;
+    await page.setInputFiles('[data-testid="source-input"]', { name: 'broken.glb', mimeType: 'model/gltf-binary', buffer: Buffer.from('glTF this is not a real file') });
+    await page.waitForSelector('[data-testid="error"]:not([hidden])');
+    expect(await page.locator('[data-testid="error"]').textContent()).toMatch(/broken\.glb.*bad_gltf/);
+    await screenshot(page, 'error-corrupt-file');
+    // The previous source is still loaded: a new target and a transfer still work.
+    await page.selectOption('[data-testid="target-select"]', 'man');
+    await page.waitForFunction(() => !(document.querySelector('[data-testid="transfer-button"]') as HTMLButtonElement).disabled);
+    await page.click('[data-testid="transfer-button"]');
+    await page.waitForSelector('body[data-state="done"]', { timeout: 120_000 });
+  });
+
+  it('cancels a running transfer and runs the next one', async () => {
+    const { page } = browser;
+    await page.selectOption('[data-testid="target-select"]', 'fat-man');
+    await page.waitForFunction(() => !(document.querySelector('[data-testid="transfer-button"]') as HTMLButtonElement).disabled);
+    await page.click('[data-testid="transfer-button"]');
+    await page.waitForSelector('body[data-state="running"]');
+    await page.click('[data-testid="cancel-button"]');
+    await page.waitForSelector('body[data-state="cancelled"]');
+    expect(await page.locator('[data-testid="progress"]').textContent()).toContain('Cancelled');
+    await page.click('[data-testid="transfer-button"]');
+    await page.waitForSelector('body[data-state="done"]', { timeout: 120_000 });
   });
 });

@@ -26,6 +26,8 @@ export interface TransferProgress {
   phase: 'prepare' | 'reference_points' | 'proportional_scaling' | 'optimisation' | 'collisions' | 'done' | 'patterns';
   layer: number;
   layerCount: number;
+  /** Name of the garment of this layer. */
+  garment?: string;
   iteration?: number;
   collisionStep?: number;
   collisionsLeft?: number;

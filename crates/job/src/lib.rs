@@ -49,7 +49,7 @@ pub struct JobOutput {
 pub enum JobProgress<'a> {
     /// `garment_positions` are the current layer's positions in the garment's own vertex
     /// order (the order of its glTF mesh), ready to display.
-    Transfer { progress: &'a Progress<'a>, garment_positions: &'a [Vec3] },
+    Transfer { progress: &'a Progress<'a>, garment_name: &'a str, garment_positions: &'a [Vec3] },
     Patterns { garment: usize, garment_count: usize },
 }
 
@@ -87,7 +87,8 @@ pub fn run_job(
             if let Some(map) = weld_maps.get(p.layer).filter(|m| m.iter().all(|&w| (w as usize) < p.positions.len())) {
                 display.extend(map.iter().map(|&w| p.positions[w as usize]));
             }
-            progress(&JobProgress::Transfer { progress: p, garment_positions: &display })
+            let garment_name = layer_inputs.get(p.layer).map_or("", |g| g.name.as_str());
+            progress(&JobProgress::Transfer { progress: p, garment_name, garment_positions: &display })
         })?
     };
     // Baselines replace the positions of every layer for their method, and are measured

@@ -16,8 +16,9 @@ fn set(object: &Object, key: &str, value: impl Into<JsValue>) {
 fn progress_object(p: &JobProgress<'_>) -> Object {
     let o = Object::new();
     match p {
-        JobProgress::Transfer { progress, garment_positions } => {
+        JobProgress::Transfer { progress, garment_name, garment_positions } => {
             set(&o, "phase", progress.phase.name());
+            set(&o, "garment", *garment_name);
             set(&o, "layer", progress.layer as u32);
             set(&o, "layerCount", progress.layer_count as u32);
             set(&o, "iteration", progress.iteration as u32);
