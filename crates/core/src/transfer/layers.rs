@@ -347,6 +347,13 @@ fn transfer_layer(
         .iter()
         .zip(&scaled)
         .map(|(vr, s)| {
+            if options.blend_frames && vr.refs.len() > 1 {
+                // One frame from the weighted bone point and bone direction.
+                let pb: DVec3 = vr.refs.iter().zip(&s.target_bone_points).map(|(r, &pb)| r.weight * pb).sum();
+                let db: DVec3 = vr.refs.iter().map(|r| r.weight * correspondence.bone_direction(r.bone)).sum();
+                let db = db.normalize_or(correspondence.bone_direction(vr.primary().bone));
+                return vec![Frame::new(s.position, pb, db, 1.0)];
+            }
             vr.refs
                 .iter()
                 .zip(&s.target_bone_points)

@@ -79,6 +79,9 @@ pub struct TransferOptions {
     /// Stop when the relative energy decrease of one iteration is below this.
     pub relative_tolerance: f64,
     pub collisions: CollisionOptions,
+    /// With two references, use one frame built from the weighted bone point and direction
+    /// instead of summing the two frames' forms (default; see `relative_location`).
+    pub blend_frames: bool,
     /// Level-hem remedy (beyond the paper, off by default; see `hem`).
     pub hem: HemOptions,
     /// Run §5 at all; `false` returns the proportional scaling of §4 (a baseline).
@@ -113,6 +116,7 @@ impl Default for TransferOptions {
             collisions: CollisionOptions::default(),
             optimise: true,
             hem: HemOptions::default(),
+            blend_frames: true,
             regularisation: 1e-6,
             weld_tolerance: 1e-5,
             rigid_alignment: true,

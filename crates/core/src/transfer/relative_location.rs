@@ -7,6 +7,17 @@
 //! α_p = `alpha_loose` (0.5) for loose interior vertices, `alpha_strong` (1000) on boundaries,
 //! seams and tight regions (centimetre units, see `transfer`).
 //!
+//! Two references (`TransferOptions::blend_frames`, default on): summing the two frames'
+//! forms, as ALGORITHM.md reads the paper, constrains d_t of *both* bones; between the legs
+//! those two tangents span almost the whole horizontal plane, so the vertex loses the free
+//! distance direction its single-reference neighbours keep, and the surface creases along
+//! the centre front (the V-crease of the prototype). One frame from the blended bone point
+//! Σ w_r p̂_b^r and direction unit(Σ w_r d_b^r) keeps d_q free. Measured on MakeHuman's
+//! helper-skirt (woman → target, mean normal deviation over all triangles, summed → blended):
+//! man 9.36 → 8.04°, fat man 12.42 → 11.30°, girl 5.60 → 3.85°, tall 4.43 → 3.12°, pregnant
+//! 1.89 → 1.95°; centre front between the legs on the man 16.8 → 10.5°; 0 vertices inside in
+//! all cases.
+//!
 //! Notation: `Frame { d_b, d_q, d_t, weight ≙ w_r }`.
 
 use glam::{DMat3, DVec3};
