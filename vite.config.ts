@@ -10,6 +10,12 @@ export default defineConfig({
     emptyOutDir: true,
     target: 'es2022',
     chunkSizeWarningLimit: 1500,
+    rollupOptions: {
+      input: {
+        app: 'web/index.html',
+        'fitting-room': 'web/examples/fitting-room.html',
+      },
+    },
   },
   worker: { format: 'es' },
   server: { fs: { allow: ['..'] } },

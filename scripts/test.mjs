@@ -40,9 +40,9 @@ try {
   stage('cargo test --workspace', () => run('cargo', ['test', '--workspace'], { what: 'cargo test' }));
   stage('core dependency check', checkCoreHasNoWasmBindgen);
   stage('wasm build', () => buildWasm());
+  stage('build: app and library', () => run(node, [join(root, 'scripts', 'build.mjs')], { what: 'npm run build' }));
   stage('typescript check', () => run(node, [bin('typescript', 'bin/tsc'), '-p', 'tsconfig.json'], { what: 'tsc' }));
   stage('vitest: wasm in node', () => run(node, [bin('vitest', 'vitest.mjs'), 'run', '--project', 'node'], { what: 'vitest (node)' }));
-  stage('vite build', () => run(node, [bin('vite', 'bin/vite.js'), 'build', '--logLevel', 'warn'], { what: 'vite build' }));
   stage('vitest: browser tests', () =>
     run(node, [bin('vitest', 'vitest.mjs'), 'run', '--project', 'browser'], { what: 'vitest (browser)' }),
   );

@@ -7,13 +7,13 @@
 // `signal` cancels it at once by terminating the worker). In node it runs in the calling
 // thread with the same wasm core; `signal` is then checked between iterations.
 
-import { RegradeError } from '../solver/errors';
-import { SolverClient } from '../solver/client';
-import type { TransferOutput, TransferProgress } from '../solver/protocol';
+import { RegradeError } from '../solver/errors.js';
+import { SolverClient } from '../solver/client.js';
+import type { TransferOutput, TransferProgress } from '../solver/protocol.js';
 
-export { RegradeError } from '../solver/errors';
-export type { RegradeErrorCode } from '../solver/errors';
-export type { TransferOutput, TransferProgress } from '../solver/protocol';
+export { RegradeError } from '../solver/errors.js';
+export type { RegradeErrorCode } from '../solver/errors.js';
+export type { TransferOutput, TransferProgress } from '../solver/protocol.js';
 
 export type Bytes = ArrayBuffer | Uint8Array;
 
@@ -62,7 +62,7 @@ export async function transferGarment(request: TransferGarmentRequest): Promise<
     client ??= new SolverClient(() => new Worker(new URL('../solver/worker.ts', import.meta.url), { type: 'module' }), { idleTimeoutMs: 60_000 });
     return client.transfer(body, { signal: request.signal, onProgress: request.onIteration });
   }
-  const { transfer } = await import('../solver/worker');
+  const { transfer } = await import('../solver/worker.js');
   const result = await transfer(
     body,
     (progress) => {

@@ -3,7 +3,7 @@
 // (or one whose wasm instance panicked) is replaced the same way. An idle worker can be
 // dropped after `idleTimeoutMs`.
 
-import { RegradeError } from './errors';
+import { RegradeError } from './errors.js';
 import {
   transferables,
   type Inspection,
@@ -12,7 +12,7 @@ import {
   type TransferOutput,
   type TransferProgress,
   type TransferRequestBody,
-} from './protocol';
+} from './protocol.js';
 
 type Job = {
   request: SolverRequest;

@@ -1,6 +1,6 @@
 // The typed message protocol between the page (client.ts) and the solver worker (worker.ts).
 
-import type { RegradeErrorCode } from './errors';
+import type { RegradeErrorCode } from './errors.js';
 
 export interface MeshInfo {
   name: string;

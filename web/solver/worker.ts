@@ -1,8 +1,8 @@
 // The solver worker: a module of plain functions over the wasm core. `onmessage` is
 // attached only when this module runs inside a worker, so node tests call the same code.
 
-import { loadRaw } from './raw';
-import { toRegradeError } from './errors';
+import { loadRaw } from './raw.js';
+import { toRegradeError } from './errors.js';
 import {
   transferables,
   type Inspection,
@@ -11,7 +11,7 @@ import {
   type TransferOutput,
   type TransferProgress,
   type TransferRequestBody,
-} from './protocol';
+} from './protocol.js';
 
 type WasmSource = BufferSource | WebAssembly.Module;
 const now = () => (typeof performance !== 'undefined' ? performance.now() : Date.now());
