@@ -83,6 +83,10 @@ pub struct Collision {
 pub struct CollisionSurface<'a> {
     pub bvh: &'a Bvh,
     pub body_triangles: usize,
+    /// The body alone, for the winding-number backstop (see [`detect`]); `body_sign` = +1
+    /// when its triangles wind outward, −1 otherwise.
+    pub body: Option<&'a Bvh>,
+    pub body_sign: f64,
 }
 
 /// Tests one vertex; returns the resolved target if it collides.
@@ -165,6 +169,12 @@ fn layer_only(
 }
 
 /// All colliding vertices, highest first.
+///
+/// Backstop beyond the paper: the bone ray only sees the skin in its own direction ("in
+/// theory the garment can intersect other areas on the skin", §5.3); on MakeHuman's tights
+/// one vertex between the legs of the tall woman entered the other thigh unseen. When the
+/// rays find nothing, vertices whose body winding number exceeds ½ are collisions too,
+/// resolved to their closest body point pushed 2ε out along that triangle's outward normal.
 pub fn detect(x: &[DVec3], bone_points: &[DVec3], surface: &CollisionSurface<'_>, margin: f64, up: DVec3) -> Vec<Collision> {
     let mut hits = Vec::new();
     let mut out: Vec<Collision> = x
@@ -175,8 +185,30 @@ pub fn detect(x: &[DVec3], bone_points: &[DVec3], surface: &CollisionSurface<'_>
             test_vertex(p, b, surface, margin, &mut hits).map(|resolved| Collision { vertex: v, height: p.dot(up), resolved })
         })
         .collect();
+    // The winding pass is the expensive one: run it only once the rays see nothing.
+    if out.is_empty() {
+        if let Some(body) = surface.body {
+            out = x
+                .iter()
+                .enumerate()
+                .filter_map(|(v, &p)| {
+                    inside_backstop(p, body, surface.body_sign, margin).map(|resolved| Collision { vertex: v, height: p.dot(up), resolved })
+                })
+                .collect();
+        }
+    }
     out.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
     out
+}
+
+fn inside_backstop(p: DVec3, body: &Bvh, sign: f64, margin: f64) -> Option<DVec3> {
+    if body.winding_number(p, 2.0) * sign <= 0.5 {
+        return None;
+    }
+    let cp = body.closest_point(p)?;
+    let [a, b, c] = body.corners(cp.triangle as usize);
+    let n = (b - a).cross(c - a).normalize_or_zero() * sign;
+    Some(cp.point + n * (2.0 * margin))
 }
 
 /// The highest triangle adjacent to `vertex` (by centroid height), preferring one not yet in F.
@@ -210,7 +242,7 @@ mod tests {
         let (positions, triangles) = uv_sphere(10.0, 32, 24);
         let n = triangles.len();
         let bvh = Bvh::new(positions, triangles);
-        let surface = CollisionSurface { bvh: &bvh, body_triangles: n };
+        let surface = CollisionSurface { bvh: &bvh, body_triangles: n, body: None, body_sign: 1.0 };
         let mut hits = Vec::new();
         let inside = DVec3::new(9.0, 0.5, 0.3);
         let r = test_vertex(inside, DVec3::ZERO, &surface, 0.3, &mut hits).expect("collides");

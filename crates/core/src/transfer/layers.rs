@@ -407,7 +407,33 @@ fn transfer_layer(
     timings.optimisation = t4 - t3;
 
     // §5.3
-    let collision_surface = CollisionSurface { bvh: &target_bvh, body_triangles: surfaces.target_body_triangles };
+    let body_vertices = surfaces.target_triangles[..surfaces.target_body_triangles]
+        .iter()
+        .flat_map(|t| t.iter().copied())
+        .max()
+        .map_or(0, |m| m as usize + 1);
+    let target_body_bvh = Bvh::new(
+        surfaces.target_positions[..body_vertices].to_vec(),
+        surfaces.target_triangles[..surfaces.target_body_triangles].to_vec(),
+    );
+    let body_sign = if target_body_bvh.winding_number(DVec3::splat(1e9), 2.0).abs() < 0.5 {
+        // Orientation from the signed volume of the body.
+        let volume: f64 = (0..target_body_bvh.triangles.len())
+            .map(|t| {
+                let [a, b, c] = target_body_bvh.corners(t);
+                a.dot(b.cross(c))
+            })
+            .sum();
+        if volume < 0.0 { -1.0 } else { 1.0 }
+    } else {
+        1.0
+    };
+    let collision_surface = CollisionSurface {
+        bvh: &target_bvh,
+        body_triangles: surfaces.target_body_triangles,
+        body: Some(&target_body_bvh),
+        body_sign,
+    };
     let margin = options.collisions.margin_cm;
     let mut steps = 0;
     let mut resolved = 0;
