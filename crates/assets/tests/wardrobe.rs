@@ -199,7 +199,7 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
     let clearance = offset.iter().cloned().fold(f64::INFINITY, f64::min);
     assert_eq!(inside, 0, "{file}/{name}: vertices inside the body");
     assert!(clearance >= 0.002, "{file}/{name}: clearance {clearance} m");
-    // Where the skin is near (≤ 10 cm) the normal points away from it; everywhere it points
+    // Where the skin is near (≤ 10 cm) the normal points away from it; farther out it points
     // away from the layer's vertical axis (a hem around the ankles is nearest to the feet).
     let axis_z = positions.iter().map(|p| p.z).sum::<f64>() / positions.len() as f64;
     let mut inward = 0;
@@ -209,7 +209,8 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
         let centroid = (p[0] + p[1] + p[2]) / 3.0;
         let skin = body.bvh.closest_point(centroid).map(|c| c.point).unwrap_or(DVec3::ZERO);
         let radial = DVec3::new(centroid.x, 0.0, centroid.z - axis_z);
-        if (skin.distance(centroid) <= 0.10 && n.dot(centroid - skin) <= 0.0) || n.dot(radial) <= 0.0 {
+        let away = if skin.distance(centroid) <= 0.10 { n.dot(centroid - skin) } else { n.dot(radial) };
+        if away <= 0.0 {
             inward += 1;
         }
     }
@@ -233,6 +234,17 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
             assert!(median <= m, "{file}/{name}: tight median offset {median} m above {m} m");
         }
         tight_report += &format!(" tight[{} .. {:.1} mm, median {:.1} mm, max {:.1} mm]", values.len(), values[0] * 1e3, median * 1e3, max * 1e3);
+    }
+
+    for loose in design["loose"].as_array().into_iter().flatten() {
+        let wanted: Vec<usize> = loose["panels"].as_array().into_iter().flatten().map(|p| index_of(p.as_str().unwrap_or(""))).collect();
+        let mut values: Vec<f64> = (0..positions.len()).filter(|&v| wanted.contains(&panel_of_vertex[v])).map(|v| offset[v]).collect();
+        values.sort_by(f64::total_cmp);
+        assert!(!values.is_empty(), "{file}/{name}: loose panels without vertices");
+        let median = values[values.len() / 2];
+        let wanted_median = loose["median_offset_min_m"].as_f64().unwrap_or(0.0);
+        assert!(median >= wanted_median, "{file}/{name}: loose median offset {median} m below {wanted_median} m");
+        tight_report += &format!(" loose[median {:.1} mm]", median * 1e3);
     }
 
     // The hem: the lowest boundary loop, level, at the design's height.

@@ -36,6 +36,8 @@ mod profile;
 mod section;
 #[path = "wardrobe/seams.rs"]
 mod seams;
+#[path = "wardrobe/tunic.rs"]
+mod tunic;
 #[path = "wardrobe/tube.rs"]
 mod tube;
 
@@ -74,15 +76,18 @@ fn run() -> Result<(), WardrobeError> {
     let bytes = std::fs::read(&args.body).map_err(io(&args.body))?;
     let body = body::Body::from_glb(&bytes)?;
     std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
-    let builders: [fn(&body::Body) -> Result<garments::Garment, WardrobeError>; 4] =
-        [garments::a_line_skirt, garments::dress, garments::layered_skirts, garments::flamenco];
+    let builders: [fn(&body::Body) -> Result<garments::Garment, WardrobeError>; 5] =
+        [garments::a_line_skirt, garments::dress, tunic::tunic, garments::layered_skirts, garments::flamenco];
     let mut index = Vec::new();
     for build in builders {
         let garment = build(&body)?;
         let mut meshes = Vec::new();
         let (mut triangles, mut vertices) = (0, 0);
         for (k, layer) in garment.layers.iter().enumerate() {
-            let mesh = panels::cut(&layer.tube, &layer.cuts);
+            let mut mesh = panels::cut(&layer.tube, &layer.cuts);
+            for extra in &layer.extra_panels {
+                mesh.push_grid(extra);
+            }
             let flat = flatten::flatten(&mesh)?;
             for ((name, _, _), s) in mesh.panels.iter().zip(&flat.stretch) {
                 eprintln!("{} {}: L2 {:.5} normalised {:.5} flipped {}", layer.name, name, s.l2, s.l2_normalised, s.flipped);

@@ -27,6 +27,8 @@ pub struct Body {
     pub joints: BTreeMap<String, DVec3>,
     /// Per body triangle: its dominant skin joint is an arm, hand or finger joint.
     pub arm_triangle: Vec<bool>,
+    /// Per body triangle: its dominant skin joint is the head.
+    pub head_triangle: Vec<bool>,
 }
 
 /// The JSON chunk of a GLB (the scene extras are not exposed by `regrade_formats`).
@@ -72,21 +74,25 @@ impl Body {
         };
         let weights = character.skin_weights.as_ref().ok_or_else(|| WardrobeError::Body("skin weights".into()))?;
         let names: Vec<&str> = character.skeleton.joints.iter().map(|j| j.name.as_str()).collect();
-        let arm_vertex: Vec<bool> = weights
+        let dominant: Vec<Option<&str>> = weights
             .iter()
-            .map(|w| {
-                let best = w.iter().max_by(|a, b| a.1.total_cmp(&b.1)).map(|x| x.0 as usize);
-                best.and_then(|j| names.get(j)).is_some_and(|n| is_arm_joint(n))
-            })
+            .map(|w| w.iter().max_by(|a, b| a.1.total_cmp(&b.1)).and_then(|x| names.get(x.0 as usize).copied()))
             .collect();
+        let arm_vertex: Vec<bool> = dominant.iter().map(|n| n.is_some_and(is_arm_joint)).collect();
+        let head_vertex: Vec<bool> = dominant.iter().map(|n| *n == Some("head")).collect();
         let mesh = &character.body;
         let arm_triangle = mesh
             .triangles
             .iter()
             .map(|t| t.iter().any(|&v| arm_vertex.get(v as usize).copied().unwrap_or(false)))
             .collect();
+        let head_triangle = mesh
+            .triangles
+            .iter()
+            .map(|t| t.iter().any(|&v| head_vertex.get(v as usize).copied().unwrap_or(false)))
+            .collect();
         let bvh = Bvh::new(mesh.positions.iter().map(|p| p.as_dvec3()).collect(), mesh.triangles.clone());
-        Ok(Body { bvh, levels, joints, arm_triangle })
+        Ok(Body { bvh, levels, joints, arm_triangle, head_triangle })
     }
 
     /// Distance from p to the skin and whether p is inside (generalized winding number).

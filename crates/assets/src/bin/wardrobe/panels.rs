@@ -30,6 +30,44 @@ pub struct SplitMesh {
     pub panels: Vec<(String, std::ops::Range<usize>, std::ops::Range<usize>)>,
 }
 
+/// A panel given directly as a grid of points (rows × columns) with weld keys; `flip`
+/// reverses the winding (for grids whose natural order faces the body).
+#[derive(Clone, Debug)]
+pub struct GridPanel {
+    pub name: String,
+    pub points: Vec<Vec<DVec3>>,
+    pub keys: Vec<Vec<(usize, usize)>>,
+    pub flip: bool,
+}
+
+impl SplitMesh {
+    pub fn push_grid(&mut self, panel: &GridPanel) {
+        let first_vertex = self.positions.len();
+        let first_triangle = self.triangles.len();
+        let rows = panel.points.len();
+        let width = panel.points.first().map_or(0, |r| r.len());
+        for (row, keys) in panel.points.iter().zip(&panel.keys) {
+            self.positions.extend(row.iter().copied());
+            self.keys.extend(keys.iter().copied());
+        }
+        let id = |r: usize, c: usize| (first_vertex + r * width + c) as u32;
+        for r in 0..rows.saturating_sub(1) {
+            for c in 0..width.saturating_sub(1) {
+                let (a, b, cc, d) = (id(r, c), id(r, c + 1), id(r + 1, c + 1), id(r + 1, c));
+                let (t1, t2) = ([a, d, b], [b, d, cc]);
+                if panel.flip {
+                    self.triangles.push([t1[0], t1[2], t1[1]]);
+                    self.triangles.push([t2[0], t2[2], t2[1]]);
+                } else {
+                    self.triangles.push(t1);
+                    self.triangles.push(t2);
+                }
+            }
+        }
+        self.panels.push((panel.name.clone(), first_vertex..self.positions.len(), first_triangle..self.triangles.len()));
+    }
+}
+
 pub fn cut(tube: &Tube, cuts: &[PanelCut]) -> SplitMesh {
     let mut mesh = SplitMesh::default();
     let n = tube.columns;

@@ -1,0 +1,163 @@
+//! A loose sleeveless tunic to below the hips (paper Fig. 5/7): a tube body (front, two
+//! back panels with side and centre back seams) from 3.5 cm under the armpits to the hem,
+//! with 0.8 cm of ease at the top edge growing to 3.5 cm at the waist and hips, plus a strap over each shoulder, sewn to the body's top edge
+//! in front and behind; the gaps between the straps and the side seams are the armholes,
+//! the gap between the straps the scoop neckline.
+//!
+//! A strap column runs in the vertical plane through a front top-edge vertex P_f and its
+//! back partner P_b (same angle from the side): polar coordinates (s, t) around their
+//! midpoint c, s along u = unit(P_f − P_b), t up; its radius over the shoulder is the
+//! convex hull of the body's cut by that plane (arms and head left out) together with
+//! P_f and P_b, plus an ease that vanishes at the ends (so the strap meets the body's top
+//! edge exactly), pushed out to the clearance. Her right strap is the mirror image of her
+//! left one, so the garment is exactly symmetric.
+
+use glam::{DVec2, DVec3};
+use serde_json::json;
+
+use crate::body::Body;
+use crate::error::WardrobeError;
+use crate::garments::{Garment, Layer};
+use crate::panels::{GridPanel, PanelCut};
+use crate::profile::{build, Profile};
+use crate::seams::{derive, Seam};
+use crate::section::{convex_hull, radial};
+
+/// Strap rows over the shoulder (front half + back half).
+const STRAP_ROWS: usize = 32;
+/// Weld-key rows of strap vertices (far from any tube row).
+const STRAP_KEY: usize = 1_000_000;
+
+fn plane_points(body: &Body, c: DVec3, u: DVec3, top: f64) -> Vec<DVec2> {
+    let normal = DVec3::new(u.z, 0.0, -u.x);
+    let mut points = Vec::new();
+    for (t, tri) in body.bvh.triangles.iter().enumerate() {
+        if body.arm_triangle[t] || body.head_triangle[t] {
+            continue;
+        }
+        let p = tri.map(|v| body.bvh.positions[v as usize]);
+        for (a, b) in [(p[0], p[1]), (p[1], p[2]), (p[2], p[0])] {
+            let (da, db) = ((a - c).dot(normal), (b - c).dot(normal));
+            if da * db < 0.0 {
+                let q = a + (b - a) * (da / (da - db));
+                if q.y > c.y && q.y < top {
+                    points.push(DVec2::new((q - c).dot(u), q.y - c.y));
+                }
+            }
+        }
+    }
+    points
+}
+
+pub fn tunic(body: &Body) -> Result<Garment, WardrobeError> {
+    let l = body.levels;
+    let n = 128;
+    let top = l.armpit - 0.035;
+    let hem = l.hip - 0.05;
+    let profile = Profile {
+        breaks: vec![top, hem],
+        step: 0.012,
+        columns: n,
+        ease: vec![(top, 0.008), (l.bust, 0.02), (l.waist, 0.035), (l.hip, 0.035)],
+        flare_from: l.hip,
+        flare_slope: 0.08,
+        ruffle: None,
+        clearance: 0.004,
+    };
+    let (tube, rows) = build(body, &profile, None, "tunic")?;
+    let last = rows[1];
+    let cuts = vec![
+        PanelCut { name: "front".into(), first_column: 3 * n / 4, last_column: n + n / 4, first_row: 0, last_row: last },
+        PanelCut { name: "back-left".into(), first_column: n / 4, last_column: n / 2, first_row: 0, last_row: last },
+        PanelCut { name: "back-right".into(), first_column: n / 2, last_column: 3 * n / 4, first_row: 0, last_row: last },
+    ];
+    let mut seams: Vec<Seam> = derive(&cuts, n, &|_| "seam".into());
+
+    // Her left strap: front columns whose top-edge vertex lies between neck and shoulder.
+    let strap_columns: Vec<usize> = (1..n / 4).filter(|&j| (0.065..=0.125).contains(&tube.position(0, j).x)).collect();
+    if strap_columns.len() < 3 {
+        return Err(WardrobeError::Design { garment: "tunic".into(), reason: "no room for shoulder straps".into() });
+    }
+    let shoulder_top = l.armpit + 0.25;
+    let mut grid: Vec<Vec<DVec3>> = vec![Vec::new(); STRAP_ROWS + 1];
+    for &j in &strap_columns {
+        let (front, back) = (tube.position(0, j), tube.position(0, n / 2 - j));
+        let c = 0.5 * (front + back);
+        let u = (front - back).normalize();
+        let half = front.distance(c);
+        let mut points = plane_points(body, c, u, shoulder_top);
+        points.push(DVec2::new(half, 0.0));
+        points.push(DVec2::new(-half, 0.0));
+        let hull = convex_hull(points);
+        for (i, row) in grid.iter_mut().enumerate() {
+            let phi = std::f64::consts::PI * i as f64 / STRAP_ROWS as f64;
+            let at = |r: f64| c + (u * phi.cos() + DVec3::Y * phi.sin()) * r;
+            if i == 0 || i == STRAP_ROWS {
+                row.push(if i == 0 { front } else { back });
+                continue;
+            }
+            let mut r = radial(&hull, DVec2::ZERO, std::f64::consts::FRAC_PI_2 - phi).unwrap_or(half) + 0.006 * phi.sin().sqrt();
+            for _ in 0..12 {
+                let (d, inside) = body.clearance(at(r));
+                let signed = if inside { -d } else { d };
+                if signed >= 0.004 {
+                    break;
+                }
+                r += 0.004 - signed + 0.0005;
+            }
+            row.push(at(r));
+        }
+    }
+    let half = STRAP_ROWS / 2;
+    let mut extra = Vec::new();
+    for side in 0..2 {
+        let mirror = |p: DVec3| if side == 0 { p } else { DVec3::new(-p.x, p.y, p.z) };
+        let (label, back_panel) = if side == 0 { ("left", "back-left") } else { ("right", "back-right") };
+        let front_column = |j: usize| if side == 0 { j } else { n - j };
+        let back_column = |j: usize| if side == 0 { n / 2 - j } else { n / 2 + j };
+        let key = |i: usize, k: usize| {
+            if i == 0 {
+                (0, front_column(strap_columns[k]))
+            } else if i == STRAP_ROWS {
+                (0, back_column(strap_columns[k]))
+            } else {
+                (STRAP_KEY + side * 1000 + i, k)
+            }
+        };
+        for (part, range) in [("front", 0..=half), ("back", half..=STRAP_ROWS)] {
+            let points: Vec<Vec<DVec3>> = range.clone().map(|i| grid[i].iter().map(|&p| mirror(p)).collect()).collect();
+            let keys: Vec<Vec<(usize, usize)>> = range.clone().map(|i| (0..strap_columns.len()).map(|k| key(i, k)).collect()).collect();
+            // Orientation: the first triangle's normal must point away from the strap's centre line.
+            let (a, b, d) = (points[0][0], points[0][1], points[1][0]);
+            let normal = (d - a).cross(b - a);
+            let c = {
+                let j = strap_columns[0];
+                mirror(0.5 * (tube.position(0, j) + tube.position(0, n / 2 - j)))
+            };
+            let flip = normal.dot(a + d - 2.0 * c) < 0.0;
+            extra.push(GridPanel { name: format!("{label}-strap-{part}"), points, keys, flip });
+        }
+        seams.push(Seam { name: format!("{label} front strap seam"), panels: [format!("{label}-strap-front"), "front".into()] });
+        seams.push(Seam { name: format!("{label} shoulder seam"), panels: [format!("{label}-strap-front"), format!("{label}-strap-back")] });
+        seams.push(Seam { name: format!("{label} back strap seam"), panels: [format!("{label}-strap-back"), back_panel.into()] });
+    }
+    let straps: Vec<String> = extra.iter().map(|p| p.name.clone()).collect();
+    let design = json!({
+        "hem_height_m": hem,
+        "hem_reference": "hip",
+        "neckline": "scoop, between the straps",
+        "armholes": "between the straps and the side seams",
+        "tight": [{ "panels": straps, "height_range_m": [l.armpit + 0.10, shoulder_top], "max_offset_m": 0.02, "median_offset_max_m": 0.012 }],
+        "loose": [{ "panels": ["front", "back-left", "back-right"], "median_offset_min_m": 0.02 }],
+    });
+    let layer = Layer {
+        name: "tunic".into(),
+        tube,
+        cuts,
+        seams,
+        material: ("sage linen".into(), [0.45, 0.55, 0.42, 1.0]),
+        extra_panels: extra,
+        design,
+    };
+    Ok(Garment { id: "tunic".into(), name: "Loose sleeveless tunic to the hips, with shoulder straps".into(), layers: vec![layer] })
+}
