@@ -1,9 +1,14 @@
 // The transfer through the embeddable API, headless in node with the real wasm: the
 // shipped source character and MakeHuman's own helper-skirt onto shipped targets.
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { transferGarment, RegradeError } from '../../web/lib/index';
+import { wasmMemoryBytes } from '../../web/solver/raw';
 import { parseGlb, readVec3 } from '../support/glb';
-import { publicFile, wasmBytes } from '../support/wasm';
+import { publicFile, repoRoot, wasmBytes } from '../support/wasm';
 
 const source = publicFile('characters/woman.glb');
 const skirt = publicFile('baselines/woman/helper-skirt.glb');
@@ -67,6 +72,47 @@ describe('transferGarment (wasm in node)', () => {
     expect(cancelled.code).toBe('cancelled');
     const next = await transferGarment({ source, target: publicFile('characters/girl.glb'), garments: [skirt], wasm, options: { baselines: false } });
     expect((next.report.garments[0] as Metrics).penetrating_vertices).toBe(0);
+  });
+
+  it('gives the same garment as the native command, within 1e-4 m', async () => {
+    const build = spawnSync('cargo', ['build', '-q', '-p', 'regrade-cli'], { cwd: repoRoot, encoding: 'utf8' });
+    expect(build.status, build.stderr).toBe(0);
+    const out = join(mkdtempSync(join(tmpdir(), 'regrade-native-')), 'graded.glb');
+    const native = spawnSync(
+      join(repoRoot, 'target', 'debug', 'regrade'),
+      ['transfer', '--quiet', '--source', 'public/characters/woman.glb', '--target', 'public/characters/pregnant-woman.glb', '--garment', 'public/baselines/woman/helper-skirt.glb', '--out', out],
+      { cwd: repoRoot, encoding: 'utf8' },
+    );
+    expect(native.status, native.stderr).toBe(0);
+    const wasmResult = await transferGarment({
+      source,
+      target: publicFile('characters/pregnant-woman.glb'),
+      garments: [skirt],
+      options: { baselines: false, patterns: false },
+      wasm,
+    });
+    const positions = (bytes: Uint8Array) => {
+      const glb = parseGlb(bytes);
+      const mesh = glb.json.meshes!.find((m) => m.name === 'helper-skirt')!;
+      return readVec3(glb, mesh.primitives[0].attributes.POSITION);
+    };
+    const [a, b] = [positions(new Uint8Array(readFileSync(out))), positions(wasmResult.glb)];
+    expect(a.length).toBe(b.length);
+    let worst = 0;
+    for (let i = 0; i < a.length; i++) worst = Math.max(worst, Math.abs(a[i] - b[i]));
+    expect(worst).toBeLessThan(1e-4);
+  });
+
+  it('does not grow the wasm heap from one job to the next (10 jobs)', async () => {
+    const target = publicFile('characters/tall-thin-woman.glb');
+    const sizes: number[] = [];
+    for (let job = 0; job < 10; job++) {
+      await transferGarment({ source, target, garments: [skirt], wasm });
+      sizes.push(wasmMemoryBytes());
+    }
+    // The first jobs may grow the heap to its working size; after that it must stay.
+    expect(sizes[9]).toBe(sizes[2]);
+    expect(sizes[9]).toBeLessThan(256 * 1024 * 1024);
   });
 
   it('rejects bad input with the right code', async () => {

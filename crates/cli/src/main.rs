@@ -62,6 +62,8 @@ fn parse_transfer(args: &[String]) -> Result<TransferArgs, Failure> {
     let mut i = 0;
     while i < args.len() {
         let flag = args[i].as_str();
+        // Flags take one value unless they are switches.
+        let mut step = 2;
         let value = || args.get(i + 1).cloned().ok_or_else(|| usage(format!("{flag} needs a value")));
         let path = || value().map(PathBuf::from);
         match flag {
@@ -88,11 +90,11 @@ fn parse_transfer(args: &[String]) -> Result<TransferArgs, Failure> {
             }
             "--with-body" => {
                 parsed.options.insert("include_body".into(), true.into());
-                i -= 1;
+                step = 1;
             }
             "--quiet" => {
                 parsed.quiet = true;
-                i -= 1;
+                step = 1;
             }
             "--options" => {
                 let v = value()?;
@@ -103,7 +105,7 @@ fn parse_transfer(args: &[String]) -> Result<TransferArgs, Failure> {
             }
             other => return Err(usage(format!("unknown argument '{other}'"))),
         }
-        i += 2;
+        i += step;
     }
     Ok(parsed)
 }
