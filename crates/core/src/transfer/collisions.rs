@@ -237,6 +237,31 @@ mod tests {
     use super::*;
     use crate::test_support::uv_sphere;
 
+    /// Regression (MakeHuman tights, tall woman): a vertex just inside the *other* thigh is
+    /// invisible to its own bone ray; the winding-number backstop of `detect` catches it.
+    /// (Resolving such vertices along the ray instead, backing out before the other part,
+    /// oscillated in the crotch of the men's tights and left vertices inside.)
+    #[test]
+    fn vertex_just_inside_another_body_part_is_caught_by_the_backstop() {
+        let (p, t) = uv_sphere(5.0, 32, 24);
+        let mut positions: Vec<DVec3> = p.iter().map(|q| *q + DVec3::new(-6.0, 0.0, 0.0)).collect();
+        let mut triangles = t.clone();
+        let base = positions.len() as u32;
+        positions.extend(p.iter().map(|q| *q + DVec3::new(6.0, 0.0, 0.0)));
+        triangles.extend(t.iter().map(|tri| tri.map(|i| i + base)));
+        let n = triangles.len();
+        let bvh = Bvh::new(positions, triangles);
+        let bone = DVec3::new(-6.0, 0.0, 0.0);
+        let x = [DVec3::new(1.1, 0.01, 0.0), DVec3::new(0.0, 0.01, 0.0)];
+        let rays_only = CollisionSurface { bvh: &bvh, body_triangles: n, body: None, body_sign: 1.0 };
+        assert!(detect(&x, &[bone, bone], &rays_only, 0.3, DVec3::Y).is_empty(), "the ray test alone misses it");
+        let with_backstop = CollisionSurface { bvh: &bvh, body_triangles: n, body: Some(&bvh), body_sign: 1.0 };
+        let found = detect(&x, &[bone, bone], &with_backstop, 0.3, DVec3::Y);
+        assert_eq!(found.len(), 1);
+        assert_eq!(found[0].vertex, 0);
+        assert!(!bvh.contains(found[0].resolved), "resolved outside: {}", found[0].resolved);
+    }
+
     #[test]
     fn vertex_inside_a_sphere_collides_and_is_pushed_out() {
         let (positions, triangles) = uv_sphere(10.0, 32, 24);
