@@ -18,7 +18,14 @@
 //! when the number of collisions has not reached a new minimum for `stall_steps` steps
 //! (oscillation check); the remaining count is reported.
 //!
-//! Margin ε = `margin_cm` = 0.3 cm by default.
+//! Margin ε: automatic by default, 0.4 × the garment's own 5 % garment–body distance (its
+//! skin-tight offset, the same statistic as the tight threshold), clamped to [0.5, 3] mm.
+//! ε must stay below the offset of the tight regions, or the fit term's targets count as
+//! collisions and get pushed out: with a fixed 3 mm, MakeHuman's helper-skirt (modelled
+//! ≈ 3.7 mm off the body) lost 0.1–0.4° of normal deviation against 1.5 mm (pregnant 1.95 →
+//! 1.77°, man 8.04 → 7.88°, fat man 11.30 → 11.11°; tights man 10.20 → 9.83°), and 6 mm
+//! doubled it on the pregnant woman (3.89°); 0 vertices inside in all cases.
+//! `auto_margin = false` uses `margin_cm`.
 //!
 //! Default constraint: [`CollisionConstraint::HighestTriangleAtCurrent`]. The paper's
 //! literal reading ([`CollisionConstraint::HighestTriangle`]) pins the new tight triangle's
@@ -59,15 +66,17 @@ pub struct CollisionOptions {
     /// large initial collision front takes fewer re-factorisations. 0 = the paper's fixed
     /// batch (default).
     pub batch_fraction: f64,
-    /// ε in centimetres.
+    /// ε in centimetres when `auto_margin` is off.
     pub margin_cm: f64,
+    /// ε from the garment itself: 0.4 × its 5 % garment–body distance, within [0.05, 0.3] cm.
+    pub auto_margin: bool,
     pub max_steps: usize,
     pub stall_steps: usize,
 }
 
 impl Default for CollisionOptions {
     fn default() -> Self {
-        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, margin_cm: 0.3, max_steps: 400, stall_steps: 40 }
+        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 400, stall_steps: 40 }
     }
 }
 

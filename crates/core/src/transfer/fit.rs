@@ -43,17 +43,25 @@ impl TightThreshold {
     pub fn resolve(&self, distances: &[f64]) -> f64 {
         match *self {
             TightThreshold::Fixed { cm } => cm,
-            TightThreshold::Auto { quantile, factor, slack_cm, max_cm } => {
+            TightThreshold::Auto { quantile: q, factor, slack_cm, max_cm } => {
                 if distances.is_empty() {
                     return 0.0;
                 }
-                let mut d: Vec<f64> = distances.to_vec();
-                let k = ((quantile.clamp(0.0, 1.0) * (d.len() - 1) as f64).round() as usize).min(d.len() - 1);
-                let (_, q, _) = d.select_nth_unstable_by(k, |a, b| a.total_cmp(b));
-                (factor * *q + slack_cm).min(max_cm)
+                (factor * quantile(distances, q) + slack_cm).min(max_cm)
             }
         }
     }
+}
+
+/// The `q`-quantile of `values` (nearest rank), 0 for none.
+pub fn quantile(values: &[f64], q: f64) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let mut d = values.to_vec();
+    let k = ((q.clamp(0.0, 1.0) * (d.len() - 1) as f64).round() as usize).min(d.len() - 1);
+    let (_, v, _) = d.select_nth_unstable_by(k, |a, b| a.total_cmp(b));
+    *v
 }
 
 /// Tight triangles: all three vertices within `threshold` and outward normal up.

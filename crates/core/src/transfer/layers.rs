@@ -434,7 +434,11 @@ fn transfer_layer(
         body: Some(&target_body_bvh),
         body_sign,
     };
-    let margin = options.collisions.margin_cm;
+    let margin = if options.collisions.auto_margin {
+        (0.4 * super::fit::quantile(&distances, 0.05)).clamp(0.05, 0.3)
+    } else {
+        options.collisions.margin_cm
+    };
     let mut steps = 0;
     let mut resolved = 0;
     let mut left = 0;
