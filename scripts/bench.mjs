@@ -1,0 +1,116 @@
+#!/usr/bin/env node
+// `npm run bench [-- --garments a,b --targets x,y --skip-cg --skip-wasm]`: not a test. For
+// each shipped garment × target it runs, in this one process run and on this machine:
+//   - the native `regrade` (release build) with the sparse Cholesky solver, and with CG;
+//   - the same transfer through the wasm core in node (the API users call);
+// and prints a table like the paper's Table 1 (triangles, total and init time, iterations,
+// collisions) with the paper's own figures beside it, the CG/Cholesky and wasm/native time
+// ratios, and the peak wasm memory. Each measurement follows one warm-up run of the same job.
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { root, run } from './setup.mjs';
+
+const args = process.argv.slice(2);
+const option = (name) => {
+  const at = args.indexOf(name);
+  return at >= 0 ? args[at + 1] : undefined;
+};
+const manifest = JSON.parse(readFileSync(join(root, 'public', 'manifest.json'), 'utf8'));
+let garmentIndex = [];
+try {
+  garmentIndex = JSON.parse(readFileSync(join(root, 'public', 'garments', 'index.json'), 'utf8')).garments;
+} catch {
+  garmentIndex = manifest.garments ?? [];
+}
+const allGarments = [
+  { id: 'helper-skirt', file: 'baselines/woman/helper-skirt.glb' },
+  ...garmentIndex.map((g) => ({ id: g.id, file: g.file })),
+];
+const garments = option('--garments') ? allGarments.filter((g) => option('--garments').split(',').includes(g.id)) : allGarments;
+const source = manifest.characters.find((c) => c.source);
+const targets = (option('--targets')?.split(',') ?? manifest.characters.filter((c) => !c.source).map((c) => c.id)).map((id) =>
+  manifest.characters.find((c) => c.id === id),
+);
+
+// The paper's Table 1 (2 GHz Core 2 Duo): model → [triangles, runtime s, init s, iterations, collisions].
+const paper = {
+  'dress:short-stocky-woman': '8178 tris, 61 s (init 15 s), 19 it, 15 coll',
+  'dress:pregnant-woman': '8178 tris, 189 s, 64 it, 57 coll',
+  'dress:man': '8178 tris, 99 s, 34 it, 18 coll',
+  'tunic:pregnant-woman': '9102 tris, 70 s (init 16 s), 23 it, 13 coll',
+  'overall:man': '11631 tris, 181 s (init 19 s), 46 it, 34 coll',
+  'overall:pregnant-woman': '11631 tris, 112 s, 28 it, 18 coll',
+  'flamenco-skirt:girl': '18560 tris, 76 s (init 11 s), 12 it, 5 coll',
+  'layered-skirts:girl': '6274/5979 tris, 11 s/10 s, 5/6 it, 0/2 coll',
+};
+
+run('cargo', ['build', '--release', '-q', '-p', 'regrade-cli'], { what: 'cargo build --release' });
+const regrade = join(root, 'target', 'release', 'regrade');
+const work = mkdtempSync(join(tmpdir(), 'regrade-bench-'));
+
+function native(garment, target, solver) {
+  const report = join(work, 'report.json');
+  const argv = ['transfer', '--quiet', '--source', `public/${source.file}`, '--target', `public/${target.file}`, '--garment', `public/${garment.file}`, '--out', join(work, 'out.glb'), '--report', report, '--solver', solver, '--options', '{"baselines":false}'];
+  const once = () => {
+    const result = spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
+    if (result.status !== 0) throw new Error(`regrade failed: ${result.stderr}`);
+    return JSON.parse(readFileSync(report, 'utf8'));
+  };
+  once(); // warm-up: page cache, allocator
+  return once();
+}
+
+const { transferGarment } = await import(pathToFileURL(join(root, 'dist', 'lib', 'lib', 'index.js')).href).catch(() => {
+  throw new Error('dist/lib is missing: run `npm run build` first');
+});
+const { wasmMemoryBytes } = await import(pathToFileURL(join(root, 'dist', 'lib', 'solver', 'raw.js')).href);
+const file = (f) => readFileSync(join(root, 'public', f));
+
+async function wasm(garment, target) {
+  const request = { source: file(source.file), target: file(target.file), garments: [file(garment.file)], options: { baselines: false } };
+  await transferGarment(request); // warm-up: compiles the module
+  const started = performance.now();
+  const { report } = await transferGarment(request);
+  return { ms: performance.now() - started, report };
+}
+
+const rows = [];
+const fmt = (x, d = 0) => (x === undefined || x === null ? '–' : Number(x).toFixed(d));
+console.log(`\nRegrade benchmark: source ${source.id}; ${garments.length} garments × ${targets.length} targets; machine: ${process.arch}, node ${process.version}\n`);
+const header = '| garment | target | triangles | native total ms | init ms | iterations | collisions | inside | CG ms | CG/Cholesky | wasm ms | wasm/native | paper (Table 1) |';
+console.log(header);
+console.log(header.replace(/[^|]/g, '-'));
+for (const garment of garments) {
+  for (const target of targets) {
+    const cholesky = native(garment, target, 'cholesky');
+    const cg = args.includes('--skip-cg') ? null : native(garment, target, 'cg');
+    const w = args.includes('--skip-wasm') ? null : await wasm(garment, target);
+    const g = cholesky.garments;
+    const sum = (key) => g.reduce((n, x) => n + (x[key] ?? 0), 0);
+    const total = cholesky.timings_ms.total;
+    const row = {
+      garment: garment.id,
+      target: target.id,
+      triangles: g.map((x) => x.triangles).join('/'),
+      total,
+      init: g.reduce((n, x) => n + x.timings_ms.init, 0),
+      iterations: sum('iterations'),
+      collisions: sum('collisions_resolved'),
+      inside: sum('penetrating_vertices'),
+      cg: cg?.timings_ms.total,
+      wasm: w?.ms,
+    };
+    rows.push(row);
+    console.log(
+      `| ${row.garment} | ${row.target} | ${row.triangles} | ${fmt(total)} | ${fmt(row.init)} | ${row.iterations} | ${row.collisions} | ${row.inside} | ${fmt(row.cg)} | ${row.cg ? fmt(row.cg / total, 2) : '–'} | ${fmt(row.wasm)} | ${row.wasm ? fmt(row.wasm / total, 2) : '–'} | ${paper[`${garment.id}:${target.id}`] ?? ''} |`,
+    );
+  }
+}
+if (!args.includes('--skip-wasm')) console.log(`\npeak wasm memory over the run: ${(wasmMemoryBytes() / 2 ** 20).toFixed(1)} MiB`);
+const ratios = rows.filter((r) => r.wasm).map((r) => r.wasm / r.total);
+if (ratios.length) console.log(`wasm/native time ratio: median ${fmt(ratios.sort((a, b) => a - b)[Math.floor(ratios.length / 2)], 2)}, max ${fmt(Math.max(...ratios), 2)}`);
+const cgRatios = rows.filter((r) => r.cg).map((r) => r.cg / r.total);
+if (cgRatios.length) console.log(`CG/Cholesky time ratio: median ${fmt(cgRatios.sort((a, b) => a - b)[Math.floor(cgRatios.length / 2)], 2)}`);
