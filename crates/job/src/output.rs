@@ -3,7 +3,7 @@
 
 use glam::{DVec3, Vec2, Vec3};
 use regrade_core::patterns::GradedPatterns;
-use regrade_core::spatial::Bvh;
+use regrade_core::skeleton::garment_skin_weights;
 use regrade_core::transfer::TransferResult;
 use regrade_core::Character;
 use regrade_formats::svg::{write_patterns_svg, SvgOptions, SvgPanel, SvgSeam};
@@ -28,36 +28,13 @@ fn welded_normals(positions: &[Vec3], triangles: &[[u32; 3]], welded_from: &[u32
     welded_from.iter().map(|&w| sums[w as usize].normalize_or(DVec3::Y).as_vec3()).collect()
 }
 
-/// Skin influences of garment vertices taken from the nearest point of the target body:
-/// the three corners' influences blended by barycentrics, the four largest kept.
-fn transferred_skin(target: &Character, bvh: &Bvh, positions: &[Vec3]) -> Option<GlbSkinWeights> {
-    let weights = target.skin_weights.as_ref()?;
-    let mut out = GlbSkinWeights { joints: Vec::with_capacity(positions.len()), weights: Vec::with_capacity(positions.len()) };
-    for p in positions {
-        let closest = bvh.closest_point(p.as_dvec3())?;
-        let corners = target.body.triangles[closest.triangle as usize];
-        let mut accumulated: Vec<(u16, f32)> = Vec::with_capacity(12);
-        for (k, &v) in corners.iter().enumerate() {
-            for &(joint, w) in &weights[v as usize] {
-                let w = w * closest.barycentric[k] as f32;
-                if w <= 0.0 {
-                    continue;
-                }
-                match accumulated.iter_mut().find(|(j, _)| *j == joint) {
-                    Some(entry) => entry.1 += w,
-                    None => accumulated.push((joint, w)),
-                }
-            }
-        }
-        accumulated.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-        accumulated.resize(4, (0, 0.0));
-        if accumulated[0].1 <= 0.0 {
-            accumulated[0] = (0, 1.0);
-        }
-        out.joints.push(accumulated.iter().map(|a| a.0).collect::<Vec<_>>().try_into().ok()?);
-        out.weights.push(accumulated.iter().map(|a| a.1).collect::<Vec<_>>().try_into().ok()?);
-    }
-    Some(out)
+/// Skin influences for garment vertices from the target body (`skeleton::garment_skin_weights`).
+fn transferred_skin(target: &Character, positions: &[Vec3]) -> Option<GlbSkinWeights> {
+    let weights = garment_skin_weights(&target.body, target.skin_weights.as_ref()?, positions);
+    Some(GlbSkinWeights {
+        joints: weights.iter().map(|w| w.map(|(j, _)| j)).collect(),
+        weights: weights.iter().map(|w| w.map(|(_, w)| w)).collect(),
+    })
 }
 
 fn target_skeleton(target: &DressedCharacter) -> GlbSkeleton {
@@ -75,7 +52,6 @@ pub(crate) fn graded_glb(
     options: &JobOptions,
 ) -> Result<Vec<u8>, JobError> {
     let body = &target.character.body;
-    let bvh = Bvh::new(body.positions.iter().map(|p| p.as_dvec3()).collect(), body.triangles.clone());
     let skinned = target.character.skin_weights.is_some();
     let mut meshes = Vec::new();
     if options.include_body {
@@ -106,7 +82,7 @@ pub(crate) fn graded_glb(
             positions: p.clone(),
             normals: welded_normals(p, &garment.garment.mesh.triangles, &result.layers[index].welded_from),
             uvs,
-            skin: if skinned { transferred_skin(&target.character, &bvh, p) } else { None },
+            skin: if skinned { transferred_skin(&target.character, p) } else { None },
             triangles: garment.garment.mesh.triangles.clone(),
             material: GlbMaterial {
                 name: garment.material.clone().unwrap_or_else(|| format!("{}-fabric", garment.garment.name)),
