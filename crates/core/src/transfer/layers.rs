@@ -258,6 +258,7 @@ pub(super) fn transfer_layers(
         iteration: 0,
         collision_step: 0,
         positions: &[],
+        welded_from: &[],
         energy: EnergyTerms::default(),
         collisions_left: results.iter().map(|r: &LayerResult| r.collisions_left).sum(),
     };
@@ -320,6 +321,7 @@ fn transfer_layer(
             iteration,
             collision_step: step,
             positions: &positions,
+            welded_from: &welded.welded_from,
             energy,
             collisions_left: left,
         })

@@ -162,6 +162,9 @@ pub struct Progress<'a> {
     pub collision_step: usize,
     /// Current welded garment positions of this layer, metres.
     pub positions: &'a [Vec3],
+    /// Original (`Garment::mesh`) vertex → index into `positions`, to show the garment as
+    /// authored: `positions[welded_from[i]]` is vertex i.
+    pub welded_from: &'a [u32],
     pub energy: EnergyTerms,
     /// Colliding vertices at the last detection.
     pub collisions_left: usize,

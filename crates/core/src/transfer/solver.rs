@@ -424,6 +424,23 @@ mod timing {
             t2 - t1,
             (t3 - t2) / 10
         );
+        // Simplicial against supernodal, same AMD ordering.
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, CholeskySymbolicParams, SymmetricOrdering};
+        use faer::sparse::linalg::SupernodalThreshold;
+        let symbolic_matrix = pattern.symbolic();
+        for (label, th) in [("auto", SupernodalThreshold::AUTO), ("simplicial", SupernodalThreshold::FORCE_SIMPLICIAL), ("supernodal", SupernodalThreshold::FORCE_SUPERNODAL)] {
+            let params = CholeskySymbolicParams { supernodal_flop_ratio_threshold: th, ..Default::default() };
+            let sym = factorize_symbolic_cholesky(symbolic_matrix.as_ref(), Side::Upper, SymmetricOrdering::Amd, params).unwrap();
+            let mut lv = vec![0.0f64; sym.len_val()];
+            let mut mem = MemBuffer::new(sym.factorize_numeric_llt_scratch::<f64>(faer::Par::Seq, Default::default()));
+            let mat = SparseColMatRef::new(symbolic_matrix.as_ref(), &values);
+            let t0 = now();
+            for _ in 0..3 {
+                sym.factorize_numeric_llt(&mut lv, mat, Side::Upper, Default::default(), faer::Par::Seq, MemStack::new(&mut mem), Default::default()).unwrap();
+            }
+            eprintln!("  {label}: L values {}, numeric {:?}", sym.len_val(), (now() - t0) / 3);
+        }
         }
     }
 }
