@@ -247,16 +247,12 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
         tight_report += &format!(" loose[median {:.1} mm]", median * 1e3);
     }
 
-    // The hem: the lowest boundary loop, level, at the design's height.
-    let hem_loop = info
-        .boundary_loops
-        .iter()
-        .min_by(|a, b| {
-            let mean = |l: &Vec<u32>| l.iter().map(|&v| w.positions[v as usize].y as f64).sum::<f64>() / l.len() as f64;
-            mean(a).total_cmp(&mean(b))
-        })
-        .expect("a boundary loop");
-    let ys: Vec<f64> = hem_loop.iter().map(|&v| w.positions[v as usize].y as f64).collect();
+    // The hems: the boundary loops within 2 cm of the lowest one (two for trousers), level,
+    // at the design's height.
+    let mean_y = |l: &Vec<u32>| l.iter().map(|&v| w.positions[v as usize].y as f64).sum::<f64>() / l.len() as f64;
+    let lowest = info.boundary_loops.iter().map(mean_y).fold(f64::INFINITY, f64::min);
+    let hem_vertices: Vec<u32> = info.boundary_loops.iter().filter(|l| mean_y(l) < lowest + 0.02).flatten().copied().collect();
+    let ys: Vec<f64> = hem_vertices.iter().map(|&v| w.positions[v as usize].y as f64).collect();
     let (lo, hi) = (ys.iter().cloned().fold(f64::INFINITY, f64::min), ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max));
     let hem_mean = ys.iter().sum::<f64>() / ys.len() as f64;
     let hem_design = design["hem_height_m"].as_f64().unwrap_or_else(|| panic!("{file}/{name}: design.hem_height_m"));
@@ -266,7 +262,7 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
         let wanted = body.knee + design["hem_offset_from_reference_m"].as_f64().unwrap_or(0.0);
         assert!((hem_mean - wanted).abs() < 0.01, "{file}/{name}: hem {hem_mean} m, knee-derived {wanted} m");
     }
-    let hem_offsets: Vec<f64> = hem_loop.iter().map(|&v| {
+    let hem_offsets: Vec<f64> = hem_vertices.iter().map(|&v| {
         let p = w.positions[v as usize].as_dvec3();
         body.bvh.closest_point(p).map(|c| c.distance_squared.sqrt()).unwrap_or(0.0)
     }).collect();

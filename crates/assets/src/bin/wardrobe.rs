@@ -38,6 +38,8 @@ mod section;
 mod seams;
 #[path = "wardrobe/tunic.rs"]
 mod tunic;
+#[path = "wardrobe/trousers.rs"]
+mod trousers;
 #[path = "wardrobe/tube.rs"]
 mod tube;
 
@@ -76,8 +78,8 @@ fn run() -> Result<(), WardrobeError> {
     let bytes = std::fs::read(&args.body).map_err(io(&args.body))?;
     let body = body::Body::from_glb(&bytes)?;
     std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
-    let builders: [fn(&body::Body) -> Result<garments::Garment, WardrobeError>; 5] =
-        [garments::a_line_skirt, garments::dress, tunic::tunic, garments::layered_skirts, garments::flamenco];
+    let builders: [fn(&body::Body) -> Result<garments::Garment, WardrobeError>; 6] =
+        [garments::a_line_skirt, garments::dress, tunic::tunic, trousers::trousers, garments::layered_skirts, garments::flamenco];
     let mut index = Vec::new();
     for build in builders {
         let garment = build(&body)?;
@@ -87,6 +89,9 @@ fn run() -> Result<(), WardrobeError> {
             let mut mesh = panels::cut(&layer.tube, &layer.cuts);
             for extra in &layer.extra_panels {
                 mesh.push_grid(extra);
+            }
+            for (name, grids) in &layer.joined_panels {
+                mesh.push_joined(name, grids);
             }
             let flat = flatten::flatten(&mesh)?;
             for ((name, _, _), s) in mesh.panels.iter().zip(&flat.stretch) {

@@ -22,6 +22,8 @@ pub struct Layer {
     pub material: (String, [f32; 4]),
     /// Panels beyond the tube's (straps over the shoulders).
     pub extra_panels: Vec<crate::panels::GridPanel>,
+    /// Panels made of several grids joined without a seam (trouser legs and their tops).
+    pub joined_panels: Vec<(String, Vec<crate::panels::GridPanel>)>,
     /// Design numbers: hem height, tight panels and their allowed skin offset.
     pub design: Value,
 }
@@ -92,7 +94,7 @@ fn skirt_layer(
         "waist_height_m": l.waist,
         "tight": [{ "panels": [p("waistband-front"), p("waistband-back")], "max_offset_m": waist_ease + 0.009 }],
     });
-    Ok(Layer { name: format!("{id}{}", if prefix.is_empty() { String::new() } else { format!("-{}", prefix.trim_end_matches('-')) }), tube, cuts, seams, material: (material.0.into(), material.1), extra_panels: Vec::new(), design })
+    Ok(Layer { name: format!("{id}{}", if prefix.is_empty() { String::new() } else { format!("-{}", prefix.trim_end_matches('-')) }), tube, cuts, seams, material: (material.0.into(), material.1), extra_panels: Vec::new(), joined_panels: Vec::new(), design })
 }
 
 pub fn a_line_skirt(body: &Body) -> Result<Garment, WardrobeError> {
@@ -147,7 +149,7 @@ pub fn dress(body: &Body) -> Result<Garment, WardrobeError> {
             { "panels": bodice, "max_offset_m": 0.03, "median_offset_max_m": ease + 0.004 },
         ],
     });
-    let layer = Layer { name: "dress".into(), tube, cuts, seams, material: ("crimson crepe".into(), [0.55, 0.05, 0.08, 1.0]), extra_panels: Vec::new(), design };
+    let layer = Layer { name: "dress".into(), tube, cuts, seams, material: ("crimson crepe".into(), [0.55, 0.05, 0.08, 1.0]), extra_panels: Vec::new(), joined_panels: Vec::new(), design };
     Ok(Garment { id: "dress".into(), name: "Strapless dress: fitted bodice with princess seams, flared skirt".into(), layers: vec![layer] })
 }
 

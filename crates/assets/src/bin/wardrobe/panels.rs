@@ -30,6 +30,16 @@ pub struct SplitMesh {
     pub panels: Vec<(String, std::ops::Range<usize>, std::ops::Range<usize>)>,
 }
 
+/// Smallest corner angle of a triangle, radians (a collapsed triangle counts as 0).
+fn min_angle(p: [DVec3; 3]) -> f64 {
+    (0..3)
+        .map(|k| {
+            let (u, v) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+            if u.length_squared() == 0.0 || v.length_squared() == 0.0 { 0.0 } else { u.angle_between(v) }
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// A panel given directly as a grid of points (rows × columns) with weld keys; `flip`
 /// reverses the winding (for grids whose natural order faces the body).
 #[derive(Clone, Debug)]
@@ -41,6 +51,46 @@ pub struct GridPanel {
 }
 
 impl SplitMesh {
+    /// One panel made of several grids: vertices with equal keys are one vertex of the
+    /// panel (grids joined inside a panel, not seamed).
+    pub fn push_joined(&mut self, name: &str, grids: &[GridPanel]) {
+        let first_vertex = self.positions.len();
+        let first_triangle = self.triangles.len();
+        let mut local: std::collections::BTreeMap<(usize, usize), u32> = std::collections::BTreeMap::new();
+        for grid in grids {
+            let mut id = Vec::new();
+            for (row, keys) in grid.points.iter().zip(&grid.keys) {
+                let mut ids = Vec::new();
+                for (&p, &k) in row.iter().zip(keys) {
+                    let v = *local.entry(k).or_insert_with(|| {
+                        self.positions.push(p);
+                        self.keys.push(k);
+                        (self.positions.len() - 1) as u32
+                    });
+                    ids.push(v);
+                }
+                id.push(ids);
+            }
+            for r in 0..id.len().saturating_sub(1) {
+                for c in 0..id[r].len().saturating_sub(1) {
+                    let (a, b, cc, d) = (id[r][c], id[r][c + 1], id[r + 1][c + 1], id[r + 1][c]);
+                    // The diagonal that gives the larger smallest angle (lofted grids shear).
+                    let pos = |v: u32| self.positions[v as usize];
+                    let worst = |ts: &[[u32; 3]; 2]| ts.iter().map(|t| min_angle(t.map(pos))).fold(f64::INFINITY, f64::min);
+                    let (bd, ac) = ([[a, d, b], [b, d, cc]], [[a, d, cc], [a, cc, b]]);
+                    let pair = if worst(&ac) > worst(&bd) + 1e-9 { ac } else { bd };
+                    for t in pair {
+                        if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                            continue;
+                        }
+                        self.triangles.push(if grid.flip { [t[0], t[2], t[1]] } else { t });
+                    }
+                }
+            }
+        }
+        self.panels.push((name.to_owned(), first_vertex..self.positions.len(), first_triangle..self.triangles.len()));
+    }
+
     pub fn push_grid(&mut self, panel: &GridPanel) {
         let first_vertex = self.positions.len();
         let first_triangle = self.triangles.len();

@@ -157,6 +157,7 @@ pub fn tunic(body: &Body) -> Result<Garment, WardrobeError> {
         seams,
         material: ("sage linen".into(), [0.45, 0.55, 0.42, 1.0]),
         extra_panels: extra,
+        joined_panels: Vec::new(),
         design,
     };
     Ok(Garment { id: "tunic".into(), name: "Loose sleeveless tunic to the hips, with shoulder straps".into(), layers: vec![layer] })
