@@ -38,6 +38,8 @@ mod section;
 mod seams;
 #[path = "wardrobe/tunic.rs"]
 mod tunic;
+#[path = "wardrobe/strap.rs"]
+mod strap;
 #[path = "wardrobe/trousers.rs"]
 mod trousers;
 #[path = "wardrobe/tube.rs"]
@@ -78,8 +80,8 @@ fn run() -> Result<(), WardrobeError> {
     let bytes = std::fs::read(&args.body).map_err(io(&args.body))?;
     let body = body::Body::from_glb(&bytes)?;
     std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
-    let builders: [fn(&body::Body) -> Result<garments::Garment, WardrobeError>; 6] =
-        [garments::a_line_skirt, garments::dress, tunic::tunic, trousers::trousers, garments::layered_skirts, garments::flamenco];
+    let builders: [fn(&body::Body) -> Result<garments::Garment, WardrobeError>; 7] =
+        [garments::a_line_skirt, garments::dress, tunic::tunic, trousers::trousers, trousers::overall, garments::layered_skirts, garments::flamenco];
     let mut index = Vec::new();
     for build in builders {
         let garment = build(&body)?;

@@ -31,8 +31,8 @@ pub fn flatten(mesh: &SplitMesh) -> Result<Flattened, WardrobeError> {
         if signed < 0.0 {
             start.iter_mut().for_each(|p| p.x = -p.x);
         }
-        let options = ArapOptions { max_iterations: 300, relative_tolerance: 1e-10 };
-        let mut flat = refine_arap(&p3, &local, &start, &options, index)?.uv;
+        let options = ArapOptions { max_iterations: 300, relative_tolerance: 1e-10, ..ArapOptions::default() };
+        let mut flat = refine_arap(&p3, &local, &start, &[], &options, index)?.uv;
         // Grain: the mean of the bottom row minus the mean of the top row (the panel's
         // vertical, hanging direction) is turned to −V; the top row's mean goes to the origin.
         let mut grain = DVec2::ZERO;

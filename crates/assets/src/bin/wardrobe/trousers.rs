@@ -57,24 +57,41 @@ fn tube_grid(tube: &Tube, rows: std::ops::RangeInclusive<usize>, columns: std::o
 }
 
 pub fn trousers(body: &Body) -> Result<Garment, WardrobeError> {
-    let fail = |reason: &str| WardrobeError::Design { garment: "trousers".into(), reason: reason.into() };
+    trousers_or_overall(body, false)
+}
+
+pub fn overall(body: &Body) -> Result<Garment, WardrobeError> {
+    trousers_or_overall(body, true)
+}
+
+fn trousers_or_overall(body: &Body, bib: bool) -> Result<Garment, WardrobeError> {
+    let id = if bib { "overall" } else { "trousers" };
+    let fail = |reason: &str| WardrobeError::Design { garment: id.into(), reason: reason.into() };
     let l = body.levels;
     let n = 96;
     let band_top = l.waist + 0.015;
     let band_bottom = l.waist - 0.025;
     let y_c = l.crotch + 0.008;
+    let bib_top = l.bust - 0.03;
+    let mut breaks = vec![band_top, band_bottom, y_c];
+    let mut ease = vec![(band_top, 0.003), (band_bottom, 0.003), (l.hip, 0.012)];
+    if bib {
+        breaks.insert(0, bib_top);
+        ease.insert(0, (bib_top, 0.008));
+    }
     let profile = Profile {
-        breaks: vec![band_top, band_bottom, y_c],
+        breaks,
         step: 0.012,
         columns: n,
-        ease: vec![(band_top, 0.003), (band_bottom, 0.003), (l.hip, 0.012)],
+        ease,
         flare_from: l.hip.min(y_c),
         flare_slope: 0.0,
         ruffle: None,
         clearance: 0.003,
     };
-    let (tube, rows) = build(body, &profile, None, "trousers")?;
-    let bottom = rows[2];
+    let (tube, rows) = build(body, &profile, None, id)?;
+    let band_row = if bib { rows[1] } else { 0 };
+    let bottom = rows[rows.len() - 1];
     let joint = |name: &str| body.joints.get(name).copied().ok_or_else(|| fail(&format!("no {name} joint")));
     let chain = [joint("thigh_l")?, joint("calf_l")?, joint("foot_l")?];
     let hem = joint("foot_l")?.y + 0.03;
@@ -241,8 +258,8 @@ pub fn trousers(body: &Body) -> Result<Garment, WardrobeError> {
             flip: side == 1,
         };
         let (front_cols, back_cols) = if side == 0 { (0..=n / 4, n / 4..=n / 2) } else { (3 * n / 4..=n, n / 2..=3 * n / 4) };
-        panels.push((format!("{label}-front"), vec![tube_grid(&tube, 0..=bottom, front_cols), leg_grid(0..=side_column)]));
-        panels.push((format!("{label}-back"), vec![tube_grid(&tube, 0..=bottom, back_cols), leg_grid(side_column..=last)]));
+        panels.push((format!("{label}-front"), vec![tube_grid(&tube, band_row..=bottom, front_cols), leg_grid(0..=side_column)]));
+        panels.push((format!("{label}-back"), vec![tube_grid(&tube, band_row..=bottom, back_cols), leg_grid(side_column..=last)]));
     }
     let seam = |name: &str, a: &str, b: &str| Seam { name: name.into(), panels: [a.into(), b.into()] };
     let seams = vec![
@@ -251,7 +268,30 @@ pub fn trousers(body: &Body) -> Result<Garment, WardrobeError> {
         seam("centre front seam", "left-front", "right-front"),
         seam("centre back seam", "left-back", "right-back"),
     ];
-    let names: Vec<String> = panels.iter().map(|p| p.0.clone()).collect();
+    let mut seams = seams;
+    let mut extra_panels = Vec::new();
+    let mut strap_names = Vec::new();
+    if bib {
+        // The bib reaches the straps: columns whose top-edge vertex lies 6.5–11.5 cm from
+        // the centre line (between the neck and the shoulder joint).
+        let strap_columns: Vec<usize> = (1..n / 4).filter(|&j| (0.065..=0.115).contains(&tube.position(0, j).x)).collect();
+        let (Some(&first), Some(&half_width)) = (strap_columns.first(), strap_columns.last()) else {
+            return Err(fail("no room for the straps on the bib"));
+        };
+        panels.push(("bib".into(), vec![tube_grid(&tube, 0..=band_row, n - half_width..=n + half_width)]));
+        seams.push(seam("left bib seam", "bib", "left-front"));
+        seams.push(seam("right bib seam", "bib", "right-front"));
+        for side in 0..2 {
+            let label = if side == 0 { "left" } else { "right" };
+            let strap = crate::strap::strap(body, &tube, 0, band_row, first..=half_width, side, l.armpit + 0.25)?;
+            strap_names.push(strap.name.clone());
+            seams.push(Seam { name: format!("{label} bib strap seam"), panels: [strap.name.clone(), "bib".into()] });
+            let back = if side == 0 { "left-back" } else { "right-back" };
+            seams.push(Seam { name: format!("{label} back strap seam"), panels: [strap.name.clone(), back.into()] });
+            extra_panels.push(strap);
+        }
+    }
+    let names: Vec<String> = panels.iter().map(|p| p.0.clone()).filter(|p| p != "bib").collect();
     let design = json!({
         "hem_height_m": hem,
         "hem_reference": "ankle (foot joint + 3 cm)",
@@ -260,19 +300,30 @@ pub fn trousers(body: &Body) -> Result<Garment, WardrobeError> {
         "tight": [{ "panels": names.clone(), "height_range_m": [band_bottom, band_top + 0.001], "max_offset_m": 0.012, "median_offset_max_m": 0.006 }],
         "loose": [{ "panels": names, "median_offset_min_m": 0.012 }],
     });
-    let mut seams = seams;
     seams.push(seam("left inseam", "left-front", "left-back"));
     seams.push(seam("right inseam", "right-front", "right-back"));
+    let mut design = design;
+    if bib {
+        design["bib_top_m"] = json!(bib_top);
+        design["tight"].as_array_mut().map(|t| {
+            t.push(json!({ "panels": strap_names, "height_range_m": [l.armpit + 0.10, l.armpit + 0.25], "max_offset_m": 0.02, "median_offset_max_m": 0.012 }))
+        });
+    }
+    let (name, material) = if bib {
+        ("Overall: straight trousers with a bib and shoulder straps".to_owned(), ("denim".to_owned(), [0.20, 0.30, 0.50, 1.0]))
+    } else {
+        ("Straight trousers: four panels, side seams, inseams, crotch seams".to_owned(), ("charcoal wool".to_owned(), [0.16, 0.16, 0.18, 1.0]))
+    };
     Ok(Garment {
-        id: "trousers".into(),
-        name: "Straight trousers: four panels, side seams, inseams, crotch seams".into(),
+        id: id.into(),
+        name,
         layers: vec![Layer {
-            name: "trousers".into(),
+            name: id.into(),
             tube,
             cuts: Vec::new(),
             seams,
-            material: ("charcoal wool".into(), [0.16, 0.16, 0.18, 1.0]),
-            extra_panels: Vec::new(),
+            material,
+            extra_panels,
             joined_panels: panels,
             design,
         }],
