@@ -76,7 +76,10 @@ pub struct TransferOptions {
     pub solver: SolverKind,
     /// Iteration cap per optimisation (before collisions and after each collision step).
     pub max_iterations: usize,
-    /// Stop when the relative energy decrease of one iteration is below this.
+    /// Stop when the relative energy decrease of one iteration is below this. 1e-3: on
+    /// MakeHuman's garments iterating on to 1e-4 (2–3× the iterations) traded normals for
+    /// relative location (A-line skirt on the man: 30 iterations 9.45°, 100 → 9.93°, 293 →
+    /// 10.16° loose normal deviation), and helper-skirt/tights were equal or better at 1e-3.
     pub relative_tolerance: f64,
     pub collisions: CollisionOptions,
     /// With two references, use one frame built from the weighted bone point and direction
@@ -112,7 +115,7 @@ impl Default for TransferOptions {
             up: Vec3::Y,
             solver: SolverKind::Cholesky,
             max_iterations: 100,
-            relative_tolerance: 1e-4,
+            relative_tolerance: 1e-3,
             collisions: CollisionOptions::default(),
             optimise: true,
             hem: HemOptions::default(),

@@ -5,7 +5,7 @@
 //! the local step (shape.rs, every T_t) and the global step (solver.rs, all positions). Both
 //! steps are exact minimisers of E over their variables, so E never increases within a fixed
 //! constraint set (tested). Iteration stops when the relative decrease of E falls below
-//! `relative_tolerance` or after `max_iterations`.
+//! `relative_tolerance` (1e-3) or after `max_iterations` (100).
 //!
 //! Notation: `p_hat` ≙ p̂ (targets of E_rl/E_fit), `x` ≙ p̃, `frames[v]` ≙ the (d_b, d_q, d_t)
 //! of each reference of v, `tight[t]` ≙ t ∈ F, `targets[t]` ≙ T_t Π_t.
