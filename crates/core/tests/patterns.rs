@@ -30,7 +30,7 @@ fn grid(rows: usize, cols: usize, f: impl Fn(f64, f64) -> DVec3) -> (Vec<DVec3>,
 
 fn flatten(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<DVec2> {
     let start = flatten_lscm(positions, triangles, 0).unwrap();
-    refine_arap(positions, triangles, &start, &ArapOptions::default(), 0).unwrap().uv
+    refine_arap(positions, triangles, &start, &[], &ArapOptions::default(), 0).unwrap().uv
 }
 
 #[test]
@@ -98,6 +98,11 @@ fn weld_pole(p: Vec<DVec3>, t: Vec<[u32; 3]>, count: u32) -> (Vec<DVec3>, Vec<[u
 
 /// A tube split into a front and a back panel along two side seams (split mesh + weld map).
 fn two_panel_tube(radius_x: f64, radius_z: f64) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
+    tube_with_radius(&|angle, _| (radius_x * angle.cos(), radius_z * angle.sin()))
+}
+
+/// The same two-panel tube with the cross-section point of each (angle, height) given.
+fn tube_with_radius(section: &dyn Fn(f64, f64) -> (f64, f64)) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
     let (rows, cols) = (12, 24);
     let mut positions = Vec::new();
     let mut triangles = Vec::new();
@@ -108,7 +113,8 @@ fn two_panel_tube(radius_x: f64, radius_z: f64) -> (Vec<Vec3>, Vec<[u32; 3]>, Ve
             for j in 0..=cols {
                 let angle = PI * (panel as f64 + j as f64 / cols as f64);
                 let y = -0.5 * i as f64 / rows as f64;
-                positions.push(Vec3::new((radius_x * angle.cos()) as f32, y as f32, (radius_z * angle.sin()) as f32));
+                let (x, z) = section(angle, y);
+                positions.push(Vec3::new(x as f32, y as f32, z as f32));
                 // Welded id: the ring position modulo the full turn.
                 let ring = (panel as usize * cols + j) % (2 * cols);
                 weld.push((i * 2 * cols + ring) as u32);
@@ -151,4 +157,30 @@ fn graded_tube_panels_have_matching_side_seams_and_keep_their_source_shape_under
         assert!(panel.area > panel.source_area.unwrap() * 1.1);
         assert!(panel.stretch.l2_normalised < 1.0001);
     }
+}
+
+#[test]
+fn seam_edges_keep_their_3d_length_so_a_curved_panel_still_matches_its_neighbour() {
+    // The front panel bulges (doubly curved, not developable); the back is a plain cylinder.
+    let bulge = |angle: f64, y: f64| {
+        let front = (-(angle - PI / 2.0).powi(2) / 0.3).exp() * (PI * -y / 0.5).sin();
+        let r = 0.15 * (1.0 + 0.35 * front);
+        (r * angle.cos(), r * angle.sin())
+    };
+    let (positions, triangles, weld) = tube_with_radius(&bulge);
+    let free = GradeOptions { start: PatternStart::Lscm, arap: ArapOptions { held_edge_weight: 0.0, ..Default::default() } };
+    let held = GradeOptions { start: PatternStart::Lscm, ..Default::default() };
+    let worst = |options: &GradeOptions| {
+        let graded = grade_patterns(&positions, &triangles, &weld, None, options).unwrap();
+        let mismatch = graded.seams.iter().map(|s| s.mismatch).fold(0.0, f64::max);
+        let stretch = graded.panels.iter().map(|p| p.stretch.l2_normalised).fold(1.0, f64::max);
+        (mismatch, stretch)
+    };
+    let (free_mismatch, free_stretch) = worst(&free);
+    let (held_mismatch, held_stretch) = worst(&held);
+    // Without the held edges the bulging panel's seams come out shorter than the back's.
+    assert!(free_mismatch > 1e-3, "free flattening mismatch {free_mismatch} m: the test would not see a regression");
+    assert!(held_mismatch < 2e-4, "held edges mismatch {held_mismatch} m");
+    // …at a small cost in stretch (measured: 1.0018 against 1.0013 free, mismatch 18 mm → 0.09 mm).
+    assert!(held_stretch < free_stretch + 0.002, "{held_stretch} vs {free_stretch}");
 }

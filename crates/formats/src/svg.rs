@@ -104,7 +104,8 @@ fn signed_area(points: &[DVec2]) -> f64 {
     (0..points.len()).map(|i| points[i].perp_dot(points[(i + 1) % points.len()])).sum::<f64>() / 2.0
 }
 
-/// The polygon offset outwards by `distance` (miter joins, limited to 3× the distance).
+/// The polygon offset outwards by `distance`: miter joins at convex corners (limited to 3×
+/// the distance), plain bisector offsets at reflex ones (a miter there would loop back).
 fn offset_polygon(points: &[DVec2], distance: f64) -> Vec<DVec2> {
     let n = points.len();
     let orientation = signed_area(points).signum();
@@ -118,8 +119,9 @@ fn offset_polygon(points: &[DVec2], distance: f64) -> Vec<DVec2> {
             };
             let (n1, n2) = (normal(prev, here), normal(here, next));
             let bisector = (n1 + n2).normalize_or(n1);
-            let cos_half = bisector.dot(n1).max(1.0 / 3.0);
-            here + bisector * (distance / cos_half)
+            let convex = (here - prev).perp_dot(next - here) * orientation >= 0.0;
+            let length = if convex { distance / bisector.dot(n1).max(1.0 / 3.0) } else { distance };
+            here + bisector * length
         })
         .collect()
 }
@@ -238,8 +240,10 @@ pub fn layout_patterns_svg(panels: &[SvgPanel], seams: &[SvgSeam], options: &Svg
         );
         let _ = writeln!(
             svg,
-            r#"    <text class="panel-name" x="{:.2}" y="{:.2}" font-size="9" text-anchor="middle">{}</text>"#,
-            centre.x + 6.0,
+            r#"    <text class="panel-name" x="{:.2}" y="{:.2}" font-size="7" text-anchor="middle" transform="rotate(-90 {:.2} {:.2})">{}</text>"#,
+            centre.x - 3.0,
+            centre.y,
+            centre.x - 3.0,
             centre.y,
             escape(&panels[index].name)
         );

@@ -85,7 +85,7 @@ impl JobOptions {
     /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
     /// "auto"), alpha_loose, alpha_strong, beta, max_iterations, relative_tolerance,
-    /// collision_batch, max_collision_steps, patterns, pattern_start ("source" | "lscm"),
+    /// collision_batch, max_collision_steps, patterns, pattern_start ("best" | "source" | "lscm"),
     /// baselines, seam_allowance_mm, svg_source_overlay, include_body.
     pub fn from_json(value: &Value) -> Result<JobOptions, JobError> {
         let mut options = JobOptions::default();
@@ -121,7 +121,8 @@ impl JobOptions {
                     options.grade.start = match v.as_str() {
                         Some("source") => PatternStart::Source,
                         Some("lscm") => PatternStart::Lscm,
-                        _ => return Err(JobError::BadOption("'pattern_start' must be \"source\" or \"lscm\"".into())),
+                        Some("best") => PatternStart::Best,
+                        _ => return Err(JobError::BadOption("'pattern_start' must be \"best\", \"source\" or \"lscm\"".into())),
                     }
                 }
                 "baselines" => options.baselines = boolean(v, key)?,
@@ -149,7 +150,7 @@ impl JobOptions {
             "collision_batch": t.collisions.batch_size,
             "max_collision_steps": t.collisions.max_steps,
             "patterns": self.patterns,
-            "pattern_start": match self.grade.start { PatternStart::Source => "source", PatternStart::Lscm => "lscm" },
+            "pattern_start": match self.grade.start { PatternStart::Source => "source", PatternStart::Lscm => "lscm", PatternStart::Best => "best" },
             "baselines": self.baselines,
             "seam_allowance_mm": self.seam_allowance_mm,
             "svg_source_overlay": self.svg_source_overlay,

@@ -7,6 +7,12 @@
 //! Notation: J_t = Σ_j u_j g_jᵀ (`triangle_frame`), K_t[j][k] = A_t g_j·g_k.
 //! One vertex is held by a weak spring to its start position, which fixes the translation
 //! without biasing the shape (E is translation invariant).
+//!
+//! Held edges (beyond Liu et al.): seam edges whose pattern length must equal their 3D
+//! length, so that the two sides of a seam, flattened in different panels, have the same
+//! length and can be sewn together. Each adds w_e |u_i − u_j − ℓ_e d_e|² with ℓ_e the 3D
+//! length and d_e the current direction (a local step like R_t's), w_e =
+//! `held_edge_weight` × the mean triangle stiffness, so the matrix still never changes.
 
 use glam::{DMat2, DVec2, DVec3};
 
@@ -20,11 +26,13 @@ pub struct ArapOptions {
     pub max_iterations: usize,
     /// Stop when the energy decreases by less than this fraction in one iteration.
     pub relative_tolerance: f64,
+    /// Weight of the held edges' length term, relative to one triangle's stiffness.
+    pub held_edge_weight: f64,
 }
 
 impl Default for ArapOptions {
     fn default() -> Self {
-        Self { max_iterations: 200, relative_tolerance: 1e-9 }
+        Self { max_iterations: 200, relative_tolerance: 1e-9, held_edge_weight: 1000.0 }
     }
 }
 
@@ -55,6 +63,7 @@ pub fn refine_arap(
     positions: &[DVec3],
     triangles: &[[u32; 3]],
     start: &[DVec2],
+    held_edges: &[[u32; 2]],
     options: &ArapOptions,
     panel: usize,
 ) -> Result<ArapResult, PatternError> {
@@ -80,6 +89,16 @@ pub fn refine_arap(
     }
     let anchor_weight = 1e-6 * diagonal_scale / n as f64;
     entries.push((0, 0, anchor_weight));
+    // Held edges: 3D length and weight; a triangle's stiffness is about diagonal/(3 · count).
+    let edge_weight = options.held_edge_weight * diagonal_scale / (3.0 * triangles.len().max(1) as f64);
+    let held: Vec<(usize, usize, f64)> = held_edges
+        .iter()
+        .filter(|e| (e[0] as usize) < n && (e[1] as usize) < n && e[0] != e[1])
+        .map(|e| (e[0] as usize, e[1] as usize, positions[e[0] as usize].distance(positions[e[1] as usize])))
+        .collect();
+    for &(i, j, _) in &held {
+        entries.extend([(i, i, edge_weight), (j, j, edge_weight), (i, j, -edge_weight), (j, i, -edge_weight)]);
+    }
     // Vertices only in degenerate triangles keep their start through a vanishing spring.
     for i in 0..n {
         entries.push((i, i, 1e-14 * diagonal_scale / n as f64));
@@ -88,8 +107,12 @@ pub fn refine_arap(
     let anchor = start[0];
 
     let mut uv = start.to_vec();
+    let edge_energy = |uv: &[DVec2]| -> f64 {
+        held.iter().map(|&(i, j, length)| edge_weight * ((uv[i] - uv[j]).length() - length).powi(2)).sum()
+    };
     let energy_of = |uv: &[DVec2], rotations: &[DMat2]| -> f64 {
-        triangles
+        edge_energy(uv)
+            + triangles
             .iter()
             .zip(&frames)
             .zip(rotations)
@@ -98,7 +121,7 @@ pub fn refine_arap(
                 let d = jacobian(f, t.map(|v| uv[v as usize])) - *r;
                 f.area * (d.x_axis.length_squared() + d.y_axis.length_squared())
             })
-            .sum()
+            .sum::<f64>()
     };
     let local_step = |uv: &[DVec2]| -> Vec<DMat2> {
         triangles
@@ -122,6 +145,13 @@ pub fn refine_arap(
                 rhs[t[k] as usize] += b.x;
                 rhs[n + t[k] as usize] += b.y;
             }
+        }
+        for &(i, j, length) in &held {
+            let d = (uv[i] - uv[j]).normalize_or(DVec2::X) * (edge_weight * length);
+            rhs[i] += d.x;
+            rhs[n + i] += d.y;
+            rhs[j] -= d.x;
+            rhs[n + j] -= d.y;
         }
         rhs[0] += anchor_weight * anchor.x;
         rhs[n] += anchor_weight * anchor.y;

@@ -19,6 +19,9 @@ pub enum PatternStart {
     Lscm,
     /// The source panel itself (a good start: the graded panel is a deformation of it).
     Source,
+    /// Both, keeping the refinement with the lower energy (twice the work; robust when the
+    /// graded panel is far from the source or the source pattern far from an isometry).
+    Best,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -29,7 +32,7 @@ pub struct GradeOptions {
 
 impl Default for GradeOptions {
     fn default() -> Self {
-        Self { start: PatternStart::Source, arap: ArapOptions::default() }
+        Self { start: PatternStart::Best, arap: ArapOptions::default() }
     }
 }
 
@@ -87,11 +90,19 @@ pub fn grade_patterns(
     for (index, panel) in panels(positions.len(), triangles).into_iter().enumerate() {
         let p3: Vec<DVec3> = panel.vertices.iter().map(|&v| positions[v as usize].as_dvec3()).collect();
         let source: Option<Vec<DVec2>> = source_uv.map(|uv| panel.vertices.iter().map(|&v| uv[v as usize].as_dvec2()).collect());
-        let start = match (options.start, &source) {
-            (PatternStart::Source, Some(s)) => s.clone(),
-            _ => flatten_lscm(&p3, &panel.triangles, index)?,
+        // Every boundary edge keeps its 3D length: seams then match across panels, and hems
+        // keep their length.
+        let held = super::seams::boundary_edges(&panel.triangles);
+        let refine = |start: &[DVec2]| refine_arap(&p3, &panel.triangles, start, &held, &options.arap, index);
+        let refined = match (options.start, &source) {
+            (PatternStart::Source, Some(s)) => refine(s)?,
+            (PatternStart::Best, Some(s)) => {
+                let from_source = refine(s)?;
+                let from_lscm = refine(&flatten_lscm(&p3, &panel.triangles, index)?)?;
+                if from_lscm.energy < from_source.energy { from_lscm } else { from_source }
+            }
+            _ => refine(&flatten_lscm(&p3, &panel.triangles, index)?)?,
         };
-        let refined = refine_arap(&p3, &panel.triangles, &start, &options.arap, index)?;
         let mut uv = refined.uv;
         let (mut source_area, mut source_perimeter) = (None, None);
         if let Some(source) = &source {
