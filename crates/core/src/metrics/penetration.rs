@@ -5,7 +5,9 @@
 //! An inner layer is an open surface, so its winding number means nothing; a vertex q of an
 //! outer layer is behind it when its closest point c on the inner layer (within
 //! `search_radius`) has ⟨q − c, n_c⟩ < −`tolerance`, n_c the inner layer's outward normal
-//! there (the orientation the transfer reports in `LayerResult::outward_winding`).
+//! there (the orientation the transfer reports in `LayerResult::outward_winding`), and c
+//! lies inside a triangle (not on an edge: below an inner hem the closest point is on the
+//! hem edge and its side is meaningless).
 
 use glam::{DVec3, Vec3};
 
@@ -33,6 +35,11 @@ pub fn penetrating_layer_vertices(
         .filter(|(_, p)| {
             let q = p.as_dvec3();
             let Some(cp) = bvh.closest_point_within(q, search_radius as f64) else { return false };
+            // A closest point on an edge or corner (e.g. past the inner layer's hem) says
+            // nothing about sides: only face-interior closest points count.
+            if cp.barycentric.min_element() <= 1e-6 {
+                return false;
+            }
             let [a, b, c] = bvh.corners(cp.triangle as usize);
             let mut n: DVec3 = (b - a).cross(c - a).normalize_or_zero();
             if !inner_outward.get(cp.triangle as usize).copied().unwrap_or(true) {

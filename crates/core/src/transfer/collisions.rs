@@ -16,7 +16,12 @@
 //! joins F (fit + strong relative location), and the optimisation is repeated. Constraints
 //! are added, never removed. The loop stops when nothing collides, after `max_steps`, or
 //! when the number of collisions has not reached a new minimum for `stall_steps` steps
-//! (oscillation check); the remaining count is reported.
+//! (oscillation check); the remaining count is reported. Before giving up on a stall the
+//! batch is multiplied by 4 (`escalate_on_stall`, while smaller than the collision front):
+//! on MakeHuman's straight trousers the loose legs (a cylinder's radius is free under the
+//! 2D-only shape term and the d_q-free relative location) sank into the man's thighs, 3.5k
+//! vertices deep, and two at a time never shrank that front (stopped with 3543 left); the
+//! escalation resolves it to 0 inside.
 //!
 //! Margin ε: automatic by default, 0.4 × the garment's own 5 % garment–body distance (its
 //! skin-tight offset, the same statistic as the tight threshold), clamped to [0.5, 3] mm.
@@ -72,11 +77,14 @@ pub struct CollisionOptions {
     pub auto_margin: bool,
     pub max_steps: usize,
     pub stall_steps: usize,
+    /// On a stall, multiply the batch by 4 (while it is smaller than the collision front)
+    /// instead of stopping.
+    pub escalate_on_stall: bool,
 }
 
 impl Default for CollisionOptions {
     fn default() -> Self {
-        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 400, stall_steps: 40 }
+        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 400, stall_steps: 40, escalate_on_stall: true }
     }
 }
 

@@ -447,6 +447,8 @@ fn transfer_layer(
     if options.optimise && options.collisions.enabled {
         let mut best = usize::MAX;
         let mut since_best = 0;
+        // Escalation factor of the batch when the loop stalls (see `collisions`).
+        let mut escalation = 1usize;
         loop {
             let bone_points: Vec<DVec3> = problem
                 .frames
@@ -468,14 +470,20 @@ fn transfer_layer(
             } else {
                 since_best += 1;
                 if since_best > options.collisions.stall_steps {
-                    break;
+                    // Stalled: a wide collision front that two-at-a-time does not shrink.
+                    // Escalate the batch (×4) while it is smaller than the front, else stop.
+                    let current = options.collisions.batch_size.max(1) * escalation;
+                    if options.collisions.escalate_on_stall && current < found.len() {
+                        escalation *= 4;
+                        since_best = 0;
+                        best = found.len();
+                    } else {
+                        break;
+                    }
                 }
             }
-            let batch = options
-                .collisions
-                .batch_size
-                .max((options.collisions.batch_fraction * found.len() as f64).ceil() as usize)
-                .max(1);
+            let batch = (options.collisions.batch_size.max(1) * escalation)
+                .max((options.collisions.batch_fraction * found.len() as f64).ceil() as usize);
             for c in found.iter().take(batch) {
                 problem.p_hat[c.vertex] = c.resolved;
                 let ph = c.resolved;
