@@ -199,8 +199,10 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
     let clearance = offset.iter().cloned().fold(f64::INFINITY, f64::min);
     assert_eq!(inside, 0, "{file}/{name}: vertices inside the body");
     assert!(clearance >= 0.002, "{file}/{name}: clearance {clearance} m");
-    // Where the skin is near (≤ 10 cm) the normal points away from it; farther out it points
-    // away from the layer's vertical axis (a hem around the ankles is nearest to the feet).
+    // Orientation: consistent (every welded directed edge used once, checked above), and
+    // outward: where the skin is near (≤ 10 cm) every normal points away from the closest
+    // skin point, farther out away from the layer's vertical axis (a hem around the ankles
+    // is nearest to the feet).
     let axis_z = positions.iter().map(|p| p.z).sum::<f64>() / positions.len() as f64;
     let mut inward = 0;
     for t in triangles {

@@ -38,6 +38,8 @@ mod section;
 mod seams;
 #[path = "wardrobe/tunic.rs"]
 mod tunic;
+#[path = "wardrobe/sleeve.rs"]
+mod sleeve;
 #[path = "wardrobe/strap.rs"]
 mod strap;
 #[path = "wardrobe/trousers.rs"]
@@ -55,22 +57,27 @@ use error::WardrobeError;
 struct Arguments {
     body: PathBuf,
     out: PathBuf,
+    /// Also build the unfinished t-shirt (its sleeves make a shelf under the arms: not shipped).
+    experimental: bool,
 }
 
 fn arguments() -> Result<Arguments, WardrobeError> {
     let mut body = None;
     let mut out = None;
+    let mut experimental = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--body" => body = args.next().map(PathBuf::from),
             "--out" => out = args.next().map(PathBuf::from),
-            other => return Err(WardrobeError::Arguments(format!("unknown argument {other}; usage: wardrobe --body woman.glb --out dir"))),
+            "--experimental-t-shirt" => experimental = true,
+            other => return Err(WardrobeError::Arguments(format!("unknown argument {other}; usage: wardrobe --body woman.glb --out dir [--experimental-t-shirt]"))),
         }
     }
     Ok(Arguments {
         body: body.ok_or_else(|| WardrobeError::Arguments("--body is required".into()))?,
         out: out.ok_or_else(|| WardrobeError::Arguments("--out is required".into()))?,
+        experimental,
     })
 }
 
@@ -83,6 +90,10 @@ fn run() -> Result<(), WardrobeError> {
     let builders: [fn(&body::Body) -> Result<garments::Garment, WardrobeError>; 7] =
         [garments::a_line_skirt, garments::dress, tunic::tunic, trousers::trousers, trousers::overall, garments::layered_skirts, garments::flamenco];
     let mut index = Vec::new();
+    let mut builders = builders.to_vec();
+    if args.experimental {
+        builders.push(tunic::t_shirt);
+    }
     for build in builders {
         let garment = build(&body)?;
         let mut meshes = Vec::new();

@@ -91,30 +91,9 @@ impl SplitMesh {
         self.panels.push((name.to_owned(), first_vertex..self.positions.len(), first_triangle..self.triangles.len()));
     }
 
+    /// One panel from one grid (its keys are distinct within the panel).
     pub fn push_grid(&mut self, panel: &GridPanel) {
-        let first_vertex = self.positions.len();
-        let first_triangle = self.triangles.len();
-        let rows = panel.points.len();
-        let width = panel.points.first().map_or(0, |r| r.len());
-        for (row, keys) in panel.points.iter().zip(&panel.keys) {
-            self.positions.extend(row.iter().copied());
-            self.keys.extend(keys.iter().copied());
-        }
-        let id = |r: usize, c: usize| (first_vertex + r * width + c) as u32;
-        for r in 0..rows.saturating_sub(1) {
-            for c in 0..width.saturating_sub(1) {
-                let (a, b, cc, d) = (id(r, c), id(r, c + 1), id(r + 1, c + 1), id(r + 1, c));
-                let (t1, t2) = ([a, d, b], [b, d, cc]);
-                if panel.flip {
-                    self.triangles.push([t1[0], t1[2], t1[1]]);
-                    self.triangles.push([t2[0], t2[2], t2[1]]);
-                } else {
-                    self.triangles.push(t1);
-                    self.triangles.push(t2);
-                }
-            }
-        }
-        self.panels.push((panel.name.clone(), first_vertex..self.positions.len(), first_triangle..self.triangles.len()));
+        self.push_joined(&panel.name, std::slice::from_ref(panel));
     }
 }
 

@@ -50,21 +50,34 @@ fn plane_points(body: &Body, c: DVec3, u: DVec3, top: f64) -> Vec<DVec2> {
 }
 
 pub fn tunic(body: &Body) -> Result<Garment, WardrobeError> {
+    top(body, false)
+}
+
+pub fn t_shirt(body: &Body) -> Result<Garment, WardrobeError> {
+    top(body, true)
+}
+
+fn top(body: &Body, sleeves: bool) -> Result<Garment, WardrobeError> {
+    let id = if sleeves { "t-shirt" } else { "tunic" };
     let l = body.levels;
     let n = 128;
-    let top = l.armpit - 0.035;
-    let hem = l.hip - 0.05;
+    let top = l.armpit - if sleeves { 0.03 } else { 0.035 };
+    let hem = l.hip - if sleeves { 0.03 } else { 0.05 };
     let profile = Profile {
         breaks: vec![top, hem],
         step: 0.012,
         columns: n,
-        ease: vec![(top, 0.008), (l.bust, 0.02), (l.waist, 0.035), (l.hip, 0.035)],
+        ease: if sleeves {
+            vec![(top, 0.008), (l.bust, 0.012), (l.waist, 0.02), (l.hip, 0.02)]
+        } else {
+            vec![(top, 0.008), (l.bust, 0.02), (l.waist, 0.035), (l.hip, 0.035)]
+        },
         flare_from: l.hip,
         flare_slope: 0.08,
         ruffle: None,
         clearance: 0.004,
     };
-    let (tube, rows) = build(body, &profile, None, "tunic")?;
+    let (tube, rows) = build(body, &profile, None, id)?;
     let last = rows[1];
     let cuts = vec![
         PanelCut { name: "front".into(), first_column: 3 * n / 4, last_column: n + n / 4, first_row: 0, last_row: last },
@@ -74,9 +87,10 @@ pub fn tunic(body: &Body) -> Result<Garment, WardrobeError> {
     let mut seams: Vec<Seam> = derive(&cuts, n, &|_| "seam".into());
 
     // Her left strap: front columns whose top-edge vertex lies between neck and shoulder.
-    let strap_columns: Vec<usize> = (1..n / 4).filter(|&j| (0.065..=0.125).contains(&tube.position(0, j).x)).collect();
+    let outer = if sleeves { 0.132 } else { 0.125 };
+    let strap_columns: Vec<usize> = (1..n / 4).filter(|&j| (0.065..=outer).contains(&tube.position(0, j).x)).collect();
     if strap_columns.len() < 3 {
-        return Err(WardrobeError::Design { garment: "tunic".into(), reason: "no room for shoulder straps".into() });
+        return Err(WardrobeError::Design { garment: id.into(), reason: "no room for shoulder straps".into() });
     }
     let shoulder_top = l.armpit + 0.25;
     let mut grid: Vec<Vec<DVec3>> = vec![Vec::new(); STRAP_ROWS + 1];
@@ -110,6 +124,7 @@ pub fn tunic(body: &Body) -> Result<Garment, WardrobeError> {
     }
     let half = STRAP_ROWS / 2;
     let mut extra = Vec::new();
+    let (mut sleeve_names, mut sleeve_panels): (Vec<String>, Vec<GridPanel>) = (Vec::new(), Vec::new());
     for side in 0..2 {
         let mirror = |p: DVec3| if side == 0 { p } else { DVec3::new(-p.x, p.y, p.z) };
         let (label, back_panel) = if side == 0 { ("left", "back-left") } else { ("right", "back-right") };
@@ -137,11 +152,62 @@ pub fn tunic(body: &Body) -> Result<Garment, WardrobeError> {
             let flip = normal.dot(a + d - 2.0 * c) < 0.0;
             extra.push(GridPanel { name: format!("{label}-strap-{part}"), points, keys, flip });
         }
+        if sleeves {
+            // The armhole, starting at the side seam's top and going round through the front:
+            // the tube's top edge from the side towards the front strap, the strap's outer
+            // edge over the shoulder, the tube's top edge from the back strap to the side.
+            let k_last = strap_columns.len() - 1;
+            let j_last = strap_columns[k_last];
+            let mut armhole: Vec<(DVec3, (usize, usize))> = Vec::new();
+            for j in (j_last..=n / 4).rev() {
+                armhole.push((mirror(tube.position(0, j)), (0, front_column(j))));
+            }
+            for i in 1..STRAP_ROWS {
+                armhole.push((mirror(grid[i][k_last]), key(i, k_last)));
+            }
+            for j in (n / 4..=n / 2 - j_last).rev() {
+                armhole.push((mirror(tube.position(0, j)), (0, if side == 0 { j } else { n - j })));
+            }
+            let arm = |name: &str| {
+                let p = body.joints.get(&format!("{name}_l")).copied().unwrap_or(DVec3::ZERO);
+                mirror(p)
+            };
+            let panel = crate::sleeve::sleeve(body, &armhole, arm("upperarm"), arm("lowerarm"), side, &format!("{label}-sleeve"))?;
+            sleeve_names.push(panel.name.clone());
+            seams.push(Seam { name: format!("{label} front armhole seam"), panels: [panel.name.clone(), "front".into()] });
+            seams.push(Seam { name: format!("{label} front sleeve cap seam"), panels: [panel.name.clone(), format!("{label}-strap-front")] });
+            seams.push(Seam { name: format!("{label} back sleeve cap seam"), panels: [panel.name.clone(), format!("{label}-strap-back")] });
+            seams.push(Seam { name: format!("{label} back armhole seam"), panels: [panel.name.clone(), back_panel.into()] });
+            sleeve_panels.push(panel);
+        }
         seams.push(Seam { name: format!("{label} front strap seam"), panels: [format!("{label}-strap-front"), "front".into()] });
         seams.push(Seam { name: format!("{label} shoulder seam"), panels: [format!("{label}-strap-front"), format!("{label}-strap-back")] });
         seams.push(Seam { name: format!("{label} back strap seam"), panels: [format!("{label}-strap-back"), back_panel.into()] });
     }
     let straps: Vec<String> = extra.iter().map(|p| p.name.clone()).collect();
+    if sleeves {
+        return Ok(Garment {
+            id: id.into(),
+            name: "T-shirt: front, two back panels, shoulder yokes, short set-in sleeves".into(),
+            layers: vec![Layer {
+                name: id.into(),
+                tube,
+                cuts,
+                seams,
+                material: ("heather grey jersey".into(), [0.55, 0.56, 0.58, 1.0]),
+                extra_panels: extra,
+                joined_panels: sleeve_panels.into_iter().map(|p| (p.name.clone(), vec![p])).collect(),
+                design: json!({
+                    "hem_height_m": hem,
+                    "hem_reference": "hip",
+                    "neckline": "scoop, between the yokes",
+                    "sleeves": sleeve_names,
+                    "tight": [{ "panels": straps, "height_range_m": [l.armpit + 0.10, shoulder_top], "max_offset_m": 0.02, "median_offset_max_m": 0.012 }],
+                    "loose": [{ "panels": ["front", "back-left", "back-right"], "median_offset_min_m": 0.01 }],
+                }),
+            }],
+        });
+    }
     let design = json!({
         "hem_height_m": hem,
         "hem_reference": "hip",
