@@ -27,6 +27,8 @@ fn glb_json(bytes: &[u8]) -> Value {
 struct Body {
     bvh: Bvh,
     knee: f64,
+    /// |x| of the knee joints: inseams run inside it.
+    knee_x: f64,
 }
 
 fn body() -> Body {
@@ -34,8 +36,9 @@ fn body() -> Body {
     let dressed = regrade_formats::read_character(&bytes).expect("woman.glb is a character");
     let joint = |name: &str| dressed.character.skeleton.joints.iter().find(|j| j.name == name).expect("knee joint").position;
     let knee = 0.5 * (joint("calf_l").y + joint("calf_r").y) as f64;
+    let knee_x = 0.5 * (joint("calf_l").x - joint("calf_r").x) as f64;
     let mesh = dressed.character.body;
-    Body { bvh: Bvh::new(mesh.positions.iter().map(|p| p.as_dvec3()).collect(), mesh.triangles), knee }
+    Body { bvh: Bvh::new(mesh.positions.iter().map(|p| p.as_dvec3()).collect(), mesh.triangles), knee, knee_x }
 }
 
 fn min_angle_degrees(p: [DVec3; 3]) -> f64 {
@@ -131,6 +134,7 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
 
     // Seams: welded edges whose two triangles lie in different panels, all named.
     let mut seam_edges: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+    let mut seam_midpoints: BTreeMap<(usize, usize), Vec<DVec3>> = BTreeMap::new();
     let mut edge_panels: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
     for (t, tri) in w.triangles.iter().enumerate() {
         let panel = panel_of_vertex[triangles[t][0] as usize];
@@ -139,9 +143,12 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
             edge_panels.entry([a.min(b), a.max(b)]).or_default().push(panel);
         }
     }
-    for list in edge_panels.values() {
+    for (edge, list) in &edge_panels {
         if list.len() == 2 && list[0] != list[1] {
-            *seam_edges.entry((list[0].min(list[1]), list[0].max(list[1]))).or_insert(0) += 1;
+            let key = (list[0].min(list[1]), list[0].max(list[1]));
+            *seam_edges.entry(key).or_insert(0) += 1;
+            let mid = 0.5 * (w.positions[edge[0] as usize] + w.positions[edge[1] as usize]).as_dvec3();
+            seam_midpoints.entry(key).or_default().push(mid);
         }
     }
     let seams = extras["seams"].as_array().unwrap_or_else(|| panic!("{file}/{name}: seams"));
@@ -153,7 +160,24 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
         let key = (a.min(b), a.max(b));
         assert!(seam_edges.get(&key).is_some_and(|&c| c >= 3), "{file}/{name}: seam {} is not a shared chart boundary", seam["name"]);
         named.insert(key);
-        seam_names.insert(seam["name"].as_str().unwrap_or("").to_owned());
+        let seam_name = seam["name"].as_str().unwrap_or("").to_owned();
+        // Where the seam runs: side seams at her sides, centre seams on the mirror plane,
+        // inseams between the legs (inside the knee joints, below the crotch).
+        let mids = seam_midpoints.get(&key).map(|m| m.as_slice()).unwrap_or(&[]);
+        let count = |f: &dyn Fn(&DVec3) -> bool| mids.iter().filter(|m| f(m)).count();
+        let placed = if seam_name.ends_with("side seam") {
+            count(&|m| m.x.abs() > 0.12)
+        } else if seam_name == "centre back seam" {
+            count(&|m| m.x.abs() < 1e-3 && m.z < 0.0)
+        } else if seam_name == "centre front seam" {
+            count(&|m| m.x.abs() < 1e-3 && m.z > 0.0)
+        } else if seam_name.ends_with("inseam") {
+            count(&|m| m.x.abs() < body.knee_x && m.y < 0.7)
+        } else {
+            mids.len()
+        };
+        assert!(placed >= 3, "{file}/{name}: the {seam_name} does not run where it should");
+        seam_names.insert(seam_name);
     }
     for key in seam_edges.keys() {
         assert!(named.contains(key), "{file}/{name}: unnamed seam between {} and {}", panel_names[key.0], panel_names[key.1]);

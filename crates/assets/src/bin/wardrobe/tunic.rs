@@ -61,7 +61,7 @@ fn top(body: &Body, sleeves: bool) -> Result<Garment, WardrobeError> {
     let id = if sleeves { "t-shirt" } else { "tunic" };
     let l = body.levels;
     let n = 128;
-    let top = l.armpit - if sleeves { 0.03 } else { 0.035 };
+    let top = l.armpit - if sleeves { 0.03 } else { 0.018 };
     let hem = l.hip - if sleeves { 0.03 } else { 0.05 };
     let profile = Profile {
         breaks: vec![top, hem],
