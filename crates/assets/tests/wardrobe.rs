@@ -325,7 +325,8 @@ fn every_shipped_garment_is_a_plausible_source_garment() {
             triangles += mesh.mesh.triangle_count();
         }
         assert_eq!(entry["triangles"].as_u64(), Some(triangles as u64), "{file}: index triangle count");
-        assert!((5_000..=30_000).contains(&triangles), "{file}: {triangles} triangles");
+        // The paper's Table 1 range (5k–18k triangles a garment; its flamenco skirt ~18k).
+        assert!((5_000..=18_500).contains(&triangles), "{file}: {triangles} triangles");
         total += bytes.len();
     }
     let mut public_size = 0u64;

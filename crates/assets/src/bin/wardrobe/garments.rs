@@ -113,7 +113,7 @@ pub fn dress(body: &Body) -> Result<Garment, WardrobeError> {
     let ease = 0.004;
     let profile = Profile {
         breaks: vec![top, l.waist, hem],
-        step: 0.01,
+        step: 0.012,
         columns: n,
         ease: vec![(top, ease), (l.waist, ease), (l.hip, 0.012)],
         flare_from: l.hip,
@@ -155,9 +155,9 @@ pub fn dress(body: &Body) -> Result<Garment, WardrobeError> {
 
 pub fn layered_skirts(body: &Body) -> Result<Garment, WardrobeError> {
     let l = body.levels;
-    let mut under = skirt_layer(body, "layered-skirts", "underskirt-", l.knee - 0.12, 0.10, 0.003, None, None, 128, 0.012, 3, ("ivory cotton", [0.85, 0.82, 0.72, 1.0]))?;
+    let mut under = skirt_layer(body, "layered-skirts", "underskirt-", l.knee - 0.12, 0.10, 0.003, None, None, 96, 0.013, 3, ("ivory cotton", [0.85, 0.82, 0.72, 1.0]))?;
     under.design["layer"] = json!(0);
-    let mut over = skirt_layer(body, "layered-skirts", "overskirt-", l.knee + 0.08, 0.30, 0.010, Some((&under.tube, 0.006)), None, 128, 0.012, 3, ("olive linen", [0.33, 0.36, 0.18, 1.0]))?;
+    let mut over = skirt_layer(body, "layered-skirts", "overskirt-", l.knee + 0.08, 0.30, 0.010, Some((&under.tube, 0.006)), None, 96, 0.013, 3, ("olive linen", [0.33, 0.36, 0.18, 1.0]))?;
     over.design["layer"] = json!(1);
     Ok(Garment { id: "layered-skirts".into(), name: "Layered outfit: underskirt and shorter flared overskirt".into(), layers: vec![under, over] })
 }
