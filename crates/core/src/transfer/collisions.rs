@@ -104,6 +104,8 @@ pub struct CollisionSurface<'a> {
     /// when its triangles wind outward, −1 otherwise.
     pub body: Option<&'a Bvh>,
     pub body_sign: f64,
+    /// The finished inner layers alone with their outward winding, for the layer backstop.
+    pub layers: Option<(&'a Bvh, &'a [bool])>,
 }
 
 /// Tests one vertex; returns the resolved target if it collides.
@@ -214,8 +216,34 @@ pub fn detect(x: &[DVec3], bone_points: &[DVec3], surface: &CollisionSurface<'_>
                 .collect();
         }
     }
+    // Then the inner layers: a vertex behind an inner layer (its closest inner point, inside a
+    // face and within 5 cm, sees it on the body side) goes 2ε in front of that point.
+    if out.is_empty() {
+        if let Some((layers, outward)) = surface.layers {
+            out = x
+                .iter()
+                .enumerate()
+                .filter_map(|(v, &p)| {
+                    behind_layer(p, layers, outward, margin).map(|resolved| Collision { vertex: v, height: p.dot(up), resolved })
+                })
+                .collect();
+        }
+    }
     out.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
     out
+}
+
+fn behind_layer(p: DVec3, layers: &Bvh, outward: &[bool], margin: f64) -> Option<DVec3> {
+    let cp = layers.closest_point_within(p, 5.0)?;
+    if cp.barycentric.min_element() <= 1e-6 {
+        return None;
+    }
+    let [a, b, c] = layers.corners(cp.triangle as usize);
+    let mut n = (b - a).cross(c - a).normalize_or_zero();
+    if !outward.get(cp.triangle as usize).copied().unwrap_or(true) {
+        n = -n;
+    }
+    ((p - cp.point).dot(n) < 0.5 * margin).then(|| cp.point + n * (2.0 * margin))
 }
 
 fn inside_backstop(p: DVec3, body: &Bvh, sign: f64, margin: f64) -> Option<DVec3> {
@@ -270,13 +298,43 @@ mod tests {
         let bvh = Bvh::new(positions, triangles);
         let bone = DVec3::new(-6.0, 0.0, 0.0);
         let x = [DVec3::new(1.1, 0.01, 0.0), DVec3::new(0.0, 0.01, 0.0)];
-        let rays_only = CollisionSurface { bvh: &bvh, body_triangles: n, body: None, body_sign: 1.0 };
+        let rays_only = CollisionSurface { bvh: &bvh, body_triangles: n, body: None, body_sign: 1.0, layers: None };
         assert!(detect(&x, &[bone, bone], &rays_only, 0.3, DVec3::Y).is_empty(), "the ray test alone misses it");
-        let with_backstop = CollisionSurface { bvh: &bvh, body_triangles: n, body: Some(&bvh), body_sign: 1.0 };
+        let with_backstop = CollisionSurface { bvh: &bvh, body_triangles: n, body: Some(&bvh), body_sign: 1.0, layers: None };
         let found = detect(&x, &[bone, bone], &with_backstop, 0.3, DVec3::Y);
         assert_eq!(found.len(), 1);
         assert_eq!(found[0].vertex, 0);
         assert!(!bvh.contains(found[0].resolved), "resolved outside: {}", found[0].resolved);
+    }
+
+    /// Regression (flamenco tiers on the fat man): an outer-tier vertex behind the middle tier
+    /// that its bone ray did not see; the inner-layer backstop puts it in front.
+    #[test]
+    fn vertex_behind_an_inner_layer_is_put_in_front_of_it() {
+        let (p, t) = uv_sphere(20.0, 32, 24);
+        let n = t.len();
+        // Body followed by an inner layer: a square at z = 25 facing +z (away from the body).
+        let mut positions = p.clone();
+        let mut triangles = t.clone();
+        let base = positions.len() as u32;
+        let square = [DVec3::new(-3.0, -3.0, 25.0), DVec3::new(3.0, -3.0, 25.0), DVec3::new(3.0, 3.0, 25.0), DVec3::new(-3.0, 3.0, 25.0)];
+        positions.extend_from_slice(&square);
+        triangles.extend([[base, base + 1, base + 2], [base, base + 2, base + 3]]);
+        let combined = Bvh::new(positions, triangles);
+        let body = Bvh::new(p, t);
+        let layer = Bvh::new(square.to_vec(), vec![[0, 1, 2], [0, 2, 3]]);
+        let outward = [true, true];
+        // 1 mm behind the layer near its edge, seen from a bone point off to the side: the
+        // ray leaves past the square's edge.
+        let bone = DVec3::new(-15.0, 0.0, 10.0);
+        let x = [DVec3::new(2.9, 0.0, 24.9), DVec3::new(0.5, 0.2, 25.5)];
+        let rays_only = CollisionSurface { bvh: &combined, body_triangles: n, body: Some(&body), body_sign: 1.0, layers: None };
+        assert!(detect(&x, &[bone, bone], &rays_only, 0.15, DVec3::Y).is_empty(), "the rays miss it");
+        let surface = CollisionSurface { bvh: &combined, body_triangles: n, body: Some(&body), body_sign: 1.0, layers: Some((&layer, &outward)) };
+        let found = detect(&x, &[bone, bone], &surface, 0.15, DVec3::Y);
+        assert_eq!(found.len(), 1);
+        assert_eq!(found[0].vertex, 0);
+        assert!(found[0].resolved.z > 25.0, "{}", found[0].resolved);
     }
 
     #[test]
@@ -284,7 +342,7 @@ mod tests {
         let (positions, triangles) = uv_sphere(10.0, 32, 24);
         let n = triangles.len();
         let bvh = Bvh::new(positions, triangles);
-        let surface = CollisionSurface { bvh: &bvh, body_triangles: n, body: None, body_sign: 1.0 };
+        let surface = CollisionSurface { bvh: &bvh, body_triangles: n, body: None, body_sign: 1.0, layers: None };
         let mut hits = Vec::new();
         let inside = DVec3::new(9.0, 0.5, 0.3);
         let r = test_vertex(inside, DVec3::ZERO, &surface, 0.3, &mut hits).expect("collides");

@@ -74,6 +74,11 @@ struct Surfaces {
     target_triangles: Vec<[u32; 3]>,
     /// Outward unit normal of each source surface triangle.
     source_outward: Vec<DVec3>,
+    /// Finished layers on the target side (positions, triangles, outward winding), for the
+    /// inner-layer backstop of the collision test.
+    layer_positions: Vec<DVec3>,
+    layer_triangles: Vec<[u32; 3]>,
+    layer_outward: Vec<bool>,
     /// How many leading triangles are the body, on each side.
     body_triangles: usize,
     target_body_triangles: usize,
@@ -85,7 +90,11 @@ impl Surfaces {
         let target_base = self.target_positions.len() as u32;
         self.source_positions.extend_from_slice(source);
         self.target_positions.extend_from_slice(target);
+        let layer_base = self.layer_positions.len() as u32;
+        self.layer_positions.extend_from_slice(target);
         for (t, o) in triangles.iter().zip(outward) {
+            self.layer_triangles.push(t.map(|i| i + layer_base));
+            self.layer_outward.push(*o);
             let [a, b, c] = t.map(|i| source[i as usize]);
             let n = (b - a).cross(c - a).normalize_or_zero();
             self.source_outward.push(if *o { n } else { -n });
@@ -219,6 +228,9 @@ pub(super) fn transfer_layers(
         target_positions: target_body,
         target_triangles: target.body.triangles.clone(),
         source_outward,
+        layer_positions: Vec::new(),
+        layer_triangles: Vec::new(),
+        layer_outward: Vec::new(),
         body_triangles: source.body.triangle_count(),
         target_body_triangles: target.body.triangle_count(),
     };
@@ -430,11 +442,13 @@ fn transfer_layer(
     } else {
         1.0
     };
+    let layers_bvh = Bvh::new(surfaces.layer_positions.clone(), surfaces.layer_triangles.clone());
     let collision_surface = CollisionSurface {
         bvh: &target_bvh,
         body_triangles: surfaces.target_body_triangles,
         body: Some(&target_body_bvh),
         body_sign,
+        layers: (!surfaces.layer_triangles.is_empty()).then_some((&layers_bvh, surfaces.layer_outward.as_slice())),
     };
     let margin = if options.collisions.auto_margin {
         (0.4 * super::fit::quantile(&distances, 0.05)).clamp(0.05, 0.3)
