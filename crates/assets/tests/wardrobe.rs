@@ -67,6 +67,7 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
     let mut panel_of_vertex = vec![usize::MAX; positions.len()];
     let mut panel_names = Vec::new();
     let mut max_stretch: f64 = 1.0;
+    let mut worst_area: f64 = 0.0;
     for (k, panel) in panels.iter().enumerate() {
         let get = |key: &str| panel[key].as_u64().unwrap_or_else(|| panic!("{file}/{name}: panel {key}")) as usize;
         let (v0, vn, t0, tn) = (get("first_vertex"), get("vertex_count"), get("first_triangle"), get("triangle_count"));
@@ -82,7 +83,11 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
         let s = l2_stretch(&uv[v0..v0 + vn], &positions[v0..v0 + vn], &local);
         assert_eq!(s.flipped, 0, "{file}/{name}/{pname}: flipped pattern triangles");
         assert!(s.l2 <= 1.01 && s.l2_normalised <= 1.01, "{file}/{name}/{pname}: L2 stretch {} (normalised {})", s.l2, s.l2_normalised);
-        assert!((s.area_ratio - 1.0).abs() < 0.01, "{file}/{name}/{pname}: pattern not at true scale ({})", s.area_ratio);
+        // True scale: the pattern's area is the panel's within 2 % (the seams are held at
+        // their 3D lengths, so a doubly curved panel such as a bodice over the bust gains or
+        // loses a little area inside).
+        assert!((s.area_ratio - 1.0).abs() < 0.02, "{file}/{name}/{pname}: pattern not at true scale ({})", s.area_ratio);
+        worst_area = worst_area.max((s.area_ratio - 1.0).abs());
         max_stretch = max_stretch.max(s.l2).max(s.l2_normalised);
         panel_names.push(pname);
     }
@@ -185,6 +190,17 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
     for required in ["left side seam", "right side seam", "centre back seam"] {
         assert!(seam_names.contains(required), "{file}/{name}: no {required}");
     }
+
+    // The two sides of every seam have the same pattern length (they sew together).
+    let panel_u32: Vec<u32> = panel_of_vertex.iter().map(|&p| p as u32).collect();
+    let sewn = regrade_core::patterns::seams::seam_lengths(triangles, &panel_u32, &welded.welded_from, &uv);
+    let worst_mismatch = sewn.iter().map(|s| s.mismatch).fold(0.0, f64::max);
+    let longest = sewn.iter().map(|s| s.lengths.0.max(s.lengths.1)).fold(0.0, f64::max);
+    // A skirt is eased into its waistband by up to a few mm in real sewing: allow 2 % of
+    // the seam and at most 6 mm.
+    let worst_relative = sewn.iter().map(|s| s.mismatch / s.lengths.0.max(s.lengths.1).max(1e-9)).fold(0.0, f64::max);
+    assert!(!sewn.is_empty(), "{file}/{name}: no sewn seams");
+    assert!(worst_mismatch <= 0.006 && worst_relative <= 0.02, "{file}/{name}: seam sides differ by {worst_mismatch} m ({:.2} %)", worst_relative * 100.0);
 
     // Mirror symmetry x → −x within 1 mm (hash grid of 2 mm cells).
     let cell = 0.002;
@@ -296,8 +312,8 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
     assert!(hem_loose > 0.01, "{file}/{name}: the hem hangs on the skin ({hem_loose} m)");
 
     format!(
-        "{file}/{name}: {} tri, clearance {:.1} mm,{tight_report}, hem {:.4} m (knee {:.4}) spread {:.1} mm, hem offset ≥ {:.1} mm, max L2 {:.5}, min angle {:.1}°, mirror {:.2} mm, seams {:?}",
-        triangles.len(), clearance * 1e3, hem_mean, body.knee, (hi - lo) * 1e3, hem_loose * 1e3, max_stretch, worst_angle, worst_mirror * 1e3, seam_names
+        "{file}/{name}: {} tri, clearance {:.1} mm,{tight_report}, hem {:.4} m (knee {:.4}) spread {:.1} mm, hem offset ≥ {:.1} mm, max L2 {:.5} (area within {:.2} %), min angle {:.1}°, mirror {:.2} mm, {} sewn seams (longest {:.3} m, worst length mismatch {:.2} mm, {:.2} %), seams {:?}",
+        triangles.len(), clearance * 1e3, hem_mean, body.knee, (hi - lo) * 1e3, hem_loose * 1e3, max_stretch, worst_area * 100.0, worst_angle, worst_mirror * 1e3, sewn.len(), longest, worst_mismatch * 1e3, worst_relative * 100.0, seam_names
     )
 }
 

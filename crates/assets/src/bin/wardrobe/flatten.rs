@@ -1,15 +1,21 @@
 //! The source sewing pattern of every panel (paper §5.5): LSCM start, ARAP refinement
-//! (`regrade_core::patterns`), then a rigid rotation that puts the grain line (the panel's
+//! (`regrade_core::patterns`) with every boundary edge held at its 3D length (so the two
+//! sides of a seam, flattened in different panels, sew together), then a rigid rotation that puts the grain line (the panel's
 //! vertical centre line, top to bottom) along −V, at true scale in metres. Reports the
 //! Sander L² stretch of the pattern against the 3D panel, plain and normalised.
 
 use glam::{DVec2, DVec3};
 use regrade_core::patterns::arap::{refine_arap, ArapOptions};
 use regrade_core::patterns::lscm::flatten_lscm;
+use regrade_core::patterns::seams::boundary_edges;
 use regrade_core::patterns::stretch::{l2_stretch, Stretch};
 
 use crate::error::WardrobeError;
 use crate::panels::SplitMesh;
+
+/// Weight of the held boundary edges relative to one triangle's ARAP stiffness: a balance
+/// between sewable seams (equal lengths on both sides) and a pattern area at true scale.
+const HELD_EDGE_WEIGHT: f64 = 30.0;
 
 pub struct Flattened {
     pub uv: Vec<DVec2>,
@@ -31,8 +37,8 @@ pub fn flatten(mesh: &SplitMesh) -> Result<Flattened, WardrobeError> {
         if signed < 0.0 {
             start.iter_mut().for_each(|p| p.x = -p.x);
         }
-        let options = ArapOptions { max_iterations: 300, relative_tolerance: 1e-10, ..ArapOptions::default() };
-        let mut flat = refine_arap(&p3, &local, &start, &[], &options, index)?.uv;
+        let options = ArapOptions { max_iterations: 300, relative_tolerance: 1e-10, held_edge_weight: HELD_EDGE_WEIGHT };
+        let mut flat = refine_arap(&p3, &local, &start, &boundary_edges(&local), &options, index)?.uv;
         // Grain: the mean of the bottom row minus the mean of the top row (the panel's
         // vertical, hanging direction) is turned to −V; the top row's mean goes to the origin.
         let mut grain = DVec2::ZERO;

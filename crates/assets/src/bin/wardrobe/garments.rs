@@ -123,19 +123,25 @@ pub fn dress(body: &Body) -> Result<Garment, WardrobeError> {
     };
     let (tube, rows) = build(body, &profile, None, "dress")?;
     let (waist, last) = (rows[1], rows[2]);
+    // Bodice: a centre front panel and three front, four back panels a side, so every
+    // panel is narrow enough over the bust and shoulder blades to lie flat (princess seams).
+    let e = n / 16;
+    let mut cuts = vec![cut("bodice-centre-front", (n - e, n + e), (0, waist))];
+    for side in 0..2 {
+        let label = if side == 0 { "left" } else { "right" };
+        for k in 1..8 {
+            let (a, b) = (k * e, (k + 1) * e);
+            let columns = if side == 0 { (a, b) } else { (n - b, n - a) };
+            let part = if k < 4 { format!("front-{k}") } else { format!("back-{}", k - 3) };
+            cuts.push(cut(&format!("bodice-{label}-{part}"), columns, (0, waist)));
+        }
+    }
     let e = n / 8;
-    let cuts = vec![
-        cut("bodice-centre-front", (n - e, n + e), (0, waist)),
-        cut("bodice-side-front-left", (e, 2 * e), (0, waist)),
-        cut("bodice-side-back-left", (2 * e, 3 * e), (0, waist)),
-        cut("bodice-centre-back-left", (3 * e, 4 * e), (0, waist)),
-        cut("bodice-centre-back-right", (4 * e, 5 * e), (0, waist)),
-        cut("bodice-side-back-right", (5 * e, 6 * e), (0, waist)),
-        cut("bodice-side-front-right", (6 * e, 7 * e), (0, waist)),
+    cuts.extend([
         cut("skirt-front", (6 * e, n + 2 * e), (waist, last)),
         cut("skirt-back-left", (2 * e, 4 * e), (waist, last)),
         cut("skirt-back-right", (4 * e, 6 * e), (waist, last)),
-    ];
+    ]);
     let seams = derive(&cuts, n, &|_| "waist seam".into());
     let bodice: Vec<String> = cuts.iter().filter(|c| c.name.starts_with("bodice")).map(|c| c.name.clone()).collect();
     let design = json!({
