@@ -1,20 +1,27 @@
 //! Regrade's wardrobe: plausible source garments modelled on the shipped source woman
 //! (public/characters/woman.glb), with their sewing patterns, for the transfer demos
-//! (Brouet et al. 2012, Fig. 3 skirt, Fig. 12/13 dress, Fig. 10 layered ruffled skirt).
+//! (Brouet et al. 2012: Fig. 3 A-line skirt, Fig. 12/13 dress, Fig. 5/7 tunic, Table 1
+//! trousers, Fig. 8 overall, Fig. 10 layered and three-layer ruffled skirts).
 //!
-//! Regenerate (deterministic, byte-identical output):
+//! Regenerate (deterministic, byte-identical output; about 3 s):
 //!
 //! ```text
 //! cargo run --release -p regrade-assets --bin wardrobe -- --body public/characters/woman.glb --out public/garments
 //! ```
 //!
+//! `--experimental-t-shirt` also writes the unfinished t-shirt (its sleeves form a shelf
+//! under the arms, so it is not shipped).
+//!
 //! Pipeline per layer: horizontal convex body sections read as radial functions around a
 //! vertical axis (`section`) → the design's ease and flare profile (`profile`) on a
 //! rows × angles grid (`tube`), pushed out to a clearance with exact closest points and
-//! winding numbers → panels cut at the seam angles and rows (`panels`, `seams`) → each
-//! panel flattened with LSCM + ARAP at true scale, grain line vertical (`flatten`) → GLB
-//! with extras (`output`), and `index.json` listing the garments for the manifest.
-//! The verification of every shipped file lives in `crates/assets/tests/wardrobe.rs`.
+//! winding numbers → panels cut at the seam angles and rows (`panels`, `seams`); shoulder
+//! straps in vertical planes over the shoulders (`tunic`, `strap`), trouser legs lofted
+//! from a crotch curve (`trousers`), sleeves lofted along the arm (`sleeve`) → each panel
+//! flattened with LSCM + ARAP at true scale, boundary edges held near their 3D length,
+//! grain line vertical (`flatten`) → GLB with u32 indices and extras (`glb`, `output`),
+//! and `index.json` listing the garments for the manifest. The verification of every
+//! shipped file lives in `crates/assets/tests/wardrobe.rs`.
 
 #[path = "wardrobe/body.rs"]
 mod body;
