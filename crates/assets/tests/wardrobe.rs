@@ -383,3 +383,29 @@ fn outer_layers_clear_inner_layers() {
         }
     }
 }
+
+/// The shipped files are what the binary makes now, byte for byte, and it makes them the
+/// same way twice (no hash-map order, no clock): regenerate into a scratch folder, compare.
+#[test]
+fn shipped_garments_are_reproducible() {
+    let out = std::env::temp_dir().join(format!("regrade-wardrobe-test-{}", std::process::id()));
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_wardrobe"))
+        .arg("--body")
+        .arg(public().join("characters/woman.glb"))
+        .arg("--out")
+        .arg(&out)
+        .status()
+        .expect("the wardrobe binary runs");
+    assert!(status.success(), "the wardrobe binary failed");
+    let index = std::fs::read(public().join("garments/index.json")).expect("index.json");
+    assert_eq!(std::fs::read(out.join("index.json")).expect("regenerated index"), index, "index.json is stale");
+    let index: Value = serde_json::from_slice(&index).expect("index JSON");
+    for entry in index["garments"].as_array().expect("garments") {
+        let file = entry["file"].as_str().expect("file");
+        let name = file.trim_start_matches("garments/");
+        let shipped = std::fs::read(public().join(file)).expect("shipped garment");
+        let fresh = std::fs::read(out.join(name)).expect("regenerated garment");
+        assert!(shipped == fresh, "{file} differs from what the binary makes now");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
