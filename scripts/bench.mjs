@@ -19,15 +19,9 @@ const option = (name) => {
   return at >= 0 ? args[at + 1] : undefined;
 };
 const manifest = JSON.parse(readFileSync(join(root, 'public', 'manifest.json'), 'utf8'));
-let garmentIndex = [];
-try {
-  garmentIndex = JSON.parse(readFileSync(join(root, 'public', 'garments', 'index.json'), 'utf8')).garments;
-} catch {
-  garmentIndex = manifest.garments ?? [];
-}
 const allGarments = [
   { id: 'helper-skirt', file: 'baselines/woman/helper-skirt.glb' },
-  ...garmentIndex.map((g) => ({ id: g.id, file: g.file })),
+  ...(manifest.garments ?? []).map((g) => ({ id: g.id, file: g.file })),
 ];
 const garments = option('--garments') ? allGarments.filter((g) => option('--garments').split(',').includes(g.id)) : allGarments;
 const source = manifest.characters.find((c) => c.source);

@@ -113,7 +113,7 @@ function renderTarget(): void {
   if (!target) return;
   const body = bodyOf(target) ?? target.inspection.meshes[0];
   viewer.showCharacter('target', body ? view(body) : null);
-  const entry = manifest.characters.find((c) => c.file.endsWith(target!.name));
+  const entry = manifest.characters.find((c) => c.file.split('/').pop() === target!.name);
   const cm = (m?: number) => (m ? `${(m * 100).toFixed(1)} cm` : '–');
   $('target-measures').textContent = entry
     ? `height ${cm(entry.height)} · bust ${cm(entry.bust)} · waist ${cm(entry.waist)} · hips ${cm(entry.hip)}`
@@ -321,7 +321,7 @@ async function start(): Promise<void> {
   source = await load(sourceEntry.file.split('/').pop()!, await fetchBytes(sourceEntry.file));
   sourceGarments = demoFile ? [await load(demoFile.split('/').pop()!, await fetchBytes(demoFile))] : [];
   renderSource();
-  const firstTarget = manifest.characters.find((c) => c.id === 'pregnant-woman') ?? manifest.characters.find((c) => c !== sourceEntry);
+  const firstTarget = manifest.characters.find((c) => c.id === 'man') ?? manifest.characters.find((c) => c !== sourceEntry);
   if (firstTarget) {
     targetSelect.value = firstTarget.id;
     await selectTarget(firstTarget.id);

@@ -34,6 +34,10 @@ describe('the app in Chromium', () => {
     expect(rows.length).toBeGreaterThan(1); // a garment beside the body
     expect(await page.locator('[data-testid="target-select"] option').count()).toBeGreaterThanOrEqual(manifest().characters.length - 1);
     expect(await page.locator('[data-testid="error"]').isHidden()).toBe(true);
+    // The target's measurements are its own (a regression: 'man.glb' once matched 'woman.glb').
+    const targetId = await page.locator('[data-testid="target-select"]').inputValue();
+    const target = manifest().characters.find((c: { id: string }) => c.id === targetId);
+    expect(await page.locator('#target-measures').textContent()).toContain(`height ${(target.height * 100).toFixed(1)} cm`);
     await screenshot(page, 'demo-loaded');
     // three.js drew the characters: enough skin-coloured pixels on the canvas.
     const skinShare = await page.locator('[data-testid="viewport-canvas"]').evaluate((element: HTMLCanvasElement) => {
@@ -104,7 +108,7 @@ describe('the app in Chromium', () => {
     expect(await page.locator('[data-testid="error"]').textContent()).toMatch(/broken\.glb.*bad_gltf/);
     await screenshot(page, 'error-corrupt-file');
     // The previous source is still loaded: a new target and a transfer still work.
-    await page.selectOption('[data-testid="target-select"]', 'man');
+    await page.selectOption('[data-testid="target-select"]', 'girl');
     await page.waitForFunction(() => !(document.querySelector('[data-testid="transfer-button"]') as HTMLButtonElement).disabled);
     await page.click('[data-testid="transfer-button"]');
     await page.waitForSelector('body[data-state="done"]', { timeout: 120_000 });

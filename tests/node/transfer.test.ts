@@ -75,7 +75,9 @@ describe('transferGarment (wasm in node)', () => {
   });
 
   it('gives the same garment as the native command, within 1e-4 m', async () => {
-    const build = spawnSync('cargo', ['build', '-q', '-p', 'regrade-cli'], { cwd: repoRoot, encoding: 'utf8' });
+    // After `cargo test --workspace` (the first stage of `npm test`) this is a no-op; a
+    // `-p regrade-cli` build would resolve features differently and rebuild dependencies.
+    const build = spawnSync('cargo', ['build', '-q', '--workspace'], { cwd: repoRoot, encoding: 'utf8' });
     expect(build.status, build.stderr).toBe(0);
     const out = join(mkdtempSync(join(tmpdir(), 'regrade-native-')), 'graded.glb');
     const native = spawnSync(
@@ -101,7 +103,7 @@ describe('transferGarment (wasm in node)', () => {
     let worst = 0;
     for (let i = 0; i < a.length; i++) worst = Math.max(worst, Math.abs(a[i] - b[i]));
     expect(worst).toBeLessThan(1e-4);
-  });
+  }, 600_000);
 
   it('does not grow the wasm heap from one job to the next (10 jobs)', async () => {
     const target = publicFile('characters/tall-thin-woman.glb');

@@ -1,7 +1,7 @@
 // The solver worker: a module of plain functions over the wasm core. `onmessage` is
 // attached only when this module runs inside a worker, so node tests call the same code.
 
-import { loadRaw } from './raw.js';
+import { discardRaw, loadRaw, type RawModule } from './raw.js';
 import { toRegradeError } from './errors.js';
 import {
   transferables,
@@ -16,13 +16,20 @@ import {
 type WasmSource = BufferSource | WebAssembly.Module;
 const now = () => (typeof performance !== 'undefined' ? performance.now() : Date.now());
 
+/** A RegradeError for what the core threw; a panicked instance is discarded. */
+function failure(error: unknown, raw: RawModule) {
+  const e = toRegradeError(error, () => raw.lastPanicMessage());
+  if (e.code === 'panic') discardRaw();
+  return e;
+}
+
 /** Reads a glTF file's meshes with their measures. */
 export async function inspect(bytes: ArrayBuffer | Uint8Array, wasmModule?: WasmSource): Promise<Inspection> {
   const raw = await loadRaw(wasmModule);
   try {
     return raw.inspectGltf(bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes)) as Inspection;
   } catch (error) {
-    throw toRegradeError(error, () => raw.lastPanicMessage());
+    throw failure(error, raw);
   }
 }
 
@@ -58,8 +65,19 @@ export async function transfer(
     ) as { glb: Uint8Array; svg?: string; report: string };
     return { glb: result.glb, svg: result.svg, report: JSON.parse(result.report) };
   } catch (error) {
-    throw toRegradeError(error, () => raw.lastPanicMessage());
+    throw failure(error, raw);
   }
+}
+
+/** Panics inside the wasm core (for tests of the panic boundary). */
+export async function debugPanic(message: string, wasmModule?: WasmSource): Promise<never> {
+  const raw = await loadRaw(wasmModule);
+  try {
+    raw.debugPanic(message);
+  } catch (error) {
+    throw failure(error, raw);
+  }
+  throw new Error('debugPanic returned');
 }
 
 /** Handles one request; never throws (errors become an `error` response). */

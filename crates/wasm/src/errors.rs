@@ -46,3 +46,10 @@ impl From<CodedError> for JsValue {
         coded_error(e.code, &e.message)
     }
 }
+
+/// Panics with `message`. Only for tests of the panic boundary: a Rust panic must reach
+/// JavaScript as an error with code `panic` and its message, never as a bare trap.
+#[wasm_bindgen(js_name = debugPanic)]
+pub fn debug_panic(message: &str) {
+    panic!("{message}");
+}

@@ -9,7 +9,7 @@ mod errors;
 mod inspect;
 mod transfer;
 
-pub use errors::last_panic_message;
+pub use errors::{debug_panic, last_panic_message};
 pub use inspect::inspect_gltf;
 pub use transfer::transfer_garment;
 

@@ -140,7 +140,33 @@ fn run() -> Result<(), WardrobeError> {
     let path = args.out.join("index.json");
     let text = serde_json::to_string_pretty(&json!({ "garments": index }))? + "\n";
     std::fs::write(&path, text).map_err(io(&path))?;
-    Ok(())
+    merge_into_manifest(&args.out, &index)
+}
+
+/// The demo garment the app opens on: quick to transfer, loose enough to show the method.
+const DEMO_GARMENT: &str = "a-line-skirt";
+
+/// Writes the garment list into `manifest.json` beside the output folder (the one the app
+/// and the tests read), when it exists: `regrade-assets` writes the characters and keeps
+/// whatever `garments` the manifest has.
+fn merge_into_manifest(out: &std::path::Path, index: &[serde_json::Value]) -> Result<(), WardrobeError> {
+    let Some(path) = out.parent().map(|p| p.join("manifest.json")).filter(|p| p.exists()) else { return Ok(()) };
+    let io = |source| WardrobeError::Io { path: path.display().to_string(), source };
+    let bytes = std::fs::read(&path).map_err(io)?;
+    let mut manifest: serde_json::Value = serde_json::from_slice(&bytes)?;
+    let garments: Vec<serde_json::Value> = index
+        .iter()
+        .map(|g| {
+            let mut g = g.clone();
+            if g["id"] == DEMO_GARMENT {
+                g["demo"] = json!(true);
+            }
+            g
+        })
+        .collect();
+    manifest["garments"] = json!(garments);
+    let text = serde_json::to_string_pretty(&manifest)? + "\n";
+    std::fs::write(&path, text).map_err(io)
 }
 
 fn main() -> ExitCode {
