@@ -1,4 +1,7 @@
+import { fileURLToPath } from 'node:url';
 import { defineConfig } from 'vite';
+
+const page = (path: string) => fileURLToPath(new URL(path, import.meta.url));
 
 // The app lives in web/, the shipped demo data in public/, the build goes to dist/.
 export default defineConfig({
@@ -12,8 +15,8 @@ export default defineConfig({
     chunkSizeWarningLimit: 1500,
     rollupOptions: {
       input: {
-        app: 'web/index.html',
-        'fitting-room': 'web/examples/fitting-room.html',
+        app: page('./web/index.html'),
+        'fitting-room': page('./web/examples/fitting-room.html'),
       },
     },
   },

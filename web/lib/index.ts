@@ -13,7 +13,8 @@ import type { TransferOutput, TransferProgress } from '../solver/protocol.js';
 
 export { RegradeError } from '../solver/errors.js';
 export type { RegradeErrorCode } from '../solver/errors.js';
-export type { TransferOutput, TransferProgress } from '../solver/protocol.js';
+export type { MeshCharacter, MeshGarment, TransferOutput, TransferProgress } from '../solver/protocol.js';
+import type { MeshCharacter, MeshGarment } from '../solver/protocol.js';
 
 export type Bytes = ArrayBuffer | Uint8Array;
 
@@ -43,6 +44,12 @@ function copy(bytes: Bytes): ArrayBuffer {
 const inBrowser = typeof window !== 'undefined' && typeof Worker !== 'undefined';
 let client: SolverClient | null = null;
 
+/** The page's solver: one module worker, dropped after a minute without jobs. The URL names
+ * the TypeScript source for bundlers; scripts/build.mjs points the built library at the .js. */
+function browserClient(): SolverClient {
+  return new SolverClient(() => new Worker(new URL('../solver/worker.ts', import.meta.url), { type: 'module' }), { idleTimeoutMs: 60_000 });
+}
+
 async function nodeWasm(): Promise<Uint8Array> {
   const { readFile } = await import(/* @vite-ignore */ 'node:fs/promises');
   return readFile(new URL('../generated/regrade_wasm_bg.wasm', import.meta.url));
@@ -59,7 +66,7 @@ export async function transferGarment(request: TransferGarmentRequest): Promise<
   };
   if (request.signal?.aborted) throw new RegradeError('cancelled', 'regrade: job cancelled');
   if (inBrowser) {
-    client ??= new SolverClient(() => new Worker(new URL('../solver/worker.ts', import.meta.url), { type: 'module' }), { idleTimeoutMs: 60_000 });
+    client ??= browserClient();
     return client.transfer(body, { signal: request.signal, onProgress: request.onIteration });
   }
   const { transfer } = await import('../solver/worker.js');
@@ -72,4 +79,38 @@ export async function transferGarment(request: TransferGarmentRequest): Promise<
     request.wasm ?? (await nodeWasm()),
   );
   return result;
+}
+
+export interface TransferMeshesRequest {
+  /** The source character as flat arrays, with the garments it wears. */
+  source: MeshCharacter & { garments: MeshGarment[] };
+  target: MeshCharacter;
+  options?: Record<string, unknown>;
+  onIteration?: (progress: TransferProgress) => void;
+  signal?: AbortSignal;
+  /** Node only: the wasm module's bytes, when not next to this file. */
+  wasm?: BufferSource | WebAssembly.Module;
+}
+
+/**
+ * `transferGarment` for callers that already hold meshes as flat typed arrays (no glTF on
+ * the way in). Resolves to the same `{ glb, svg, report }` plus `garments`: each garment's
+ * result positions. In a browser the arrays are copied to the worker.
+ */
+export async function transferMeshes(request: TransferMeshesRequest): Promise<TransferOutput> {
+  const body = { source: request.source, target: request.target, options: request.options ?? {}, positionsIntervalMs: 0 };
+  if (request.signal?.aborted) throw new RegradeError('cancelled', 'regrade: job cancelled');
+  if (inBrowser) {
+    client ??= browserClient();
+    return client.transferMeshes(body, { signal: request.signal, onProgress: request.onIteration });
+  }
+  const { transferMeshes: run } = await import('../solver/worker.js');
+  return run(
+    body,
+    (progress) => {
+      request.onIteration?.(progress);
+      return !request.signal?.aborted;
+    },
+    request.wasm ?? (await nodeWasm()),
+  );
 }

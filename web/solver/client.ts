@@ -11,6 +11,7 @@ import {
   type SolverResponse,
   type TransferOutput,
   type TransferProgress,
+  type TransferMeshesRequestBody,
   type TransferRequestBody,
 } from './protocol.js';
 
@@ -48,6 +49,16 @@ export class SolverClient {
 
   transfer(body: TransferRequestBody, { signal, onProgress }: { signal?: AbortSignal; onProgress?: (p: TransferProgress) => void } = {}): Promise<TransferOutput> {
     return this.submit({ type: 'transfer', id: this.nextId++, ...body }, signal, onProgress).then((response) => {
+      if (response.type !== 'transferred') throw new RegradeError('internal', 'regrade: unexpected worker response');
+      return response.result;
+    });
+  }
+
+  transferMeshes(
+    body: TransferMeshesRequestBody,
+    { signal, onProgress }: { signal?: AbortSignal; onProgress?: (p: TransferProgress) => void } = {},
+  ): Promise<TransferOutput> {
+    return this.submit({ type: 'transferMeshes', id: this.nextId++, ...body }, signal, onProgress).then((response) => {
       if (response.type !== 'transferred') throw new RegradeError('internal', 'regrade: unexpected worker response');
       return response.result;
     });

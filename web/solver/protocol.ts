@@ -47,16 +47,48 @@ export interface TransferRequestBody {
   positionsIntervalMs: number;
 }
 
+/** A character as flat arrays (metres, Y up): body triangles, skeleton, optional skin. */
+export interface MeshCharacter {
+  positions: Float32Array;
+  indices: Uint32Array;
+  jointNames: string[];
+  /** Parent joint index per joint, -1 for a root. */
+  jointParents: Int32Array;
+  /** Joint rest positions, xyz per joint. */
+  jointPositions: Float32Array;
+  /** Four joint indices and weights per vertex (optional; skins the output). */
+  skinJoints?: Uint16Array;
+  skinWeights?: Float32Array;
+}
+
+/** A garment as flat arrays; `uv` (metres) are its source patterns, split at seams. */
+export interface MeshGarment {
+  name: string;
+  positions: Float32Array;
+  indices: Uint32Array;
+  uv?: Float32Array;
+}
+
+export interface TransferMeshesRequestBody {
+  source: MeshCharacter & { garments: MeshGarment[] };
+  target: MeshCharacter;
+  options: Record<string, unknown>;
+  positionsIntervalMs: number;
+}
+
 export interface TransferOutput {
   glb: Uint8Array;
   svg?: string;
   /** The report, as `regrade transfer --report` writes it. */
   report: Record<string, unknown> & { garments: Record<string, unknown>[] };
+  /** With `transferMeshes`: each garment's result positions, inner to outer. */
+  garments?: { name: string; positions: Float32Array }[];
 }
 
 export type SolverRequest =
   | { type: 'inspect'; id: number; bytes: ArrayBuffer }
-  | ({ type: 'transfer'; id: number } & TransferRequestBody);
+  | ({ type: 'transfer'; id: number } & TransferRequestBody)
+  | ({ type: 'transferMeshes'; id: number } & TransferMeshesRequestBody);
 
 export type SolverResponse =
   | { type: 'inspected'; id: number; result: Inspection }
@@ -72,7 +104,7 @@ export function transferables(message: SolverResponse | SolverRequest): Transfer
     case 'progress':
       return message.progress.positions ? [message.progress.positions.buffer] : [];
     case 'transferred':
-      return [message.result.glb.buffer];
+      return [message.result.glb.buffer, ...(message.result.garments ?? []).map((g) => g.positions.buffer)];
     case 'inspect':
       return [message.bytes];
     case 'transfer':

@@ -10,6 +10,7 @@ import {
   type SolverResponse,
   type TransferOutput,
   type TransferProgress,
+  type TransferMeshesRequestBody,
   type TransferRequestBody,
 } from './protocol.js';
 
@@ -33,6 +34,19 @@ export async function inspect(bytes: ArrayBuffer | Uint8Array, wasmModule?: Wasm
   }
 }
 
+/** Drops positions from reports closer than `intervalMs` to the last one that had them. */
+function throttle(intervalMs: number, onProgress?: (progress: TransferProgress) => boolean | void) {
+  if (!onProgress) return undefined;
+  let lastPositionsAt = -Infinity;
+  return (progress: TransferProgress) => {
+    const t = now();
+    const changing = progress.phase === 'done' || progress.phase === 'patterns' || progress.phase === 'collisions';
+    if (progress.positions && !changing && t - lastPositionsAt < intervalMs) delete progress.positions;
+    else if (progress.positions) lastPositionsAt = t;
+    return onProgress(progress) !== false;
+  };
+}
+
 /**
  * Runs one transfer in this thread. `onProgress` gets every report (positions attached at
  * most every `positionsIntervalMs`, and always on the last report before a phase change);
@@ -44,16 +58,7 @@ export async function transfer(
   wasmModule?: WasmSource,
 ): Promise<TransferOutput> {
   const raw = await loadRaw(wasmModule);
-  let lastPositionsAt = -Infinity;
-  const callback = onProgress
-    ? (progress: TransferProgress) => {
-        const t = now();
-        const changing = progress.phase === 'done' || progress.phase === 'patterns' || progress.phase === 'collisions';
-        if (progress.positions && !changing && t - lastPositionsAt < request.positionsIntervalMs) delete progress.positions;
-        else if (progress.positions) lastPositionsAt = t;
-        return onProgress(progress) !== false;
-      }
-    : undefined;
+  const callback = throttle(request.positionsIntervalMs, onProgress);
   try {
     const result = raw.transferGarment(
       new Uint8Array(request.source),
@@ -64,6 +69,26 @@ export async function transfer(
       now,
     ) as { glb: Uint8Array; svg?: string; report: string };
     return { glb: result.glb, svg: result.svg, report: JSON.parse(result.report) };
+  } catch (error) {
+    throw failure(error, raw);
+  }
+}
+
+/** `transfer` for callers holding flat arrays instead of glTF (see `transferMeshes` in crates/wasm). */
+export async function transferMeshes(
+  request: TransferMeshesRequestBody,
+  onProgress?: (progress: TransferProgress) => boolean | void,
+  wasmModule?: WasmSource,
+): Promise<TransferOutput> {
+  const raw = await loadRaw(wasmModule);
+  try {
+    const result = raw.transferMeshes(request.source, request.target, JSON.stringify(request.options ?? {}), throttle(request.positionsIntervalMs, onProgress), now) as {
+      glb: Uint8Array;
+      svg?: string;
+      report: string;
+      garments: { name: string; positions: Float32Array }[];
+    };
+    return { glb: result.glb, svg: result.svg, report: JSON.parse(result.report), garments: result.garments };
   } catch (error) {
     throw failure(error, raw);
   }
@@ -89,6 +114,11 @@ export async function handle(request: SolverRequest, post: (response: SolverResp
         return;
       case 'transfer': {
         const result = await transfer(request, (progress) => post({ type: 'progress', id: request.id, progress }));
+        post({ type: 'transferred', id: request.id, result });
+        return;
+      }
+      case 'transferMeshes': {
+        const result = await transferMeshes(request, (progress) => post({ type: 'progress', id: request.id, progress }));
         post({ type: 'transferred', id: request.id, result });
         return;
       }

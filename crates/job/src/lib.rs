@@ -17,6 +17,7 @@ use regrade_core::patterns::{grade_patterns, GradedPatterns};
 use regrade_core::transfer::{transfer, Progress, TransferResult};
 use regrade_core::mesh::weld;
 use regrade_core::Garment;
+use regrade_formats::DressedCharacter;
 
 pub use error::JobError;
 pub use options::{JobOptions, Method};
@@ -42,6 +43,8 @@ pub struct JobOutput {
     pub svg: Option<String>,
     /// The report (`regrade transfer --report`).
     pub report: serde_json::Value,
+    /// Each garment's name and result positions (its own vertex order), inner to outer.
+    pub garments: Vec<(String, Vec<Vec3>)>,
 }
 
 /// Progress of a job: the transfer's own progress, then one step per graded garment.
@@ -60,8 +63,7 @@ pub fn run_job(
     options: &JobOptions,
     progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
 ) -> Result<JobOutput, JobError> {
-    let clock = options.transfer.clock;
-    let started = clock.map(|c| c());
+    let started = options.transfer.clock.map(|c| c());
     let source = regrade_formats::read_character(input.source).map_err(|e| JobError::input("source", e))?;
     let target = regrade_formats::read_character(input.target).map_err(|e| JobError::input("target", e))?;
     let mut garments: Vec<layers::SourceGarment> = layers::garments_of(&source);
@@ -69,6 +71,31 @@ pub fn run_job(
         let scene = regrade_formats::read_gltf(bytes).map_err(|e| JobError::input(&format!("garment file {}", index + 1), e))?;
         garments.extend(layers::garments_of_scene(scene));
     }
+    run_prepared(source, target, garments, started, options, progress)
+}
+
+/// Runs one job on characters the caller already holds as meshes (for example from flat
+/// arrays): `source.garment_meshes` are the garments. Same output as [`run_job`].
+pub fn run_job_on_characters(
+    source: DressedCharacter,
+    target: DressedCharacter,
+    options: &JobOptions,
+    progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
+) -> Result<JobOutput, JobError> {
+    let started = options.transfer.clock.map(|c| c());
+    let garments = layers::garments_of(&source);
+    run_prepared(source, target, garments, started, options, progress)
+}
+
+fn run_prepared(
+    source: DressedCharacter,
+    target: DressedCharacter,
+    mut garments: Vec<layers::SourceGarment>,
+    started: Option<f64>,
+    options: &JobOptions,
+    progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
+) -> Result<JobOutput, JobError> {
+    let clock = options.transfer.clock;
     if garments.is_empty() {
         return Err(JobError::NoGarment);
     }
@@ -146,5 +173,6 @@ pub fn run_job(
         total_ms,
         patterns_ms,
     });
-    Ok(JobOutput { glb, svg, report })
+    let garments = garments.iter().zip(chosen).map(|(g, p)| (g.garment.name.clone(), p)).collect();
+    Ok(JobOutput { glb, svg, report, garments })
 }

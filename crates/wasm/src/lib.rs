@@ -7,10 +7,12 @@
 
 mod errors;
 mod inspect;
+mod meshes;
 mod transfer;
 
 pub use errors::{debug_panic, last_panic_message};
 pub use inspect::inspect_gltf;
+pub use meshes::transfer_meshes;
 pub use transfer::transfer_garment;
 
 use wasm_bindgen::prelude::*;

@@ -4,13 +4,19 @@
 use std::ops::ControlFlow;
 
 use js_sys::{Array, Float32Array, Function, Object, Reflect, Uint8Array};
-use regrade_job::{run_job, JobInput, JobOptions, JobProgress};
+use regrade_job::{run_job, JobInput, JobOptions, JobOutput, JobProgress};
 use wasm_bindgen::prelude::*;
 
 use crate::errors::coded_error;
 
 fn set(object: &Object, key: &str, value: impl Into<JsValue>) {
     let _ = Reflect::set(object, &JsValue::from_str(key), &value.into());
+}
+
+fn flat(points: &[glam::Vec3]) -> Float32Array {
+    let flat: Vec<f32> = points.iter().flat_map(|p| p.to_array()).collect();
+    // A copy owned by JS (never a view into wasm memory): safe to transfer.
+    Float32Array::from(&flat[..])
 }
 
 fn progress_object(p: &JobProgress<'_>) -> Object {
@@ -30,9 +36,7 @@ fn progress_object(p: &JobProgress<'_>) -> Object {
             set(&energy, "fit", progress.energy.fit);
             set(&energy, "total", progress.energy.total);
             set(&o, "energy", energy);
-            let flat: Vec<f32> = garment_positions.iter().flat_map(|p| p.to_array()).collect();
-            // A copy owned by JS (never a view into wasm memory): safe to transfer.
-            set(&o, "positions", Float32Array::from(&flat[..]));
+            set(&o, "positions", flat(garment_positions));
         }
         JobProgress::Patterns { garment, garment_count } => {
             set(&o, "phase", "patterns");
@@ -43,34 +47,11 @@ fn progress_object(p: &JobProgress<'_>) -> Object {
     o
 }
 
-/// Runs one transfer. `source` is the dressed source character, `target` the target
-/// character, `garments` an array of further garment GLBs (`Uint8Array`), `options` a JSON
-/// string (see `JobOptions::from_json`; `"{}"` for the defaults). `onProgress`, when given,
-/// is called at every phase change and iteration with `{ phase, layer, layerCount,
-/// iteration, collisionStep, collisionsLeft, energy, positions }`; returning `false` from it
-/// cancels the job. Resolves to `{ glb: Uint8Array, svg?: string, report: string }` (the
-/// report as JSON text). Throws an `Error` with a `code` on failure.
-#[wasm_bindgen(js_name = transferGarment)]
-pub fn transfer_garment(
-    source: &[u8],
-    target: &[u8],
-    garments: Array,
-    options: &str,
-    on_progress: Option<Function>,
-    clock: Option<Function>,
-) -> Result<Object, JsValue> {
-    let options_json: serde_json::Value =
-        serde_json::from_str(if options.trim().is_empty() { "{}" } else { options }).map_err(|e| coded_error("bad_option", &format!("options are not valid JSON: {e}")))?;
-    let mut job_options = JobOptions::from_json(&options_json).map_err(|e| coded_error(e.code(), &e.to_string()))?;
-    if let Some(clock) = clock {
-        CLOCK.with(|c| *c.borrow_mut() = Some(clock));
-        job_options.transfer.clock = Some(js_clock);
-    }
-    let garment_bytes: Vec<Vec<u8>> = garments.iter().map(|g| Uint8Array::new(&g).to_vec()).collect();
-    let garment_refs: Vec<&[u8]> = garment_bytes.iter().map(Vec::as_slice).collect();
-    let input = JobInput { source, target, garments: &garment_refs };
-    let result = run_job(&input, &job_options, &mut |p| {
-        if let Some(callback) = &on_progress {
+/// The job's progress closure over an optional JS callback; `false` from it (or a throw)
+/// cancels.
+pub(crate) fn progress_callback(callback: Option<&Function>) -> impl FnMut(&JobProgress<'_>) -> ControlFlow<()> + '_ {
+    move |p| {
+        if let Some(callback) = callback {
             match callback.call1(&JsValue::NULL, &progress_object(p)) {
                 Ok(answer) if answer == JsValue::FALSE => return ControlFlow::Break(()),
                 Err(_) => return ControlFlow::Break(()),
@@ -78,16 +59,34 @@ pub fn transfer_garment(
             }
         }
         ControlFlow::Continue(())
-    });
-    CLOCK.with(|c| *c.borrow_mut() = None);
-    let output = result.map_err(|e| coded_error(e.code(), &e.to_string()))?;
+    }
+}
+
+pub(crate) fn parse_options(options: &str) -> Result<JobOptions, JsValue> {
+    let json: serde_json::Value = serde_json::from_str(if options.trim().is_empty() { "{}" } else { options })
+        .map_err(|e| coded_error("bad_option", &format!("options are not valid JSON: {e}")))?;
+    JobOptions::from_json(&json).map_err(|e| coded_error(e.code(), &e.to_string()))
+}
+
+/// `{ glb, svg?, report (JSON text), garments? }` for JavaScript.
+pub(crate) fn job_output(output: JobOutput, with_positions: bool) -> Object {
     let o = Object::new();
     set(&o, "glb", Uint8Array::from(&output.glb[..]));
     if let Some(svg) = output.svg {
         set(&o, "svg", svg);
     }
     set(&o, "report", output.report.to_string());
-    Ok(o)
+    if with_positions {
+        let garments = Array::new();
+        for (name, positions) in &output.garments {
+            let g = Object::new();
+            set(&g, "name", name.as_str());
+            set(&g, "positions", flat(positions));
+            garments.push(&g);
+        }
+        set(&o, "garments", garments);
+    }
+    o
 }
 
 thread_local! {
@@ -98,5 +97,42 @@ thread_local! {
 fn js_clock() -> f64 {
     CLOCK.with(|c| {
         c.borrow().as_ref().and_then(|f| f.call0(&JsValue::NULL).ok()).and_then(|v| v.as_f64()).map_or(0.0, |ms| ms / 1000.0)
+    })
+}
+
+/// Runs `body` with the caller's clock installed for the job's timings.
+pub(crate) fn with_clock<T>(clock: Option<Function>, options: &mut JobOptions, body: impl FnOnce(&JobOptions) -> T) -> T {
+    if let Some(clock) = clock {
+        CLOCK.with(|c| *c.borrow_mut() = Some(clock));
+        options.transfer.clock = Some(js_clock);
+    }
+    let result = body(options);
+    CLOCK.with(|c| *c.borrow_mut() = None);
+    result
+}
+
+/// Runs one transfer. `source` is the dressed source character, `target` the target
+/// character, `garments` an array of further garment GLBs (`Uint8Array`), `options` a JSON
+/// string (see `JobOptions::from_json`; `"{}"` for the defaults). `onProgress`, when given,
+/// is called at every phase change and iteration with `{ phase, garment, layer, layerCount,
+/// iteration, collisionStep, collisionsLeft, energy, positions }`; returning `false` from it
+/// cancels the job. Returns `{ glb: Uint8Array, svg?: string, report: string }` (the report
+/// as JSON text). Throws an `Error` with a `code` on failure.
+#[wasm_bindgen(js_name = transferGarment)]
+pub fn transfer_garment(
+    source: &[u8],
+    target: &[u8],
+    garments: Array,
+    options: &str,
+    on_progress: Option<Function>,
+    clock: Option<Function>,
+) -> Result<Object, JsValue> {
+    let mut job_options = parse_options(options)?;
+    let garment_bytes: Vec<Vec<u8>> = garments.iter().map(|g| Uint8Array::new(&g).to_vec()).collect();
+    let garment_refs: Vec<&[u8]> = garment_bytes.iter().map(Vec::as_slice).collect();
+    let input = JobInput { source, target, garments: &garment_refs };
+    with_clock(clock, &mut job_options, |job_options| {
+        let output = run_job(&input, job_options, &mut progress_callback(on_progress.as_ref()));
+        output.map(|o| job_output(o, false)).map_err(|e| coded_error(e.code(), &e.to_string()))
     })
 }
