@@ -33,6 +33,23 @@ describe('transferGarment (wasm in node)', () => {
     });
   }
 
+  // The shipped dress (≈17k triangles; 4–7 s native per target here, twice that in wasm):
+  // two targets keep the suite short; `npm run bench` runs every target.
+  for (const target of ['tall-thin-woman', 'girl']) {
+    it(`puts the dress on the ${target} outside the body, closer to the design than the baselines, with matching seams`, async () => {
+      const result = await transferGarment({ source, target: publicFile(`characters/${target}.glb`), garments: [publicFile('garments/dress.glb')], wasm });
+      type Dress = Metrics & { baselines: Record<string, Metrics>; patterns: { seam_length_mismatch_mm_max: number; pieces: number } };
+      const dress = result.report.garments[0] as Dress;
+      expect(dress.penetrating_vertices).toBe(0);
+      const deviation = dress.normal_deviation_all_deg.mean;
+      expect(deviation).toBeLessThan(dress.baselines.proportional.normal_deviation_all_deg.mean);
+      expect(deviation).toBeLessThan(dress.baselines.skinning.normal_deviation_all_deg.mean);
+      expect(dress.patterns.pieces).toBeGreaterThan(10);
+      expect(dress.patterns.seam_length_mismatch_mm_max).toBeLessThan(1);
+      expect(result.svg).toMatch(/<svg[^>]+width="[\d.]+mm"/);
+    });
+  }
+
   it('reports every iteration in order and its last positions are the result', async () => {
     const reports: { phase: string; iteration?: number; positions?: Float32Array }[] = [];
     const result = await transferGarment({
