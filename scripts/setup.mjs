@@ -85,7 +85,7 @@ function listFiles(dir) {
 /** A hash of everything the wasm package is built from. */
 function wasmSourceHash() {
   const hash = createHash('sha256');
-  const files = [join(root, 'Cargo.toml'), join(root, 'Cargo.lock'), join(root, 'scripts', 'setup.mjs')];
+  const files = [join(root, 'Cargo.toml'), join(root, 'Cargo.lock'), join(root, '.cargo', 'config.toml'), join(root, 'scripts', 'setup.mjs')];
   for (const crate of wasmCrates) files.push(...listFiles(join(root, crate)));
   for (const file of files.sort()) {
     hash.update(relative(root, file));
@@ -125,6 +125,7 @@ export function buildWasm({ force = false } = {}) {
       '--enable-mutable-globals',
       '--enable-reference-types',
       '--enable-multivalue',
+      '--enable-simd',
     ];
     run(wasmOpt, ['-O3', ...features, wasm, '-o', wasm], { what: 'wasm-opt' });
   } else {
