@@ -12,10 +12,18 @@
 import { spawnSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, statSync, writeFileSync } from 'node:fs';
-import { dirname, join, relative } from 'node:path';
+import { homedir } from 'node:os';
+import { delimiter, dirname, join, relative } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 export const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+
+// rustup installs cargo into ~/.cargo/bin, which a non-login shell may not have on PATH;
+// every script that imports this module (and what it starts) then finds it.
+const cargoBin = join(homedir(), '.cargo', 'bin');
+if (existsSync(cargoBin) && !(process.env.PATH ?? '').split(delimiter).includes(cargoBin)) {
+  process.env.PATH = `${cargoBin}${delimiter}${process.env.PATH ?? ''}`;
+}
 export const generatedDir = join(root, 'web', 'generated');
 const wasmCrates = ['crates/core', 'crates/formats', 'crates/job', 'crates/wasm'];
 const wasmTarget = 'wasm32-unknown-unknown';
