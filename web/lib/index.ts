@@ -55,6 +55,14 @@ async function nodeWasm(): Promise<Uint8Array> {
   return readFile(new URL('../generated/regrade_wasm_bg.wasm', import.meta.url));
 }
 
+/** In-thread progress (node): report each iteration, and stop once `signal` is aborted. */
+function observe(request: { onIteration?: (progress: TransferProgress) => void; signal?: AbortSignal }) {
+  return (progress: TransferProgress) => {
+    request.onIteration?.(progress);
+    return !request.signal?.aborted;
+  };
+}
+
 /** Transfers the source's garments onto the target. */
 export async function transferGarment(request: TransferGarmentRequest): Promise<TransferOutput> {
   const body = {
@@ -70,15 +78,7 @@ export async function transferGarment(request: TransferGarmentRequest): Promise<
     return client.transfer(body, { signal: request.signal, onProgress: request.onIteration });
   }
   const { transfer } = await import('../solver/worker.js');
-  const result = await transfer(
-    body,
-    (progress) => {
-      request.onIteration?.(progress);
-      return !request.signal?.aborted;
-    },
-    request.wasm ?? (await nodeWasm()),
-  );
-  return result;
+  return transfer(body, observe(request), request.wasm ?? (await nodeWasm()));
 }
 
 export interface TransferMeshesRequest {
@@ -105,12 +105,5 @@ export async function transferMeshes(request: TransferMeshesRequest): Promise<Tr
     return client.transferMeshes(body, { signal: request.signal, onProgress: request.onIteration });
   }
   const { transferMeshes: run } = await import('../solver/worker.js');
-  return run(
-    body,
-    (progress) => {
-      request.onIteration?.(progress);
-      return !request.signal?.aborted;
-    },
-    request.wasm ?? (await nodeWasm()),
-  );
+  return run(body, observe(request), request.wasm ?? (await nodeWasm()));
 }

@@ -121,7 +121,7 @@ fn run_prepared(
     // Baselines replace the positions of every layer for their method, and are measured
     // beside the method's own result in the report.
     let baselines = if options.baselines || options.method != Method::Regrade {
-        Some(report::baseline_positions(&source.character, &target.character, &layer_inputs, &result, &options.transfer)?)
+        Some(report::baseline_positions(&source.character, &target.character, &layer_inputs, &result)?)
     } else {
         None
     };

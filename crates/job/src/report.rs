@@ -5,7 +5,7 @@ use glam::Vec3;
 use regrade_core::baselines::{axis_aligned_scaling, skinning_transfer};
 use regrade_core::metrics::{layer_metrics, LayerMetrics, WeightedStats};
 use regrade_core::patterns::GradedPatterns;
-use regrade_core::transfer::{LayerResult, TransferOptions, TransferResult};
+use regrade_core::transfer::{LayerResult, TransferResult};
 use regrade_core::{Character, Garment};
 use regrade_formats::DressedCharacter;
 use serde_json::{json, Value};
@@ -39,7 +39,6 @@ pub(crate) fn baseline_positions(
     target: &Character,
     layers: &[Garment],
     result: &TransferResult,
-    _options: &TransferOptions,
 ) -> Result<BaselinePositions, JobError> {
     Ok(BaselinePositions {
         // p̂ of §4.2 before any collision update: proportional scaling alone.
