@@ -56,6 +56,9 @@ pub struct JobOptions {
     pub svg_source_overlay: bool,
     /// Write the target body into the output glTF too.
     pub include_body: bool,
+    /// List per garment, in its own vertex order, the vertices of tight triangles and of
+    /// the triangles made tight by collision handling (§5.2–5.3), for display.
+    pub vertex_flags: bool,
 }
 
 impl Default for JobOptions {
@@ -69,6 +72,7 @@ impl Default for JobOptions {
             seam_allowance_mm: 10.0,
             svg_source_overlay: true,
             include_body: false,
+            vertex_flags: false,
         }
     }
 }
@@ -86,7 +90,7 @@ impl JobOptions {
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
     /// "auto"), alpha_loose, alpha_strong, beta, max_iterations, relative_tolerance,
     /// collision_batch, max_collision_steps, patterns, pattern_start ("best" | "source" | "lscm"),
-    /// baselines, seam_allowance_mm, svg_source_overlay, include_body.
+    /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags.
     pub fn from_json(value: &Value) -> Result<JobOptions, JobError> {
         let mut options = JobOptions::default();
         let Some(object) = value.as_object() else {
@@ -129,6 +133,7 @@ impl JobOptions {
                 "seam_allowance_mm" => options.seam_allowance_mm = number(v, key)?.max(0.0),
                 "svg_source_overlay" => options.svg_source_overlay = boolean(v, key)?,
                 "include_body" => options.include_body = boolean(v, key)?,
+                "vertex_flags" => options.vertex_flags = boolean(v, key)?,
                 other => return Err(JobError::BadOption(format!("unknown option '{other}'"))),
             }
         }
@@ -155,6 +160,7 @@ impl JobOptions {
             "seam_allowance_mm": self.seam_allowance_mm,
             "svg_source_overlay": self.svg_source_overlay,
             "include_body": self.include_body,
+            "vertex_flags": self.vertex_flags,
             "length_unit_internal": "cm",
         })
     }

@@ -48,6 +48,17 @@ pub(crate) fn baseline_positions(
     })
 }
 
+/// The garment's own vertices (ascending) that are corners of a flagged welded triangle.
+fn vertices_of_flagged(layer: &LayerResult, flagged: &[bool]) -> Vec<u32> {
+    let mut welded = vec![false; layer.welded_positions.len()];
+    for (triangle, _) in layer.welded_triangles.iter().zip(flagged).filter(|(_, &f)| f) {
+        for &w in triangle {
+            welded[w as usize] = true;
+        }
+    }
+    (0..layer.welded_from.len() as u32).filter(|&v| welded[layer.welded_from[v as usize] as usize]).collect()
+}
+
 fn stats(s: &WeightedStats) -> Value {
     json!({ "mean": s.mean, "p95": s.p95, "max": s.max })
 }
@@ -161,6 +172,11 @@ pub(crate) fn build(r: &ReportInputs<'_>) -> Value {
         }
         if let Some(graded) = &r.patterns[index] {
             object.insert("patterns".into(), patterns_json(graded));
+        }
+        if r.options.vertex_flags {
+            let collision_added: Vec<bool> = layer.tight_final.iter().zip(&layer.tight_initial).map(|(&f, &i)| f && !i).collect();
+            object.insert("tight_vertices".into(), json!(vertices_of_flagged(layer, &layer.tight_initial)));
+            object.insert("collision_vertices".into(), json!(vertices_of_flagged(layer, &collision_added)));
         }
         garments.push(entry);
     }
