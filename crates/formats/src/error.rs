@@ -11,6 +11,9 @@ pub enum FormatError {
     /// The glTF parsed but holds content Regrade cannot use.
     #[error("unsupported glTF content: {0}")]
     Unsupported(String),
+    /// The file declares more than the limits allow (`validate::Limits`).
+    #[error("too large: {0}")]
+    TooLarge(String),
     /// No skinned mesh: Regrade needs a rigged character body.
     #[error("no skinned body mesh: the character must be a rigged (skinned) mesh; export it with its armature")]
     NoBody,
@@ -23,6 +26,7 @@ impl FormatError {
             FormatError::BadGltf(_) => "bad_gltf",
             FormatError::Unsupported(_) => "unsupported_gltf",
             FormatError::NoBody => "no_body",
+            FormatError::TooLarge(_) => "too_large",
         }
     }
 }

@@ -7,6 +7,7 @@ pub mod character;
 pub mod gltf_read;
 pub mod gltf_write;
 pub mod svg;
+pub mod validate;
 
 pub use character::{character_from_scene, read_character, DressedCharacter};
 pub use error::FormatError;
