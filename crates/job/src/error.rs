@@ -20,6 +20,18 @@ pub enum JobError {
     BadOption(String),
     #[error("cancelled")]
     Cancelled,
+    #[error("time limit: the job took longer than its budget of {seconds} s (option time_limit_s)")]
+    TimeLimit { seconds: f64 },
+    #[error("too large: {0}")]
+    TooLarge(String),
+    #[error("scale mismatch: {0}")]
+    ScaleMismatch(String),
+    #[error("open body: {0}")]
+    OpenBody(String),
+    #[error("{0}")]
+    GarmentInsideBody(String),
+    #[error("{0}")]
+    GarmentFarFromBody(String),
 }
 
 impl JobError {
@@ -37,6 +49,12 @@ impl JobError {
             JobError::Write(_) => "write",
             JobError::BadOption(_) => "bad_option",
             JobError::Cancelled => "cancelled",
+            JobError::TimeLimit { .. } => "time_limit",
+            JobError::TooLarge(_) => "too_large",
+            JobError::ScaleMismatch(_) => "scale_mismatch",
+            JobError::OpenBody(_) => "open_body",
+            JobError::GarmentInsideBody(_) => "garment_inside_body",
+            JobError::GarmentFarFromBody(_) => "garment_far_from_body",
         }
     }
 }

@@ -4,8 +4,10 @@
 //! patterns and the report. The `regrade` command and the wasm bindings are thin wrappers
 //! around [`run_job`], so native and wasm runs do exactly the same work.
 
+mod checks;
 mod error;
 mod layers;
+mod limits;
 mod options;
 mod output;
 mod report;
@@ -17,9 +19,11 @@ use regrade_core::patterns::{grade_patterns, GradedPatterns};
 use regrade_core::transfer::{transfer, Progress, TransferResult};
 use regrade_core::mesh::weld;
 use regrade_core::Garment;
+use regrade_formats::validate::{read_character_checked, read_gltf_checked};
 use regrade_formats::DressedCharacter;
 
 pub use error::JobError;
+pub use limits::JobLimits;
 pub use options::{JobOptions, Method};
 pub use regrade_core::transfer::Phase;
 
@@ -64,11 +68,12 @@ pub fn run_job(
     progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
 ) -> Result<JobOutput, JobError> {
     let started = options.transfer.clock.map(|c| c());
-    let source = regrade_formats::read_character(input.source).map_err(|e| JobError::input("source", e))?;
-    let target = regrade_formats::read_character(input.target).map_err(|e| JobError::input("target", e))?;
+    let limits = &options.limits.input;
+    let source = read_character_checked(input.source, limits).map_err(|e| JobError::input("source", e))?;
+    let target = read_character_checked(input.target, limits).map_err(|e| JobError::input("target", e))?;
     let mut garments: Vec<layers::SourceGarment> = layers::garments_of(&source);
     for (index, bytes) in input.garments.iter().enumerate() {
-        let scene = regrade_formats::read_gltf(bytes).map_err(|e| JobError::input(&format!("garment file {}", index + 1), e))?;
+        let scene = read_gltf_checked(bytes, limits).map_err(|e| JobError::input(&format!("garment file {}", index + 1), e))?;
         garments.extend(layers::garments_of_scene(scene));
     }
     run_prepared(source, target, garments, started, options, progress)
@@ -87,6 +92,7 @@ pub fn run_job_on_characters(
     run_prepared(source, target, garments, started, options, progress)
 }
 
+/// Checks the inputs (`checks`), then runs the job within its time budget (`limits`).
 fn run_prepared(
     source: DressedCharacter,
     target: DressedCharacter,
@@ -95,10 +101,42 @@ fn run_prepared(
     options: &JobOptions,
     progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
 ) -> Result<JobOutput, JobError> {
-    let clock = options.transfer.clock;
     if garments.is_empty() {
         return Err(JobError::NoGarment);
     }
+    let mut warnings = Vec::new();
+    checks::check_characters(&source.character, &target.character, &mut warnings)?;
+    let body_bvh = regrade_core::spatial::Bvh::new(
+        source.character.body.positions.iter().map(|p| p.as_dvec3()).collect(),
+        source.character.body.triangles.clone(),
+    );
+    for garment in &mut garments {
+        checks::repair_garment(garment, options.transfer.weld_tolerance, &mut warnings);
+        checks::check_garment(garment, &source.character.body, &body_bvh, options.limits.max_garment_triangles)?;
+    }
+    let budget = limits::Budget::start(&options.limits, options.transfer.clock, started);
+    let mut output = run_checked(source, target, garments, started, options, &mut |p| {
+        if budget.check().is_break() {
+            return ControlFlow::Break(());
+        }
+        progress(p)
+    })
+    .map_err(|e| budget.explain(e))?;
+    if let Some(report) = output.report.as_object_mut() {
+        report.insert("warnings".into(), serde_json::json!(warnings));
+    }
+    Ok(output)
+}
+
+fn run_checked(
+    source: DressedCharacter,
+    target: DressedCharacter,
+    mut garments: Vec<layers::SourceGarment>,
+    started: Option<f64>,
+    options: &JobOptions,
+    progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
+) -> Result<JobOutput, JobError> {
+    let clock = options.transfer.clock;
     layers::order_inner_to_outer(&mut garments, &source.character.body);
     let layer_inputs: Vec<Garment> = garments.iter().map(|g| g.garment.clone()).collect();
     // The same welding as the transfer's, to hand out positions in each garment's own order.

@@ -4,7 +4,7 @@ use regrade_core::patterns::{GradeOptions, PatternStart};
 use regrade_core::transfer::{SolverKind, TightThreshold, TransferOptions};
 use serde_json::{json, Value};
 
-use crate::JobError;
+use crate::{JobError, JobLimits};
 
 /// Which transfer produces the output garment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -59,6 +59,8 @@ pub struct JobOptions {
     /// List per garment, in its own vertex order, the vertices of tight triangles and of
     /// the triangles made tight by collision handling (§5.2–5.3), for display.
     pub vertex_flags: bool,
+    /// Input sizes and the time budget (`limits`).
+    pub limits: JobLimits,
 }
 
 impl Default for JobOptions {
@@ -73,6 +75,7 @@ impl Default for JobOptions {
             svg_source_overlay: true,
             include_body: false,
             vertex_flags: false,
+            limits: JobLimits::default(),
         }
     }
 }
@@ -90,7 +93,8 @@ impl JobOptions {
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
     /// "auto"), alpha_loose, alpha_strong, beta, max_iterations, relative_tolerance,
     /// collision_batch, max_collision_steps, patterns, pattern_start ("best" | "source" | "lscm"),
-    /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags.
+    /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags, and the
+    /// limits (`JobLimits::KEYS`).
     pub fn from_json(value: &Value) -> Result<JobOptions, JobError> {
         let mut options = JobOptions::default();
         let Some(object) = value.as_object() else {
@@ -134,6 +138,7 @@ impl JobOptions {
                 "svg_source_overlay" => options.svg_source_overlay = boolean(v, key)?,
                 "include_body" => options.include_body = boolean(v, key)?,
                 "vertex_flags" => options.vertex_flags = boolean(v, key)?,
+                limit if JobLimits::KEYS.contains(&limit) => options.limits.set(limit, v)?,
                 other => return Err(JobError::BadOption(format!("unknown option '{other}'"))),
             }
         }
@@ -161,6 +166,7 @@ impl JobOptions {
             "svg_source_overlay": self.svg_source_overlay,
             "include_body": self.include_body,
             "vertex_flags": self.vertex_flags,
+            "limits": self.limits.to_json(),
             "length_unit_internal": "cm",
         })
     }

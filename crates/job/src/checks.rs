@@ -1,0 +1,176 @@
+//! Sanity checks of a job's inputs, after reading and before the transfer. The paper's
+//! method assumes a closed body, a manifold garment worn on the source body and characters
+//! in one unit; inputs from anywhere break those silently, so they are checked here:
+//! - the two bodies' sizes (a ratio near 100 is centimetres against metres);
+//! - each body is closed: open edges are tolerated (with a warning) while the body still
+//!   encloses its skeleton, i.e. the generalized winding number at its joints stays near 1
+//!   (a missing patch the size of an eye is fine, a missing half is not);
+//! - each garment: degenerate (zero-area) and duplicate triangles are dropped with a
+//!   warning (a duplicate makes its edges non-manifold; dropping it repairs that), its size
+//!   against the body, whether it starts inside the source body or far from it, and its
+//!   triangle count against the limit.
+//!
+//! Notation: w(q) the winding number of a body at q (`spatial::winding`).
+
+use glam::{DVec3, Vec3};
+use regrade_core::mesh::{topology, weld, Aabb};
+use regrade_core::spatial::Bvh;
+use regrade_core::{Character, TriMesh};
+
+use crate::layers::SourceGarment;
+use crate::JobError;
+
+/// Body size ratio beyond which two characters are taken to be in different units.
+const MAX_SIZE_RATIO: f64 = 4.0;
+/// Median w at the joints below which a body counts as open.
+const MIN_ENCLOSURE: f64 = 0.75;
+/// Share of garment vertices inside the source body from which the garment is rejected.
+const MAX_INSIDE_SHARE: f64 = 0.5;
+/// A garment whose nearest vertex is farther than this share of the body size is rejected.
+const MAX_GAP_SHARE: f64 = 0.25;
+/// At most this many garment vertices are sampled for the placement checks.
+const PLACEMENT_SAMPLES: usize = 2000;
+
+fn diagonal(mesh: &TriMesh) -> f64 {
+    let b = Aabb::from_points(mesh.positions.iter().copied());
+    if b.is_empty() {
+        0.0
+    } else {
+        b.size().length() as f64
+    }
+}
+
+/// "about 100×: centimetres against metres?" for ratios near a unit conversion.
+fn unit_hint(ratio: f64) -> &'static str {
+    let near = |factor: f64| (ratio.log10() - factor.log10()).abs() < 0.15;
+    if near(100.0) || near(0.01) {
+        " (centimetres against metres? glTF is in metres)"
+    } else if near(1000.0) || near(0.001) {
+        " (millimetres against metres? glTF is in metres)"
+    } else if near(39.37) || near(1.0 / 39.37) {
+        " (inches against metres? glTF is in metres)"
+    } else {
+        ""
+    }
+}
+
+fn bvh_of(mesh: &TriMesh) -> Bvh {
+    Bvh::new(mesh.positions.iter().map(|p| p.as_dvec3()).collect(), mesh.triangles.clone())
+}
+
+/// The two characters: same unit, closed bodies.
+pub(crate) fn check_characters(source: &Character, target: &Character, warnings: &mut Vec<String>) -> Result<(), JobError> {
+    let (s, t) = (diagonal(&source.body), diagonal(&target.body));
+    if s > 0.0 && t > 0.0 {
+        let ratio = t / s;
+        if !(1.0 / MAX_SIZE_RATIO..=MAX_SIZE_RATIO).contains(&ratio) {
+            return Err(JobError::ScaleMismatch(format!(
+                "the target body is {ratio:.3}× the size of the source body{}: bring both to the same unit",
+                unit_hint(ratio)
+            )));
+        }
+    }
+    for (which, character) in [("source", source), ("target", target)] {
+        check_closed(which, character, warnings)?;
+        let height = Aabb::from_points(character.body.positions.iter().copied()).size().max_element();
+        if !(0.2..=4.0).contains(&height) {
+            warnings.push(format!("the {which} body is {height:.2} m tall: glTF is in metres, is it in another unit?"));
+        }
+    }
+    Ok(())
+}
+
+fn check_closed(which: &str, character: &Character, warnings: &mut Vec<String>) -> Result<(), JobError> {
+    let welded = weld(&character.body, None, 1e-5);
+    let topo = topology(&welded.mesh);
+    let open_edges = topo.edges.iter().filter(|(_, count)| *count == 1).count();
+    if open_edges == 0 {
+        return Ok(());
+    }
+    let bvh = bvh_of(&character.body);
+    let mut enclosure: Vec<f64> = character.skeleton.joints.iter().map(|j| bvh.winding_number(j.position.as_dvec3(), 2.0).abs()).collect();
+    enclosure.sort_by(f64::total_cmp);
+    let median = enclosure.get(enclosure.len() / 2).copied().unwrap_or(0.0);
+    let holes = topo.boundary_loops.len();
+    if median < MIN_ENCLOSURE {
+        return Err(JobError::OpenBody(format!(
+            "the {which} body is not closed: {open_edges} open edges in {holes} holes, and it encloses its skeleton only {:.0}% (winding number at the joints); close the holes",
+            median * 100.0
+        )));
+    }
+    warnings.push(format!("the {which} body has {open_edges} open edges in {holes} holes; inside tests near them may be off"));
+    Ok(())
+}
+
+/// Drops degenerate and duplicate triangles of a garment (on its welded vertices).
+pub(crate) fn repair_garment(garment: &mut SourceGarment, weld_tolerance: f32, warnings: &mut Vec<String>) {
+    let mesh = &garment.garment.mesh;
+    let welded = weld(mesh, None, weld_tolerance).welded_from;
+    let mut seen = std::collections::HashSet::with_capacity(mesh.triangles.len());
+    let (mut degenerate, mut duplicate) = (0, 0);
+    let kept: Vec<[u32; 3]> = mesh
+        .triangles
+        .iter()
+        .copied()
+        .filter(|t| {
+            let w = t.map(|v| welded[v as usize]);
+            let [a, b, c] = t.map(|v| mesh.positions[v as usize].as_dvec3());
+            let longest = (b - a).length_squared().max((c - b).length_squared()).max((a - c).length_squared());
+            if w[0] == w[1] || w[1] == w[2] || w[2] == w[0] || (b - a).cross(c - a).length() <= 1e-6 * longest {
+                degenerate += 1;
+                return false;
+            }
+            let mut key = w;
+            key.sort_unstable();
+            if !seen.insert(key) {
+                duplicate += 1;
+                return false;
+            }
+            true
+        })
+        .collect();
+    if degenerate + duplicate > 0 {
+        warnings.push(format!(
+            "garment '{}': dropped {degenerate} degenerate and {duplicate} duplicate triangles",
+            garment.garment.name
+        ));
+        garment.garment.mesh.triangles = kept;
+    }
+}
+
+/// A garment's size and placement against the source body, and its triangle count.
+pub(crate) fn check_garment(garment: &SourceGarment, body: &TriMesh, body_bvh: &Bvh, max_triangles: usize) -> Result<(), JobError> {
+    let name = &garment.garment.name;
+    let mesh = &garment.garment.mesh;
+    if mesh.triangle_count() > max_triangles {
+        return Err(JobError::TooLarge(format!(
+            "garment '{name}' has {} triangles, more than the limit of {max_triangles} (option max_garment_triangles)",
+            mesh.triangle_count()
+        )));
+    }
+    let body_size = diagonal(body);
+    let ratio = diagonal(mesh) / body_size.max(f64::MIN_POSITIVE);
+    if ratio > MAX_SIZE_RATIO || ratio < 0.01 {
+        return Err(JobError::ScaleMismatch(format!(
+            "garment '{name}' is {ratio:.3}× the size of the source body{}: bring both to the same unit",
+            unit_hint(ratio)
+        )));
+    }
+    let step = (mesh.positions.len() / PLACEMENT_SAMPLES).max(1);
+    let samples: Vec<DVec3> = mesh.positions.iter().step_by(step).map(|p: &Vec3| p.as_dvec3()).collect();
+    let inside = samples.iter().filter(|&&p| body_bvh.contains(p)).count();
+    let share = inside as f64 / samples.len().max(1) as f64;
+    if share >= MAX_INSIDE_SHARE {
+        return Err(JobError::GarmentInsideBody(format!(
+            "garment '{name}' starts inside the source body ({:.0}% of its vertices): it must be worn over the body",
+            share * 100.0
+        )));
+    }
+    let gap = samples.iter().filter_map(|&p| body_bvh.closest_point(p)).map(|c| c.distance_squared.sqrt()).fold(f64::INFINITY, f64::min);
+    if gap > MAX_GAP_SHARE * body_size {
+        return Err(JobError::GarmentFarFromBody(format!(
+            "garment '{name}' is {gap:.2} m from the source body at its closest: it must be worn on the source character"
+        )));
+    }
+    Ok(())
+}
