@@ -180,6 +180,7 @@ impl BodyParams {
                 j("LeftShoulder", Some(3), Vec3::new(sh, 0.80 * h, 0.0)),
                 j("RightShoulder", Some(3), Vec3::new(-sh, 0.80 * h, 0.0)),
             ],
+            declared_humanoid: None,
         }
     }
 

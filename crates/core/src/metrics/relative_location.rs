@@ -10,7 +10,7 @@
 
 use glam::Vec3;
 
-use crate::skeleton::{BoneFrame, BoneOptions, Bones, Skeleton};
+use crate::skeleton::{matched_bones, BoneFrame, BoneOptions, MatchedBones, Skeleton};
 
 use super::WeightedStats;
 
@@ -21,7 +21,7 @@ pub struct RelativeLocationError {
 }
 
 /// `primary_bone[v] = (source bone index, τ)` as in `LayerResult::primary_bone`; bones are
-/// indexed as `Bones::new(source, options, …)` lists them and matched by name on the target.
+/// indexed as `skeleton::matched_bones` lists them, as the transfer does.
 #[allow(clippy::too_many_arguments)]
 pub fn relative_location_error(
     source_skeleton: &Skeleton,
@@ -32,8 +32,9 @@ pub fn relative_location_error(
     primary_bone: &[(usize, f64)],
     features: &[bool],
 ) -> RelativeLocationError {
-    let sb = Bones::new(source_skeleton, bone_options, 1000.0);
-    let tb = Bones::new(target_skeleton, bone_options, 1000.0);
+    let Ok(MatchedBones { source: sb, target: tb, .. }) = matched_bones(source_skeleton, target_skeleton, bone_options, 1000.0) else {
+        return RelativeLocationError::default();
+    };
     let mut along = Vec::new();
     let mut around = Vec::new();
     for v in 0..source.len().min(result.len()).min(primary_bone.len()) {
@@ -41,8 +42,7 @@ pub fn relative_location_error(
             continue;
         }
         let Some(s_bone) = sb.bones.get(primary_bone[v].0) else { continue };
-        let Some(t_index) = tb.find(&s_bone.name) else { continue };
-        let (fs, ft) = (BoneFrame::of(s_bone), BoneFrame::of(&tb.bones[t_index]));
+        let (fs, ft) = (BoneFrame::of(s_bone), BoneFrame::of(&tb[primary_bone[v].0]));
         let cs = fs.coordinates(source[v].as_dvec3() * 1000.0);
         let ct = ft.coordinates(result[v].as_dvec3() * 1000.0);
         along.push(((ct.tau - cs.tau).abs() * ft.length, 1.0));

@@ -6,7 +6,7 @@
 
 use glam::DVec3;
 
-use super::Skeleton;
+use super::{HumanoidMap, Skeleton};
 
 /// Which bones to keep.
 #[derive(Clone, Debug, PartialEq)]
@@ -17,11 +17,14 @@ pub struct BoneOptions {
     pub ignored_parent_joints: Vec<String>,
     /// Bones shorter than this (metres) are dropped as degenerate.
     pub min_length: f32,
+    /// The user's joint → canonical humanoid bone names, for rigs no built-in convention
+    /// covers (see `humanoid`).
+    pub humanoid: HumanoidMap,
 }
 
 impl Default for BoneOptions {
     fn default() -> Self {
-        Self { ignored_parent_joints: vec!["Root".to_string()], min_length: 1e-4 }
+        Self { ignored_parent_joints: vec!["Root".to_string()], min_length: 1e-4, humanoid: HumanoidMap::default() }
     }
 }
 
@@ -117,6 +120,7 @@ mod tests {
                 Joint { name: "Spine".into(), parent: Some(1), position: Vec3::Y * 2.0 },
                 Joint { name: "Knee".into(), parent: Some(1), position: Vec3::Y * 0.5 },
             ],
+            declared_humanoid: None,
         };
         let b = Bones::new(&s, &BoneOptions::default(), 1.0);
         assert_eq!(b.bones.iter().map(|b| b.name.as_str()).collect::<Vec<_>>(), ["Hips>Spine", "Hips>Knee"]);

@@ -1,13 +1,16 @@
 //! Skeletons as glTF gives them (joints with a parent and a rest position), the bones the
-//! method uses (every parent → child pair, ALGORITHM.md "Inputs"), bone frames, and skin
-//! weights for the transferred garment.
+//! method uses (every parent → child pair, ALGORITHM.md "Inputs"), the humanoid mapping
+//! that matches bones between different rigs, bone frames, and skin weights for the
+//! transferred garment.
 
 mod bones;
 mod frame;
+mod humanoid;
 mod skin_weights;
 
 pub use bones::{Bone, BoneOptions, Bones};
 pub use frame::{BoneCoordinates, BoneFrame};
+pub use humanoid::{matched_bones, BoneMatching, HumanBone, HumanoidError, HumanoidJoints, HumanoidMap, MatchedBones};
 pub use skin_weights::garment_skin_weights;
 
 use glam::Vec3;
@@ -24,6 +27,9 @@ pub struct Joint {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Skeleton {
     pub joints: Vec<Joint>,
+    /// Canonical humanoid bones the file itself names (a VRM humanoid extension): (bone,
+    /// joint index). `None` when the file declares none; see [`HumanoidJoints`].
+    pub declared_humanoid: Option<Vec<(HumanBone, usize)>>,
 }
 
 impl Skeleton {
@@ -43,7 +49,7 @@ impl Skeleton {
             let position = Vec3::new(positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]);
             joints.push(Joint { name: name.clone(), parent, position });
         }
-        Some(Skeleton { joints })
+        Some(Skeleton { joints, declared_humanoid: None })
     }
 
     pub fn joint_index(&self, name: &str) -> Option<usize> {

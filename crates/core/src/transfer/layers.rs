@@ -31,7 +31,7 @@ use super::{
 use crate::character::{Character, Garment};
 use crate::correspondence::{Correspondence, SameTopology, SkeletonDriven};
 use crate::mesh::{topology, weld, TriMesh};
-use crate::skeleton::{Bone, Bones};
+use crate::skeleton::{matched_bones, Bone, Bones, MatchedBones};
 use crate::spatial::Bvh;
 
 const SCALE: f64 = INTERNAL_PER_METRE;
@@ -45,20 +45,6 @@ fn check_mesh(mesh: &TriMesh, what: &str) -> Result<(), TransferError> {
         return Err(TransferError::BadInput(format!("{what}: non-finite vertex position")));
     }
     Ok(())
-}
-
-/// Target bones matching the source bones by name.
-fn match_bones(source: &Bones, target: &Bones) -> Result<Vec<Bone>, TransferError> {
-    source
-        .bones
-        .iter()
-        .map(|b| {
-            target
-                .find(&b.name)
-                .map(|i| target.bones[i].clone())
-                .ok_or_else(|| TransferError::SkeletonMismatch { bone: b.name.clone() })
-        })
-        .collect()
 }
 
 /// The accumulated "character" surface: body + finished layers (source and target side).
@@ -180,12 +166,12 @@ pub(super) fn transfer_layers(
             return Err(TransferError::BadInput(format!("{which} skeleton: non-finite joint position")));
         }
     }
-    let source_bones = Bones::new(&source.skeleton, &options.bones, SCALE);
+    // Bones matched by name (same rig) or through the canonical humanoid (`skeleton::humanoid`).
+    let MatchedBones { source: source_bones, target: mut target_bones, .. } =
+        matched_bones(&source.skeleton, &target.skeleton, &options.bones, SCALE)?;
     if source_bones.is_empty() {
         return Err(TransferError::NoBones);
     }
-    let target_bones_raw = Bones::new(&target.skeleton, &options.bones, SCALE);
-    let mut target_bones = match_bones(&source_bones, &target_bones_raw)?;
 
     // Rigid placement: bring the target into the source frame, transfer, map back.
     let rigid = if options.rigid_alignment {

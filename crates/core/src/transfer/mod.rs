@@ -180,8 +180,8 @@ pub enum TransferError {
     NoBody { which: &'static str },
     #[error("the source and target bodies differ in topology ({source_vertices}/{source_triangles} vs {target_vertices}/{target_triangles} vertices/triangles)")]
     TopologyMismatch { source_vertices: usize, source_triangles: usize, target_vertices: usize, target_triangles: usize },
-    #[error("the skeletons do not match: bone {bone} of the source is missing on the target")]
-    SkeletonMismatch { bone: String },
+    #[error(transparent)]
+    SkeletonMismatch(#[from] crate::skeleton::HumanoidError),
     #[error("the source skeleton has no usable bones")]
     NoBones,
     #[error("garment {garment:?} is not manifold: {edges} edges have more than two triangles")]
@@ -199,7 +199,7 @@ impl TransferError {
         match self {
             TransferError::NoBody { .. } => "no_body",
             TransferError::TopologyMismatch { .. } => "topology_mismatch",
-            TransferError::SkeletonMismatch { .. } => "skeleton_mismatch",
+            TransferError::SkeletonMismatch(_) => "skeleton_mismatch",
             TransferError::NoBones => "no_bones",
             TransferError::NonManifold { .. } => "non_manifold",
             TransferError::BadInput(_) => "bad_input",
