@@ -142,6 +142,10 @@ fn transfer(args: &[String]) -> Result<(), Failure> {
         ControlFlow::Continue(())
     })
     .map_err(|e| fail(format!("{e} [{}]", e.code())))?;
+    // Repairs of the input (dropped triangles, open bodies, units): shown even with --quiet.
+    for warning in output.report["warnings"].as_array().into_iter().flatten().filter_map(|w| w.as_str()) {
+        eprintln!("regrade: warning: {warning}");
+    }
     write(out_path, &output.glb, "output")?;
     if let Some(path) = &args.svg {
         match &output.svg {
