@@ -15,6 +15,7 @@ import { spawn } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { availableParallelism, tmpdir } from 'node:os';
 import { basename, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { root, run, SetupError } from './setup.mjs';
 
 const pictureGroups = ['characters', 'wardrobe', 'dress', 'patterns'];
@@ -198,7 +199,11 @@ function characterList() {
   return new Map(listed.map((c) => [c.id, c]));
 }
 
-async function serve(out) {
+/**
+ * Serves web/tools/ with vite's dev server (three.js from node_modules), public/ at the
+ * root and the files of `out` at /out/; the browser test of the page uses it too.
+ */
+export async function serve(out) {
   const { createServer } = await import('vite');
   const server = await createServer({
     configFile: false,
@@ -316,7 +321,9 @@ async function main() {
   log(`pictures done in ${((Date.now() - started) / 1000).toFixed(1)} s`);
 }
 
-main().catch((error) => {
-  console.error(`\x1b[31m[pictures] failed:\x1b[0m ${error.message}`);
-  process.exit(1);
-});
+if (process.argv[1] === fileURLToPath(import.meta.url)) {
+  main().catch((error) => {
+    console.error(`\x1b[31m[pictures] failed:\x1b[0m ${error.message}`);
+    process.exit(1);
+  });
+}
