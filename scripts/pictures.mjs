@@ -5,7 +5,8 @@
 //   characters.png   every public/characters/*.glb, front and side, to scale;
 //   wardrobe.png     every public/garments/*.glb on the source woman, front and side;
 //   dress-<target>.png   the dress transferred onto the pregnant woman and onto the man:
-//                    the source, proportional scaling (§4.2), Regrade, the skinning baseline;
+//                    the source, proportional scaling (§4.2), Regrade, the skinning baseline,
+//                    each from the front, three-quarter, side and back;
 //   patterns-dress-<target>.png   the dress's source and graded patterns (§5.5), from the SVG.
 // The transfers run with the native command (target/release/regrade, built first) into a
 // temporary directory. `--only characters,wardrobe,dress,patterns` renders a subset;
@@ -71,11 +72,13 @@ async function runTransfers(out, only) {
   const jobs = [];
   const targets = new Set([...(only.has('dress') ? transferTargets : []), ...(only.has('patterns') ? patternTargets : [])]);
   for (const target of targets) {
-    // The Regrade run's report also measures the baselines, with the same metrics.
+    // The Regrade run's report also measures the baselines, with the same metrics (the
+    // dress pictures show them; the runs only for patterns skip them).
     const args = [...source, '--target', `public/characters/${target}.glb`, '--method', 'regrade'];
     args.push('--out', join(out, `${target}-regrade.glb`), '--report', join(out, `${target}-regrade.json`));
     if (patternTargets.includes(target)) args.push('--svg', join(out, `${target}-regrade.svg`));
     if (transferTargets.includes(target)) args.push('--with-body');
+    else args.push('--options', JSON.stringify({ baselines: false }));
     jobs.push(args);
   }
   if (only.has('dress')) {
@@ -109,11 +112,11 @@ function dressSheet(target, characters, report) {
     kind: 'scene',
     title: `The dress (public/garments/dress.glb) transferred from the source woman onto the ${name}`,
     caption: [
-      'Front and side, orthographic, to scale. Normal deviation: area-weighted angle between source and result triangle normals over the loose triangles;',
+      'Front, three-quarter, side and back, orthographic, to scale. Normal deviation: area-weighted angle between source and result triangle normals over the loose triangles;',
       'vertices inside the body by a generalized winding number; both from the Regrade run\'s report, which measures the baselines with the same code.',
     ],
-    pixelsPerMetre: 300,
-    rows: ['front', 'side'].map((view, row) =>
+    pixelsPerMetre: 230,
+    rows: ['front', 'three-quarter', 'side', 'back'].map((view, row) =>
       [
         { models: ['/characters/woman.glb', '/garments/dress.glb'], label: ['Source: on the woman', `${garment.triangles} triangles`, '', ''] },
         { models: [`/out/${target}-proportional.glb`], label: result('Proportional scaling (§4.2)', garment.baselines.proportional) },
