@@ -174,6 +174,9 @@ function characterSheet(characters) {
 
 function wardrobeSheet() {
   const index = readJson(join(root, 'public', 'garments', 'index.json'));
+  const listed = new Set(index.garments.map((garment) => basename(garment.file)));
+  const unlisted = readdirSync(join(root, 'public', 'garments')).filter((f) => f.endsWith('.glb') && !listed.has(f));
+  if (unlisted.length) throw new SetupError(`public/garments/index.json does not list ${unlisted.join(', ')}`);
   const cells = index.garments.map((garment) => {
     // "Title: detail" or "Title, detail": split at the first colon or comma.
     const [, title, detail = ''] = /^(.*?)(?:[:,]\s*(.*))?$/.exec(garment.name);
