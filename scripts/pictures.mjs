@@ -162,7 +162,7 @@ function characterSheet(characters) {
   return {
     kind: 'scene',
     title: 'The shipped characters (public/characters/*.glb), front and side, to scale',
-    caption: ['Orthographic views at one scale, heights measured on the mesh (extras.height_m); MakeHuman / MPFB2 data, CC0, via the PyPI package anny 0.6.2.'],
+    caption: ['Orthographic views at one scale; names and heights (measured on the mesh) from public/manifest.json. MakeHuman / MPFB2 data, CC0, via the PyPI package anny 0.6.2.'],
     pixelsPerMetre: 230,
     ruler: true,
     rows: [
