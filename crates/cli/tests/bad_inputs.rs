@@ -172,3 +172,22 @@ fn size_limits_are_options_and_reject_before_the_transfer() {
     assert_eq!(report["options"]["limits"]["time_limit_s"], 600.0);
     assert_eq!(report["warnings"], serde_json::json!([]));
 }
+
+/// Characters from flat arrays (the wasm `transferMeshes` path) skip the glTF reader, so
+/// the job checks their skeletons itself: a parent cycle would make bone walks loop forever.
+#[test]
+fn characters_with_a_parent_cycle_or_unknown_skin_joints_are_bad_input() {
+    let read = |name: &str| regrade_formats::read_character(&std::fs::read(fixtures().join(name)).unwrap()).unwrap();
+    let mut cyclic = read("tiny/dressed.glb");
+    let joints = &mut cyclic.character.skeleton.joints;
+    let (hips, spine) = (joints.iter().position(|j| j.name == "Hips").unwrap(), joints.iter().position(|j| j.name == "Spine").unwrap());
+    joints[hips].parent = Some(spine);
+    let mut unknown = read("tiny/dressed.glb");
+    unknown.character.skin_weights.as_mut().unwrap()[5][0] = (99, 1.0);
+    for (what, source) in [("a parent cycle", cyclic), ("skin joint 99", unknown)] {
+        let error = regrade_job::run_job_on_characters(source, read("tiny/target.glb"), &JobOptions::default(), &mut |_| ControlFlow::Continue(()))
+            .err()
+            .unwrap_or_else(|| panic!("{what} passed"));
+        assert_eq!(error.code(), "bad_input", "{what}: {error}");
+    }
+}

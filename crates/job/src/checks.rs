@@ -1,6 +1,7 @@
 //! Sanity checks of a job's inputs, after reading and before the transfer. The paper's
 //! method assumes a closed body, a manifold garment worn on the source body and characters
 //! in one unit; inputs from anywhere break those silently, so they are checked here:
+//! - each skeleton is a forest and the skin influences name its joints;
 //! - the two bodies' sizes (a ratio near 100 is centimetres against metres);
 //! - each body is closed: open edges are tolerated (with a warning) while the body still
 //!   encloses its skeleton, i.e. the generalized winding number at its joints stays near 1
@@ -15,7 +16,7 @@
 use glam::{DVec3, Vec3};
 use regrade_core::mesh::{topology, weld, Aabb};
 use regrade_core::spatial::Bvh;
-use regrade_core::{Character, TriMesh};
+use regrade_core::{Character, TransferError, TriMesh};
 
 use crate::layers::SourceGarment;
 use crate::JobError;
@@ -71,10 +72,37 @@ pub(crate) fn check_characters(source: &Character, target: &Character, warnings:
         }
     }
     for (which, character) in [("source", source), ("target", target)] {
+        check_skeleton(which, character)?;
         check_closed(which, character, warnings)?;
         let height = Aabb::from_points(character.body.positions.iter().copied()).size().max_element();
         if !(0.2..=4.0).contains(&height) {
             warnings.push(format!("the {which} body is {height:.2} m tall: glTF is in metres, is it in another unit?"));
+        }
+    }
+    Ok(())
+}
+
+/// Joint parents form a forest and skin influences name existing joints (characters built
+/// from flat arrays are not checked by the glTF reader).
+fn check_skeleton(which: &str, character: &Character) -> Result<(), JobError> {
+    let bad = |message: String| JobError::Transfer(TransferError::BadInput(format!("the {which} character: {message}")));
+    let joints = &character.skeleton.joints;
+    for joint in joints {
+        let (mut at, mut steps) = (joint.parent, 0);
+        while let Some(parent) = at {
+            steps += 1;
+            if parent >= joints.len() || steps > joints.len() {
+                return Err(bad(format!("joint '{}' has no root (a cycle or a missing parent)", joint.name)));
+            }
+            at = joints[parent].parent;
+        }
+    }
+    if let Some(weights) = &character.skin_weights {
+        if weights.len() != character.body.vertex_count() {
+            return Err(bad(format!("{} skin influences for {} vertices", weights.len(), character.body.vertex_count())));
+        }
+        if let Some(&(joint, weight)) = weights.iter().flatten().find(|(j, w)| !w.is_finite() || (*w != 0.0 && *j as usize >= joints.len())) {
+            return Err(bad(format!("a skin influence (joint {joint}, weight {weight}) is not finite or names a joint past the {} joints", joints.len())));
         }
     }
     Ok(())
