@@ -177,7 +177,7 @@ fn transfer(args: &[String]) -> Result<(), Failure> {
 fn inspect(args: &[String]) -> Result<(), Failure> {
     let [path] = args else { return Err(usage("inspect needs exactly one FILE.glb")) };
     let bytes = read(&PathBuf::from(path), "input")?;
-    let scene = regrade_formats::read_gltf(&bytes).map_err(|e| fail(format!("{path}: {e} [{}]", e.code())))?;
+    let scene = regrade_formats::validate::read_gltf_checked(&bytes, &Default::default()).map_err(|e| fail(format!("{path}: {e} [{}]", e.code())))?;
     for m in &scene.meshes {
         let s = m.mesh.summary();
         let size = s.bounds.size();

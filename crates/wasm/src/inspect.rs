@@ -21,7 +21,7 @@ fn vec3(v: regrade_core::mesh::Aabb, max: bool) -> Array {
 /// (`bad_gltf`, `unsupported_gltf`) when the bytes cannot be read.
 #[wasm_bindgen(js_name = inspectGltf)]
 pub fn inspect_gltf(bytes: &[u8]) -> Result<Object, JsValue> {
-    let scene = regrade_formats::read_gltf(bytes).map_err(|e| JsValue::from(CodedError::from(&e)))?;
+    let scene = regrade_formats::validate::read_gltf_checked(bytes, &Default::default()).map_err(|e| JsValue::from(CodedError::from(&e)))?;
     let meshes = Array::new();
     for m in &scene.meshes {
         let summary = m.mesh.summary();
