@@ -1,9 +1,15 @@
 // The app: opens on the shipped demo (the source woman in the demo garment), lets the
 // user pick or drop a target, runs the transfer in the solver worker with the garment
-// updating on screen, and offers the graded glTF, the SVG patterns and the report.
+// updating on screen, and offers the graded glTF, the SVG patterns and the report. After a
+// transfer it shows the result's views (tight regions, collisions, normal deviation), the
+// same target dressed by the proportional-scaling and skinning baselines beside it, and
+// the graded patterns over the source ones.
 
 import { Viewer, type ViewMesh } from './app/viewer';
 import { EnergyPlot } from './app/energy-plot';
+import { ParametersPanel } from './app/parameters';
+import { showPatterns } from './app/patterns-view';
+import { cornerColors, heatGradientCss, heatMaxDegrees, normalDeviationDegrees } from './app/views';
 import { SolverClient } from './solver/client';
 import type { RegradeError } from './solver/errors';
 import type { Inspection, MeshInfo, TransferOutput, TransferProgress } from './solver/protocol';
@@ -30,34 +36,63 @@ interface Manifest {
   baselines?: { character: string; file: string; garment: string; role: string }[];
 }
 
-/** A loaded character file: its bytes and what the wasm core found in it. */
+/** A loaded glTF file: its bytes and what the wasm core found in it. */
 interface Loaded {
   name: string;
   bytes: ArrayBuffer;
   inspection: Inspection;
 }
 
+/** The measures the report gives per garment and per baseline. */
+interface Metrics {
+  normal_deviation_deg: { mean: number };
+  penetrating_vertices: number;
+}
+type ReportGarment = Metrics & {
+  name: string;
+  iterations: number;
+  tight_triangles: number;
+  collisions_resolved: number;
+  tight_vertices?: number[];
+  collision_vertices?: number[];
+  baselines?: Record<string, Metrics>;
+};
+
+const reportGarments = (report: TransferOutput['report']) => report.garments as unknown as ReportGarment[];
+
+/** The baselines shown beside the result, left to right, by their job `method`. */
+const comparisonMethods = [
+  ['proportional', 'Proportional scaling'],
+  ['skinning', 'Skinning'],
+] as const;
+type ViewMode = 'scene' | 'comparison' | 'patterns';
+
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 const viewer = new Viewer($('viewport'));
 const solver = new SolverClient(() => new Worker(new URL('./solver/worker.ts', import.meta.url), { type: 'module' }));
 const plot = new EnergyPlot($<HTMLCanvasElement>('energy-plot'));
+const parametersPanel = new ParametersPanel($('parameter-rows'), $<HTMLButtonElement>('parameters-reset'));
 const progressText = $('progress');
 const progressBar = $<HTMLProgressElement>('progress-bar');
 const errorBox = $('error');
 const transferButton = $<HTMLButtonElement>('transfer-button');
 const cancelButton = $<HTMLButtonElement>('cancel-button');
 const targetSelect = $<HTMLSelectElement>('target-select');
+const viewToggles = { tight: $<HTMLInputElement>('view-tight'), collisions: $<HTMLInputElement>('view-collisions'), heat: $<HTMLInputElement>('view-heat') };
 
 let manifest: Manifest = { characters: [] };
 let source: Loaded | null = null;
 let sourceGarments: Loaded[] = [];
 let target: Loaded | null = null;
 let running: AbortController | null = null;
+let comparing: AbortController | null = null;
 let downloads: string[] = [];
+let result: { report: TransferOutput['report']; svg?: string } | null = null;
+let viewMode: ViewMode = 'scene';
 
-// Exposed for the browser tests: the current garment fingerprint on the target stage.
+// Exposed for the browser tests: the current garment fingerprint on a stage.
 (window as unknown as { regrade: unknown }).regrade = {
-  garmentChecksum: (name: string) => viewer.garmentChecksum('target', name),
+  garmentChecksum: (name: string, stage = 'target') => viewer.garmentChecksum(stage, name),
 };
 
 function showError(message: string | null): void {
@@ -66,6 +101,7 @@ function showError(message: string | null): void {
 }
 
 const copyBytes = (bytes: ArrayBuffer) => bytes.slice(0);
+const describeError = (e: RegradeError) => `${e.message}${e.code ? ` [${e.code}]` : ''}`;
 
 async function load(name: string, bytes: ArrayBuffer): Promise<Loaded> {
   return { name, bytes, inspection: await solver.inspect(copyBytes(bytes)) };
@@ -77,36 +113,36 @@ const garmentsOf = (l: Loaded): MeshInfo[] => {
   const body = bodyOf(l);
   return l.inspection.meshes.filter((m) => m !== body);
 };
+const sourceGarmentMeshes = (): MeshInfo[] => (source ? [...garmentsOf(source), ...sourceGarments.flatMap((g) => g.inspection.meshes)] : []);
 const view = (m: MeshInfo): ViewMesh => ({ name: m.name, positions: m.positions, indices: m.indices });
+
+function cell(text: string, numeric = false): HTMLTableCellElement {
+  const td = document.createElement('td');
+  td.textContent = text;
+  if (numeric) td.className = 'num';
+  return td;
+}
 
 function renderSource(): void {
   if (!source) return;
-  const garments = [...garmentsOf(source), ...sourceGarments.flatMap((g) => g.inspection.meshes)];
+  const garments = sourceGarmentMeshes();
   const body = bodyOf(source);
   viewer.showCharacter('source', body ? view(body) : null, garments.map(view));
   $('source-name').textContent = `${source.name}${sourceGarments.length ? ` + ${sourceGarments.map((g) => g.name).join(', ')}` : ''}`;
   const table = $<HTMLTableElement>('source-meshes');
-  const rows = [
-    ...(body ? [[body.name, 'body', body.triangles] as const] : []),
-    ...garments.map((g) => [g.name, 'garment', g.triangles] as const),
-  ];
+  const rows = [...(body ? [[body.name, 'body', body.triangles] as const] : []), ...garments.map((g, i) => [g.name, `garment ${i + 1}`, g.triangles] as const)];
   table.tBodies[0].replaceChildren(
     ...rows.map(([name, role, triangles]) => {
       const row = document.createElement('tr');
       row.dataset.mesh = name;
-      for (const [text, numeric] of [[name, false], [role, false], [String(triangles), true]] as const) {
-        const cell = document.createElement('td');
-        cell.textContent = text;
-        if (numeric) cell.className = 'num';
-        row.appendChild(cell);
-      }
+      row.append(cell(name), cell(role), cell(String(triangles), true));
       return row;
     }),
   );
   table.hidden = false;
   if (!body) showError(`${source.name}: no skinned body mesh found. The source must be a rigged character.`);
-  else if (garments.length === 0) showError(`${source.name}: no garment found beside the body. Open a dressed character.`);
-  updateButtons();
+  else if (garments.length === 0) showError(`${source.name}: no garment found beside the body. Open a dressed character, or the body with garment files.`);
+  clearResult();
 }
 
 function renderTarget(): void {
@@ -118,13 +154,29 @@ function renderTarget(): void {
   $('target-measures').textContent = entry
     ? `height ${cm(entry.height)} · bust ${cm(entry.bust)} · waist ${cm(entry.waist)} · hips ${cm(entry.hip)}`
     : `${target.name}: ${body?.triangles ?? 0} triangles`;
-  updateButtons();
+  clearResult();
 }
 
 function updateButtons(): void {
-  const ready = !!source && !!target && !!bodyOf(source) && garmentsOf(source).length + sourceGarments.length > 0;
+  const ready = !!source && !!target && !!bodyOf(source) && sourceGarmentMeshes().length > 0;
   transferButton.disabled = !ready || !!running;
   cancelButton.disabled = !running;
+  const hasResult = !!result && !running;
+  $<HTMLButtonElement>('tab-comparison').disabled = !hasResult || document.body.dataset.comparison !== 'ready';
+  $<HTMLButtonElement>('tab-patterns').disabled = !hasResult;
+  for (const toggle of Object.values(viewToggles)) toggle.disabled = !hasResult;
+}
+
+/** Forgets the last result (a new source, target or transfer): views, comparison, tabs. */
+function clearResult(): void {
+  comparing?.abort();
+  comparing = null;
+  result = null;
+  delete document.body.dataset.comparison;
+  for (const toggle of Object.values(viewToggles)) toggle.checked = false;
+  $('results').hidden = true;
+  setViewMode('scene');
+  updateButtons();
 }
 
 async function fetchBytes(path: string): Promise<ArrayBuffer> {
@@ -151,17 +203,19 @@ function describe(p: TransferProgress): string {
 
 const phaseOrder = ['prepare', 'reference_points', 'proportional_scaling', 'optimisation', 'collisions', 'done', 'patterns'];
 
+/** Shows a garment's positions on a stage, adding it (with the source's triangles) if new. */
+function showGarment(stage: string, name: string, positions: Float32Array): void {
+  if (viewer.updateGarment(stage, name, positions)) return;
+  const template = sourceGarmentMeshes().find((m) => m.name === name);
+  if (template) viewer.addGarment(stage, { name, positions, indices: template.indices });
+}
+
 function onProgress(p: TransferProgress): void {
   progressText.textContent = describe(p);
   const within = phaseOrder.indexOf(p.phase) / (phaseOrder.length - 1);
   progressBar.value = p.phase === 'patterns' ? 0.97 : (p.layer + Math.max(0, within)) / Math.max(1, p.layerCount);
   if (p.energy && (p.phase === 'optimisation' || p.phase === 'collisions')) plot.add(p.layer, p.energy.total);
-  if (p.positions && p.positions.length > 0 && p.garment) {
-    if (!viewer.updateGarment('target', p.garment, p.positions)) {
-      const template = [...garmentsOf(source!), ...sourceGarments.flatMap((g) => g.inspection.meshes)].find((m) => m.name === p.garment);
-      if (template) viewer.addGarment('target', { name: p.garment, positions: p.positions, indices: template.indices });
-    }
-  }
+  if (p.positions && p.positions.length > 0 && p.garment) showGarment('target', p.garment, p.positions);
 }
 
 function setDownload(id: string, data: BlobPart | null, type: string): void {
@@ -177,56 +231,184 @@ function setDownload(id: string, data: BlobPart | null, type: string): void {
   link.removeAttribute('aria-disabled');
 }
 
-function showResult(result: TransferOutput): void {
+const methodLabels: Record<string, string> = { regrade: 'Regrade', axis: 'Axis-aligned scaling', ...Object.fromEntries(comparisonMethods) };
+const methodLabel = (method: string) => methodLabels[method] ?? method;
+
+function showResult(output: TransferOutput): void {
   for (const url of downloads.splice(0)) URL.revokeObjectURL(url);
-  setDownload('download-glb', result.glb as BlobPart, 'model/gltf-binary');
-  setDownload('download-svg', result.svg ?? null, 'image/svg+xml');
-  setDownload('download-report', JSON.stringify(result.report, null, 2), 'application/json');
-  type M = { normal_deviation_deg: { mean: number }; penetrating_vertices: number };
-  const rows: [string, M][] = [];
-  for (const g of result.report.garments as (M & { name: string; baselines?: Record<string, M> })[]) {
-    rows.push([`${g.name} · Regrade`, g]);
-    for (const [method, m] of Object.entries(g.baselines ?? {})) rows.push([`${g.name} · ${method}`, m]);
+  setDownload('download-glb', output.glb as BlobPart, 'model/gltf-binary');
+  setDownload('download-svg', output.svg ?? null, 'image/svg+xml');
+  setDownload('download-report', JSON.stringify(output.report, null, 2), 'application/json');
+  const rows: [string, Metrics, boolean][] = [];
+  for (const g of reportGarments(output.report)) {
+    rows.push([`${g.name} · Regrade`, g, true]);
+    for (const [method, m] of Object.entries(g.baselines ?? {})) rows.push([`${g.name} · ${methodLabel(method)}`, m, false]);
   }
   $<HTMLTableElement>('metrics').tBodies[0].replaceChildren(
-    ...rows.map(([label, m]) => {
+    ...rows.map(([label, m, ours]) => {
       const row = document.createElement('tr');
-      for (const [text, numeric] of [[label, false], [m.normal_deviation_deg.mean.toFixed(2), true], [String(m.penetrating_vertices), true]] as const) {
-        const cell = document.createElement('td');
-        cell.textContent = text;
-        if (numeric) cell.className = 'num';
-        row.appendChild(cell);
-      }
+      if (ours) row.className = 'ours';
+      row.append(cell(label), cell(m.normal_deviation_deg.mean.toFixed(2), true), cell(String(m.penetrating_vertices), true));
       return row;
     }),
   );
+  const garments = reportGarments(output.report);
+  $('result-summary').textContent = garments
+    .map((g) => `${g.name}: ${g.iterations} iterations, ${g.tight_triangles} tight triangles, ${g.collisions_resolved} collisions resolved`)
+    .join('; ');
+  result = { report: output.report, svg: output.svg };
+  const panels = showPatterns($('patterns-view'), output.svg);
+  $('patterns-view').dataset.panels = String(panels);
   $('results').hidden = false;
+}
+
+/** Repaints every shown garment for the checked views (the fabric colour when none). */
+function applyViews(): void {
+  const garments = result ? reportGarments(result.report) : [];
+  const stages = viewMode === 'comparison' ? ['target', ...comparisonMethods.map(([m]) => m)] : ['target'];
+  const any = viewToggles.tight.checked || viewToggles.collisions.checked || viewToggles.heat.checked;
+  for (const stage of stages) {
+    for (const name of viewer.garmentNames(stage)) {
+      const shown = viewer.garmentMesh(stage, name);
+      const sourceMesh = sourceGarmentMeshes().find((m) => m.name === name);
+      if (!any || !shown || !sourceMesh) {
+        viewer.paint(stage, name, null);
+        continue;
+      }
+      // Tight and collision flags come from the Regrade job; baselines have none.
+      const report = stage === 'target' ? garments.find((g) => g.name === name) : undefined;
+      const flags = (on: boolean, list?: number[]) => (on && list ? new Set(list) : null);
+      viewer.paint(
+        stage,
+        name,
+        cornerColors(shown.indices, {
+          base: viewer.fabric(stage, name),
+          heat: viewToggles.heat.checked ? normalDeviationDegrees(sourceMesh.positions, shown.positions, shown.indices) : null,
+          tight: flags(viewToggles.tight.checked, report?.tight_vertices),
+          collisions: flags(viewToggles.collisions.checked, report?.collision_vertices),
+        }),
+      );
+    }
+  }
+  const legend = $('legend');
+  const parts: string[] = [];
+  if (viewToggles.heat.checked) parts.push(`<span class="heat-scale" style="background:${heatGradientCss()}"></span> 0°–${heatMaxDegrees}°+`);
+  if (viewToggles.tight.checked) parts.push('<span class="swatch tight"></span> tight');
+  if (viewToggles.collisions.checked) parts.push('<span class="swatch collision"></span> collision handled');
+  legend.innerHTML = parts.join(' ');
+  legend.hidden = parts.length === 0;
+  document.body.dataset.views = Object.entries(viewToggles).filter(([, t]) => t.checked).map(([k]) => k).join(' ');
+}
+
+/** Captions under each shown stage: what it is and, in the comparison, its metrics. */
+function renderCaptions(): void {
+  const captions = $('captions');
+  const garments = result ? reportGarments(result.report) : [];
+  const metrics = (method: string): string =>
+    garments
+      .map((g) => {
+        const m = method === 'regrade' ? g : g.baselines?.[method];
+        return m ? `${m.normal_deviation_deg.mean.toFixed(1)}° normal dev. · ${m.penetrating_vertices} inside` : '';
+      })
+      .filter(Boolean)
+      .join(' / ');
+  const entries: [string, string, string][] =
+    viewMode === 'comparison'
+      ? [...comparisonMethods.map(([m, label]) => [m, label, metrics(m)] as [string, string, string]), ['target', 'Regrade', metrics('regrade')]]
+      : [
+          ['source', 'Source', source?.name ?? ''],
+          ['target', 'Target', targetSelect.selectedOptions[0]?.value ? targetSelect.selectedOptions[0].textContent ?? '' : (target?.name ?? '')],
+        ];
+  captions.replaceChildren(
+    ...entries.map(([stage, title, detail]) => {
+      const figure = document.createElement('div');
+      figure.className = `caption${stage === 'target' && viewMode === 'comparison' ? ' ours' : ''}`;
+      figure.dataset.stage = stage;
+      figure.dataset.testid = `caption-${stage}`;
+      const strong = document.createElement('strong');
+      strong.textContent = title;
+      const small = document.createElement('span');
+      small.textContent = detail;
+      figure.append(strong, small);
+      return figure;
+    }),
+  );
+  placeCaptions();
+}
+
+function placeCaptions(): void {
+  for (const caption of $('captions').children as HTMLCollectionOf<HTMLElement>) {
+    const x = viewer.stageScreenX(caption.dataset.stage!);
+    caption.hidden = x === null;
+    if (x !== null) caption.style.left = `${x}px`;
+  }
+}
+viewer.onRender = placeCaptions;
+
+function setViewMode(mode: ViewMode): void {
+  viewMode = mode;
+  for (const tab of document.querySelectorAll<HTMLButtonElement>('[role="tab"]')) tab.setAttribute('aria-selected', String(tab.dataset.view === mode));
+  $('viewport').hidden = mode === 'patterns';
+  $('patterns-view').hidden = mode !== 'patterns';
+  document.body.dataset.view = mode;
+  if (mode === 'comparison') viewer.layout([...comparisonMethods.map(([m]) => m), 'target']);
+  else viewer.layout(['source', 'target']);
+  renderCaptions();
+  if (result) applyViews();
+}
+
+/** Dresses the target with each baseline (the same job, `method` = the baseline) for the
+ * comparison, reading the garments back from the job's own GLB. */
+async function runComparison(signal: AbortSignal): Promise<void> {
+  const body = bodyOf(target!) ?? target!.inspection.meshes[0];
+  for (const [method] of comparisonMethods) {
+    const output = await solver.transfer(
+      {
+        source: copyBytes(source!.bytes),
+        target: copyBytes(target!.bytes),
+        garments: sourceGarments.map((g) => copyBytes(g.bytes)),
+        options: { method, patterns: false, baselines: false },
+        positionsIntervalMs: 1e9,
+      },
+      { signal },
+    );
+    const dressed = await solver.inspect(output.glb.buffer as ArrayBuffer, signal);
+    viewer.showCharacter(method, body ? view(body) : null, []);
+    for (const mesh of dressed.meshes) showGarment(method, mesh.name, mesh.positions);
+  }
 }
 
 async function runTransfer(): Promise<void> {
   if (!source || !target || running) return;
   showError(null);
+  let options: Record<string, unknown>;
+  try {
+    options = { ...parametersPanel.values(), vertex_flags: true };
+  } catch (error) {
+    showError(`Parameters: ${(error as Error).message}`);
+    return;
+  }
+  clearResult();
   running = new AbortController();
   updateButtons();
   plot.clear();
-  $('results').hidden = true;
   progressText.textContent = 'Starting…';
   progressBar.value = 0;
   document.body.dataset.state = 'running';
   try {
-    const result = await solver.transfer(
+    const output = await solver.transfer(
       {
         source: copyBytes(source.bytes),
         target: copyBytes(target.bytes),
         garments: sourceGarments.map((g) => copyBytes(g.bytes)),
-        options: {},
-        positionsIntervalMs: 30,
+        options,
+        positionsIntervalMs: 100,
       },
       { signal: running.signal, onProgress },
     );
-    showResult(result);
+    showResult(output);
     progressBar.value = 1;
-    const garments = result.report.garments as { name: string; iterations: number }[];
+    const garments = reportGarments(output.report);
     progressText.textContent = `Done: ${garments.map((g) => `${g.name}, ${g.iterations} iterations`).join('; ')}.`;
     document.body.dataset.state = 'done';
   } catch (error) {
@@ -235,37 +417,67 @@ async function runTransfer(): Promise<void> {
       progressText.textContent = 'Cancelled.';
       document.body.dataset.state = 'cancelled';
     } else {
-      showError(`The transfer failed: ${e.message}${e.code ? ` [${e.code}]` : ''}`);
+      showError(`The transfer failed: ${describeError(e)}`);
       progressText.textContent = 'Failed.';
       document.body.dataset.state = 'failed';
     }
   } finally {
     running = null;
+    viewer.settle();
+    document.body.dataset.runs = String(Number(document.body.dataset.runs ?? 0) + 1);
+    updateButtons();
+  }
+  if (document.body.dataset.state !== 'done') return;
+  renderCaptions();
+  const controller = (comparing = new AbortController());
+  document.body.dataset.comparison = 'running';
+  try {
+    await runComparison(controller.signal);
+    if (comparing !== controller) return;
+    document.body.dataset.comparison = 'ready';
+    if (viewMode === 'comparison') setViewMode('comparison');
+  } catch (error) {
+    const e = error as RegradeError;
+    if (e.code === 'cancelled' || comparing !== controller) return;
+    document.body.dataset.comparison = 'failed';
+    showError(`The baselines for the comparison failed: ${describeError(e)}`);
+  } finally {
     updateButtons();
   }
 }
 
-async function openFile(file: File, role: 'source' | 'target' | 'auto'): Promise<void> {
+/**
+ * Opens files for one side. On the source side a rigged file becomes the source character
+ * (it may wear garments) and files without a skinned body are garments on it; on the
+ * target side the file must hold a rigged character.
+ */
+async function openFiles(files: File[], side: 'source' | 'target'): Promise<void> {
   showError(null);
-  try {
-    const loaded = await load(file.name, await file.arrayBuffer());
-    const hasGarments = !!bodyOf(loaded) && garmentsOf(loaded).length > 0;
-    const as = role === 'auto' ? (hasGarments ? 'source' : 'target') : role;
-    if (as === 'source') {
-      source = loaded;
-      sourceGarments = [];
-      renderSource();
-      renderTarget(); // clears a previous result from the target
-    } else {
-      if (!bodyOf(loaded)) throw new Error(`${file.name}: no skinned body mesh found. The target must be a rigged character.`);
-      target = loaded;
-      targetSelect.value = '';
-      renderTarget();
+  const loaded: Loaded[] = [];
+  for (const file of files) {
+    try {
+      loaded.push(await load(file.name, await file.arrayBuffer()));
+    } catch (error) {
+      showError(`${file.name}: ${describeError(error as RegradeError)}`);
+      return;
     }
-  } catch (error) {
-    const e = error as RegradeError;
-    showError(`${file.name}: ${e.message}${e.code ? ` [${e.code}]` : ''}`);
   }
+  const characters = loaded.filter((l) => bodyOf(l));
+  const garmentFiles = loaded.filter((l) => !bodyOf(l));
+  if (side === 'target') {
+    if (characters.length === 0) return showError(`${loaded.map((l) => l.name).join(', ')}: no skinned body mesh found. The target must be a rigged character.`);
+    target = characters[0];
+    targetSelect.value = '';
+    renderTarget();
+    return;
+  }
+  if (characters.length > 1) return showError(`${characters.map((l) => l.name).join(', ')}: more than one rigged character; drop one source at a time.`);
+  const empty = garmentFiles.find((l) => l.inspection.meshes.length === 0);
+  if (empty) return showError(`${empty.name}: no meshes in this file.`);
+  if (characters.length === 1) source = characters[0];
+  sourceGarments = garmentFiles;
+  renderSource();
+  renderTarget(); // clears a previous result from the target
 }
 
 function wireInputs(): void {
@@ -275,11 +487,13 @@ function wireInputs(): void {
   for (const role of ['source', 'target'] as const) {
     const input = $<HTMLInputElement>(`${role}-input`);
     input.addEventListener('change', () => {
-      const file = input.files?.[0];
-      if (file) void openFile(file, role);
+      const files = [...(input.files ?? [])];
+      if (files.length > 0) void openFiles(files, role);
       input.value = '';
     });
   }
+  for (const tab of document.querySelectorAll<HTMLButtonElement>('[role="tab"]')) tab.addEventListener('click', () => setViewMode(tab.dataset.view as ViewMode));
+  for (const toggle of Object.values(viewToggles)) toggle.addEventListener('change', applyViews);
   const zone = $('viewport');
   zone.addEventListener('dragover', (event) => {
     event.preventDefault();
@@ -292,29 +506,21 @@ function wireInputs(): void {
     const files = [...(event.dataTransfer?.files ?? [])];
     // Left half of the view is the source's stage, right half the target's.
     const rect = zone.getBoundingClientRect();
-    const side = event.clientX < rect.left + rect.width / 2 ? 'source' : 'target';
-    void (async () => {
-      if (files.length === 1) await openFile(files[0], side);
-      else for (const file of files) await openFile(file, 'auto');
-    })();
+    if (files.length > 0) void openFiles(files, event.clientX < rect.left + rect.width / 2 ? 'source' : 'target');
   });
 }
 
 async function start(): Promise<void> {
   wireInputs();
+  setViewMode('scene');
   manifest = (await (await fetch('./manifest.json')).json()) as Manifest;
   const sourceEntry = manifest.characters.find((c) => c.source) ?? manifest.characters[0];
   for (const c of manifest.characters.filter((c) => c !== sourceEntry)) {
-    const option = document.createElement('option');
-    option.value = c.id;
-    option.textContent = c.height ? `${c.name} — ${(c.height * 100).toFixed(0)} cm` : c.name;
-    targetSelect.appendChild(option);
+    targetSelect.add(new Option(c.height ? `${c.name} — ${(c.height * 100).toFixed(0)} cm` : c.name, c.id));
   }
-  const blank = document.createElement('option');
-  blank.value = '';
-  blank.textContent = '(opened file)';
+  const blank = new Option('(opened file)', '');
   blank.disabled = true;
-  targetSelect.appendChild(blank);
+  targetSelect.add(blank);
   // The demo garment: the manifest's demo garment, else MakeHuman's own helper-skirt.
   const demo = manifest.garments?.find((g) => g.demo) ?? manifest.garments?.[0];
   const demoFile = demo?.file ?? manifest.baselines?.find((b) => b.role === 'source-garment' && b.garment === 'helper-skirt')?.file;

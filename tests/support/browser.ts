@@ -1,7 +1,7 @@
 // Browser-test support: serves the built app (dist/) with `vite preview` on a free
 // localhost port and drives Debian's Chromium through playwright-core.
 import { spawn, type ChildProcess } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, rmSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -78,14 +78,17 @@ export interface Browser {
   close(): Promise<void>;
 }
 
-/** Launches Chromium with a fresh profile directory and opens one page. */
-export async function launchBrowser(viewport = { width: 1280, height: 800 }): Promise<Browser> {
+/** Launches Chromium with a fresh profile directory and opens one page; `touch` emulates
+ * a tablet (touch events, mobile viewport meta). */
+export async function launchBrowser(viewport = { width: 1280, height: 800 }, { touch = false } = {}): Promise<Browser> {
   const userDataDir = mkdtempSync(join(tmpdir(), 'regrade-chromium-'));
   const context = await chromium.launchPersistentContext(userDataDir, {
     executablePath: chromiumPath,
     headless: true,
     args: chromiumFlags,
     viewport,
+    hasTouch: touch,
+    isMobile: touch,
   });
   const page = context.pages()[0] ?? (await context.newPage());
   const errors: string[] = [];
@@ -104,8 +107,12 @@ export async function launchBrowser(viewport = { width: 1280, height: 800 }): Pr
   };
 }
 
-/** Saves a screenshot as a test artefact (tests/artifacts/NAME.png) and returns its bytes. */
-export async function screenshot(page: Page, name: string): Promise<Buffer> {
+/** Saves a screenshot as a test artefact (tests/artifacts/NAME.png) and returns its bytes.
+ * With `docs`, and REGRADE_UPDATE_DOCS=1 in the environment, it also becomes the README's
+ * picture docs/DOCS.png. */
+export async function screenshot(page: Page, name: string, { docs }: { docs?: string } = {}): Promise<Buffer> {
   mkdirSync(artifactsDir, { recursive: true });
-  return page.screenshot({ path: join(artifactsDir, `${name}.png`) });
+  const bytes = await page.screenshot({ path: join(artifactsDir, `${name}.png`) });
+  if (docs && process.env.REGRADE_UPDATE_DOCS === '1') writeFileSync(join(repoRoot, 'docs', `${docs}.png`), bytes);
+  return bytes;
 }

@@ -25,12 +25,14 @@ export class EnergyPlot {
     const context = this.canvas.getContext('2d');
     if (!context) return;
     const { width, height } = this.canvas;
+    // Canvas pixels per CSS pixel: the canvas is drawn at twice its displayed size.
+    const k = this.canvas.clientWidth > 0 ? width / this.canvas.clientWidth : 2;
     context.clearRect(0, 0, width, height);
-    context.font = '10px sans-serif';
+    context.font = `${11 * k}px sans-serif`;
     context.fillStyle = '#666';
     const values = this.series.flat();
     if (values.length === 0) {
-      context.fillText('energy per iteration', 6, 14);
+      context.fillText('energy per iteration', 6 * k, 14 * k);
       return;
     }
     const logs = values.map(Math.log10);
@@ -40,16 +42,16 @@ export class EnergyPlot {
     this.series.forEach((s, layer) => {
       if (!s) return;
       context.strokeStyle = colors[layer % colors.length];
-      context.lineWidth = 1.5;
+      context.lineWidth = 1.5 * k;
       context.beginPath();
       s.forEach((e, i) => {
-        const x = 4 + ((width - 8) * i) / (count - 1);
-        const y = height - 4 - ((height - 18) * (Math.log10(e) - lo)) / span;
+        const x = 4 * k + ((width - 8 * k) * i) / (count - 1);
+        const y = height - 4 * k - ((height - 20 * k) * (Math.log10(e) - lo)) / span;
         if (i === 0) context.moveTo(x, y);
         else context.lineTo(x, y);
       });
       context.stroke();
     });
-    context.fillText(`energy (log) · ${values.length} iterations`, 6, 12);
+    context.fillText(`energy (log) · ${values.length} iterations`, 6 * k, 13 * k);
   }
 }

@@ -1,0 +1,370 @@
+// The app's result views, parameters, comparison and patterns in a real browser (Debian's
+// Chromium through playwright-core, against the built app on localhost): keyboard use,
+// drag and drop of real files, parameters that change the result, the views, the
+// baselines beside the result, the patterns, offline use, and tablet viewports.
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { Page } from 'playwright-core';
+import { launchBrowser, screenshot, servePreview, type Browser, type Served } from '../support/browser';
+import { manifest } from '../support/wasm';
+
+type Report = {
+  options: { solver: string; tight_threshold_cm: number | string };
+  garments: { name: string; penetrating_vertices: number; tight_triangles: number; tight_vertices: number[]; collision_vertices: number[] }[];
+};
+
+const enabled = (page: Page, testId: string) =>
+  page.waitForFunction((id) => !(document.querySelector(`[data-testid="${id}"]`) as HTMLButtonElement).disabled, testId);
+
+async function downloadedReport(page: Page): Promise<Report> {
+  return page.evaluate(async () => {
+    const href = document.querySelector<HTMLAnchorElement>('[data-testid="download-report"]')!.href;
+    return (await fetch(href)).json();
+  });
+}
+
+const finishedRuns = (page: Page) => page.evaluate(() => Number(document.body.dataset.runs ?? 0));
+
+/** Waits until `count` transfers have finished (done, failed or cancelled). */
+const runsFinished = (page: Page, count: number) =>
+  page.waitForFunction((n) => Number(document.body.dataset.runs ?? 0) >= n, count, { timeout: 120_000 });
+
+/** Runs a transfer from the Transfer button and returns its report. */
+async function transfer(page: Page): Promise<Report> {
+  await enabled(page, 'transfer-button');
+  const before = await finishedRuns(page);
+  await page.click('[data-testid="transfer-button"]');
+  await runsFinished(page, before + 1);
+  expect(await page.locator('[data-testid="error"]').isHidden(), (await page.locator('[data-testid="error"]').textContent()) ?? '').toBe(true);
+  expect(await page.evaluate(() => document.body.dataset.state)).toBe('done');
+  return downloadedReport(page);
+}
+
+/** Resolves once the progress line reports an iteration of at least `n` (seen on each change). */
+const progressReaches = (page: Page, n: number) =>
+  page.evaluate(
+    (n) =>
+      new Promise<string>((resolve) => {
+        const line = document.querySelector('[data-testid="progress"]')!;
+        const observer = new MutationObserver(() => {
+          const iteration = /iteration (\d+)/.exec(line.textContent ?? '');
+          if (iteration && Number(iteration[1]) >= n) {
+            observer.disconnect();
+            resolve(line.textContent!);
+          }
+        });
+        observer.observe(line, { childList: true, characterData: true, subtree: true });
+      }),
+    n,
+  );
+
+/** Share of the 3D view's pixels close to an RGB colour (sRGB, 0–255), from the fraction
+ * `fromX` of its width to the right edge. */
+function share(page: Page, [r, g, b]: [number, number, number], tolerance = 40, fromX = 0): Promise<number> {
+  return page.locator('[data-testid="viewport-canvas"]').evaluate(
+    (element: HTMLCanvasElement, [r, g, b, tolerance, fromX]) => {
+      const probe = document.createElement('canvas');
+      probe.width = element.width;
+      probe.height = element.height;
+      const context = probe.getContext('2d')!;
+      context.drawImage(element, 0, 0);
+      const left = Math.floor(probe.width * fromX);
+      const { data } = context.getImageData(left, 0, probe.width - left, probe.height);
+      let hits = 0;
+      for (let i = 0; i < data.length; i += 4) {
+        if (Math.abs(data[i] - r) + Math.abs(data[i + 1] - g) + Math.abs(data[i + 2] - b) < tolerance) hits++;
+      }
+      return hits / (data.length / 4);
+    },
+    [r, g, b, tolerance, fromX] as const,
+  );
+}
+
+/** Drops files served from public/ on the 3D view, on its left (source) or right (target) half. */
+async function drop(page: Page, files: string[], side: 'left' | 'right'): Promise<void> {
+  const box = (await page.locator('#viewport').boundingBox())!;
+  const x = box.x + box.width * (side === 'left' ? 0.25 : 0.75);
+  await page.evaluate(
+    async ({ files, x, y }) => {
+      const transfer = new DataTransfer();
+      for (const path of files) {
+        const bytes = await (await fetch(`./${path}`)).arrayBuffer();
+        transfer.items.add(new File([bytes], path.split('/').pop()!, { type: 'model/gltf-binary' }));
+      }
+      const zone = document.getElementById('viewport')!;
+      zone.dispatchEvent(new DragEvent('dragover', { dataTransfer: transfer, clientX: x, clientY: y, bubbles: true, cancelable: true }));
+      zone.dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, clientX: x, clientY: y, bubbles: true, cancelable: true }));
+    },
+    { files, x, y: box.y + box.height / 2 },
+  );
+}
+
+describe('the app: parameters, views, comparison, patterns', () => {
+  let served: Served;
+  let browser: Browser;
+  const requests: string[] = [];
+  beforeAll(async () => {
+    served = await servePreview();
+    browser = await launchBrowser();
+    browser.context.on('request', (request) => requests.push(request.url()));
+    await browser.page.goto(served.url);
+    await browser.page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+  });
+  afterAll(async () => {
+    await browser?.close();
+    await served?.stop();
+  });
+
+  it('is usable with the keyboard: Tab reaches the controls and Enter starts the transfer', async () => {
+    const { page } = browser;
+    await enabled(page, 'transfer-button');
+    await page.locator('body').focus();
+    const reached: string[] = [];
+    for (let i = 0; i < 40; i++) {
+      await page.keyboard.press('Tab');
+      reached.push(await page.evaluate(() => (document.activeElement as HTMLElement | null)?.dataset.testid ?? document.activeElement?.id ?? ''));
+    }
+    for (const id of ['tab-scene', 'viewport-canvas', 'source-input', 'target-select', 'target-input', 'transfer-button', 'param-tight-threshold-cm', 'param-solver', 'param-collision-batch', 'parameters-reset']) {
+      expect(reached, `Tab never reached ${id}`).toContain(id);
+    }
+    // Every reachable control has an accessible name.
+    const unnamed = await page.evaluate(() =>
+      [...document.querySelectorAll<HTMLElement>('button, input, select, a[href]')]
+        .filter((e) => !e.closest('[hidden]'))
+        .filter((e) => !(e.getAttribute('aria-label') || (e as HTMLInputElement).labels?.length || e.textContent?.trim()))
+        .map((e) => e.id),
+    );
+    expect(unnamed).toEqual([]);
+    // The fat man with the iterative solver: the longest of the demo's transfers (collision
+    // steps), so the screenshot catches it mid-way.
+    await page.selectOption('[data-testid="target-select"]', 'fat-man');
+    await page.selectOption('[data-testid="param-solver"]', 'cg');
+    await enabled(page, 'transfer-button');
+    await page.focus('[data-testid="transfer-button"]');
+    const midway = progressReaches(page, 6);
+    await page.keyboard.press('Enter');
+    await midway;
+    await page.evaluate(() => (document.getElementById('panel')!.scrollTop = 0));
+    await screenshot(page, 'app-mid-transfer', { docs: 'app-mid-transfer' });
+    expect(await page.evaluate(() => document.body.dataset.state)).toBe('running');
+    await runsFinished(page, 1);
+    expect(await page.evaluate(() => document.body.dataset.state)).toBe('done');
+    await page.selectOption('[data-testid="param-solver"]', 'cholesky');
+  });
+
+  it('shows tight regions, collisions and the normal deviation heat map on the result', async () => {
+    const { page } = browser;
+    const report = await downloadedReport(page);
+    const garment = report.garments[0];
+    expect(garment.tight_vertices.length).toBeGreaterThan(0);
+    const tight: [number, number, number] = [0x0f, 0xa1, 0x96];
+    const collision: [number, number, number] = [0xe8, 0x12, 0x7a];
+    const before = { tight: await share(page, tight, 60), collision: await share(page, collision, 60) };
+    await screenshot(page, 'view-plain');
+
+    await page.check('[data-testid="view-tight"]');
+    await page.waitForSelector('body[data-views="tight"]');
+    await page.waitForTimeout(100);
+    expect(await share(page, tight, 60)).toBeGreaterThan(before.tight + 0.002);
+    await screenshot(page, 'view-tight');
+    await page.uncheck('[data-testid="view-tight"]');
+
+    await page.check('[data-testid="view-collisions"]');
+    await page.waitForTimeout(100);
+    if (garment.collision_vertices.length > 0) expect(await share(page, collision, 60)).toBeGreaterThan(before.collision);
+    await screenshot(page, 'view-collisions');
+    await page.uncheck('[data-testid="view-collisions"]');
+
+    // On the target (the right half of the view) the fabric colour gives way to the heat map.
+    const fabric = await share(page, [0x3f, 0x6f, 0xb5], 90, 0.5);
+    expect(fabric).toBeGreaterThan(0.01);
+    await page.check('[data-testid="view-heat"]');
+    await page.waitForTimeout(100);
+    expect(await page.locator('[data-testid="legend"]').textContent()).toContain('30°');
+    expect(await share(page, [0x3f, 0x6f, 0xb5], 90, 0.5)).toBeLessThan(fabric * 0.5);
+    await screenshot(page, 'view-heat');
+    await page.uncheck('[data-testid="view-heat"]');
+    await page.waitForTimeout(100);
+    expect(await share(page, [0x3f, 0x6f, 0xb5], 90, 0.5)).toBeGreaterThan(fabric * 0.9);
+  });
+
+  it('shows the target dressed by proportional scaling, skinning and Regrade side by side, with their metrics', async () => {
+    const { page } = browser;
+    await page.waitForSelector('body[data-comparison="ready"]', { timeout: 60_000 });
+    await page.click('[data-testid="tab-comparison"]');
+    await page.waitForSelector('body[data-view="comparison"]');
+    const garment = (await downloadedReport(page)).garments[0].name;
+    const checksums = await page.evaluate(
+      (name) => ['proportional', 'skinning', 'target'].map((stage) => (window as unknown as { regrade: { garmentChecksum(n: string, s: string): number | null } }).regrade.garmentChecksum(name, stage)),
+      garment,
+    );
+    expect(checksums.every((c) => c !== null)).toBe(true);
+    expect(new Set(checksums).size).toBe(3); // three different garments
+    const captions = page.locator('[data-testid="captions"] .caption:not([hidden])');
+    expect(await captions.count()).toBe(3);
+    const texts = await captions.allTextContents();
+    expect(texts[0]).toMatch(/Proportional scaling.*\d+\.\d° normal dev.*inside/);
+    expect(texts[1]).toMatch(/Skinning.*\d+\.\d° normal dev/);
+    expect(texts[2]).toMatch(/Regrade.*0 inside/);
+    const xs = await captions.evaluateAll((elements) => elements.map((e) => e.getBoundingClientRect().left));
+    expect(xs[0]).toBeLessThan(xs[1]);
+    expect(xs[1]).toBeLessThan(xs[2]);
+    await screenshot(page, 'comparison', { docs: 'app-comparison' });
+    await page.check('[data-testid="view-heat"]');
+    await page.waitForTimeout(100);
+    await screenshot(page, 'comparison-heat');
+    await page.uncheck('[data-testid="view-heat"]');
+  });
+
+  it('shows the graded patterns over the source panels', async () => {
+    const { page } = browser;
+    await page.click('[data-testid="tab-patterns"]');
+    await page.waitForSelector('[data-testid="patterns-view"]:not([hidden]) svg');
+    const counts = await page.locator('[data-testid="patterns-view"] svg').evaluate((svg) => ({
+      panels: svg.querySelectorAll('g[data-panel]').length,
+      source: svg.querySelectorAll('path.source-line').length,
+      graded: svg.querySelectorAll('path.sewing-line').length,
+      width: svg.getBoundingClientRect().width,
+    }));
+    expect(counts.panels).toBeGreaterThan(0);
+    expect(counts.source).toBe(counts.panels);
+    expect(counts.graded).toBe(counts.panels);
+    expect(counts.width).toBeGreaterThan(300);
+    expect(await page.locator('#viewport').isHidden()).toBe(true);
+    await screenshot(page, 'patterns');
+    await page.click('[data-testid="tab-scene"]');
+    await page.waitForSelector('body[data-view="scene"]');
+  });
+
+  it('takes a source body with a garment and a target by drag and drop', async () => {
+    const { page } = browser;
+    await drop(page, ['characters/woman.glb', 'baselines/woman/helper-skirt.glb'], 'left');
+    await page.waitForFunction(() => document.querySelector('[data-testid="source-name"]')!.textContent === 'woman.glb + helper-skirt.glb');
+    const rows = await page.locator('[data-testid="mesh-summary"] tbody tr').allTextContents();
+    expect(rows).toEqual(['bodybody26756', 'helper-skirtgarment 11368']);
+    await drop(page, ['characters/girl.glb'], 'right');
+    const girl = manifest().characters.find((c: { id: string }) => c.id === 'girl');
+    await page.waitForFunction(
+      (height) => document.querySelector('[data-testid="target-measures"]')!.textContent!.includes(`height ${height} cm`),
+      (girl.height * 100).toFixed(1),
+    );
+    expect(await page.locator('[data-testid="error"]').isHidden()).toBe(true);
+    await screenshot(page, 'drop-loaded');
+    // A garment dropped on the target side is refused with a readable message.
+    await drop(page, ['baselines/woman/helper-skirt.glb'], 'right');
+    await page.waitForSelector('[data-testid="error"]:not([hidden])');
+    expect(await page.locator('[data-testid="error"]').textContent()).toMatch(/helper-skirt\.glb: no skinned body/);
+  });
+
+  it('explains every parameter and passes them to the job: solver and tight threshold change the result', async () => {
+    const { page } = browser;
+    for (const id of ['param-tight-threshold-cm', 'param-alpha-loose', 'param-alpha-strong', 'param-beta', 'param-solver', 'param-collision-batch']) {
+      await page.focus(`[data-testid="${id}"]`);
+      const tip = page.locator(`#${id}-tip`);
+      expect((await tip.textContent())!.length).toBeGreaterThan(40);
+      await page.waitForFunction((tipId) => getComputedStyle(document.getElementById(tipId)!).visibility === 'visible', `${id}-tip`);
+    }
+    await page.focus('[data-testid="param-beta"]');
+    await screenshot(page, 'parameters-tooltip');
+    // A bad value is refused with a readable message and starts nothing.
+    await page.fill('[data-testid="param-beta"]', '');
+    await page.click('[data-testid="transfer-button"]');
+    await page.waitForSelector('[data-testid="error"]:not([hidden])');
+    expect(await page.locator('[data-testid="error"]').textContent()).toMatch(/Fit weight β: enter a number/);
+    await page.click('[data-testid="parameters-reset"]');
+
+    await page.selectOption('[data-testid="param-solver"]', 'cg');
+    await page.selectOption('[data-testid="param-tight-threshold-cm"]', 'fixed');
+    await page.fill('[data-testid="param-tight-threshold-cm-value"]', '0.5');
+    const narrow = await transfer(page);
+    await page.selectOption('[data-testid="param-solver"]', 'cholesky');
+    await page.fill('[data-testid="param-tight-threshold-cm-value"]', '3');
+    const wide = await transfer(page);
+    expect(narrow.options.solver).toBe('cg');
+    expect(wide.options.solver).toBe('cholesky');
+    expect([narrow.options.tight_threshold_cm, wide.options.tight_threshold_cm]).toEqual([0.5, 3]);
+    expect(narrow.garments[0].penetrating_vertices).toBe(0);
+    expect(wide.garments[0].penetrating_vertices).toBe(0);
+    expect(wide.garments[0].tight_triangles).toBeGreaterThan(narrow.garments[0].tight_triangles);
+    expect(await page.locator('[data-testid="result-summary"]').textContent()).toContain(`${wide.garments[0].tight_triangles} tight triangles`);
+    await page.click('[data-testid="parameters-reset"]');
+    expect(await page.locator('[data-testid="param-tight-threshold-cm"]').inputValue()).toBe('auto');
+  });
+
+  it('works offline once loaded, and never fetched beyond its own origin', async () => {
+    const { page, context, errors } = browser;
+    // Everything is loaded (and the worker idle) before the network goes.
+    await page.waitForSelector('body[data-comparison="ready"]', { timeout: 60_000 });
+    await context.setOffline(true);
+    try {
+      expect(await page.evaluate(() => fetch('./manifest.json?offline-probe').then(() => 'online', () => 'offline'))).toBe('offline');
+      const report = await transfer(page);
+      expect(report.garments[0].penetrating_vertices).toBe(0);
+      await page.waitForSelector('body[data-comparison="ready"]', { timeout: 60_000 });
+    } finally {
+      await context.setOffline(false);
+    }
+    const origin = new URL(served.url).origin;
+    const foreign = requests.filter((url) => !url.startsWith(`${origin}/`) && !url.startsWith('blob:') && !url.startsWith('data:'));
+    expect(requests.length).toBeGreaterThan(5);
+    expect(foreign).toEqual([]);
+    expect(errors.filter((e) => !e.includes('ERR_INTERNET_DISCONNECTED'))).toEqual([]);
+  });
+});
+
+describe('the app on tablets', () => {
+  let served: Served;
+  beforeAll(async () => {
+    served = await servePreview();
+  });
+  afterAll(async () => {
+    await served?.stop();
+  });
+
+  for (const [name, viewport] of [
+    ['landscape', { width: 1024, height: 768 }],
+    ['portrait', { width: 768, height: 1024 }],
+  ] as const) {
+    it(`lays out every control visibly at ${viewport.width}×${viewport.height} with touch (${name})`, async () => {
+      const browser = await launchBrowser(viewport, { touch: true });
+      try {
+        const { page } = browser;
+        await page.goto(served.url);
+        await page.waitForSelector('body[data-ready="true"]', { timeout: 60_000 });
+        // No horizontal scrolling; the 3D view and the panel do not overlap.
+        const layout = await page.evaluate(() => {
+          const rect = (id: string) => document.getElementById(id)!.getBoundingClientRect();
+          const [view, panel] = [rect('stage-area'), rect('panel')];
+          const overlap = Math.max(0, Math.min(view.right, panel.right) - Math.max(view.left, panel.left)) * Math.max(0, Math.min(view.bottom, panel.bottom) - Math.max(view.top, panel.top));
+          return { scrollWidth: document.documentElement.scrollWidth, width: innerWidth, overlap, view: view.height * view.width, panelWidth: panel.width };
+        });
+        expect(layout.scrollWidth).toBeLessThanOrEqual(layout.width);
+        expect(layout.overlap).toBe(0);
+        expect(layout.view).toBeGreaterThan(0.3 * viewport.width * viewport.height);
+        expect(layout.panelWidth).toBeGreaterThan(300);
+        // Each control, once scrolled to, is on screen and not covered by anything.
+        for (const id of ['tab-scene', 'view-heat', 'source-input', 'target-select', 'transfer-button', 'cancel-button', 'param-solver', 'parameters-reset']) {
+          const control = page.locator(`[data-testid="${id}"]`);
+          await control.scrollIntoViewIfNeeded();
+          const visible = await control.evaluate((element) => {
+            const r = element.getBoundingClientRect();
+            const hit = document.elementFromPoint(r.left + r.width / 2, r.top + r.height / 2);
+            const onScreen = r.top >= 0 && r.left >= 0 && r.bottom <= innerHeight && r.right <= innerWidth;
+            return onScreen && !!hit && (hit === element || element.contains(hit) || (element as HTMLInputElement).labels?.[0]?.contains(hit) === true);
+          });
+          expect(visible, `${id} is hidden or covered`).toBe(true);
+        }
+        await page.locator('[data-testid="transfer-button"]').scrollIntoViewIfNeeded();
+        await screenshot(page, `tablet-${name}`);
+        await page.selectOption('[data-testid="target-select"]', 'fat-man');
+        await page.selectOption('[data-testid="param-solver"]', 'cg'); // a longer job, to cancel
+        await enabled(page, 'transfer-button');
+        await page.tap('[data-testid="transfer-button"]');
+        await page.tap('[data-testid="cancel-button"]');
+        await page.waitForSelector('body[data-state="cancelled"]');
+        expect(browser.errors).toEqual([]);
+      } finally {
+        await browser.close();
+      }
+    });
+  }
+});
