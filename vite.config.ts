@@ -17,6 +17,7 @@ export default defineConfig({
       input: {
         app: page('./web/index.html'),
         'fitting-room': page('./web/examples/fitting-room.html'),
+        'solver-client': page('./web/examples/solver-client.html'),
       },
     },
   },
