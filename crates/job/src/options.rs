@@ -1,7 +1,8 @@
 //! Job options, with defaults, readable from JSON (the wasm API and `regrade --options`).
 
 use regrade_core::patterns::{GradeOptions, PatternStart};
-use regrade_core::transfer::{SolverKind, TightThreshold, TransferOptions};
+use regrade_core::skeleton::{HumanBone, HumanoidMap};
+use regrade_core::transfer::{CorrespondenceKind, SolverKind, TightThreshold, TransferOptions};
 use serde_json::{json, Value};
 
 use crate::{JobError, JobLimits};
@@ -84,6 +85,20 @@ fn number(value: &Value, key: &str) -> Result<f64, JobError> {
     value.as_f64().filter(|v| v.is_finite()).ok_or_else(|| JobError::BadOption(format!("'{key}' must be a finite number")))
 }
 
+/// `bone_map`: `{ "joint name": "canonical bone" }` (VRM's names, e.g. "leftUpperArm").
+fn bone_map(value: &Value) -> Result<HumanoidMap, JobError> {
+    let object = value.as_object().ok_or_else(|| JobError::BadOption("'bone_map' must be an object { joint name: humanoid bone }".into()))?;
+    let mut joints = Vec::with_capacity(object.len());
+    for (joint, bone) in object {
+        let bone = bone.as_str().and_then(HumanBone::parse).ok_or_else(|| {
+            let names: Vec<&str> = HumanBone::ALL.iter().map(|h| h.name()).collect();
+            JobError::BadOption(format!("'bone_map': {bone} for joint '{joint}' is not a humanoid bone ({})", names.join(", ")))
+        })?;
+        joints.push((joint.clone(), bone));
+    }
+    Ok(HumanoidMap { joints })
+}
+
 fn boolean(value: &Value, key: &str) -> Result<bool, JobError> {
     value.as_bool().ok_or_else(|| JobError::BadOption(format!("'{key}' must be true or false")))
 }
@@ -93,8 +108,10 @@ impl JobOptions {
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
     /// "auto"), alpha_loose, alpha_strong, beta, max_iterations, relative_tolerance,
     /// collision_batch, max_collision_steps, patterns, pattern_start ("best" | "source" | "lscm"),
-    /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags, and the
-    /// limits (`JobLimits::KEYS`).
+    /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags,
+    /// bone_map (`{ joint name: humanoid bone }` for rigs no built-in convention names),
+    /// correspondence ("auto" | "same_topology" | "skeleton_driven"), and the limits
+    /// (`JobLimits::KEYS`).
     pub fn from_json(value: &Value) -> Result<JobOptions, JobError> {
         let mut options = JobOptions::default();
         let Some(object) = value.as_object() else {
@@ -137,6 +154,15 @@ impl JobOptions {
                 "seam_allowance_mm" => options.seam_allowance_mm = number(v, key)?.max(0.0),
                 "svg_source_overlay" => options.svg_source_overlay = boolean(v, key)?,
                 "include_body" => options.include_body = boolean(v, key)?,
+                "bone_map" => t.bones.humanoid = bone_map(v)?,
+                "correspondence" => {
+                    t.correspondence = match v.as_str() {
+                        Some("auto") => CorrespondenceKind::Auto,
+                        Some("same_topology") => CorrespondenceKind::SameTopology,
+                        Some("skeleton_driven") => CorrespondenceKind::SkeletonDriven,
+                        _ => return Err(JobError::BadOption("'correspondence' must be \"auto\", \"same_topology\" or \"skeleton_driven\"".into())),
+                    }
+                }
                 "vertex_flags" => options.vertex_flags = boolean(v, key)?,
                 limit if JobLimits::KEYS.contains(&limit) => options.limits.set(limit, v)?,
                 other => return Err(JobError::BadOption(format!("unknown option '{other}'"))),
@@ -165,6 +191,12 @@ impl JobOptions {
             "seam_allowance_mm": self.seam_allowance_mm,
             "svg_source_overlay": self.svg_source_overlay,
             "include_body": self.include_body,
+            "correspondence": match t.correspondence {
+                CorrespondenceKind::Auto => "auto",
+                CorrespondenceKind::SameTopology => "same_topology",
+                CorrespondenceKind::SkeletonDriven => "skeleton_driven",
+            },
+            "bone_map": t.bones.humanoid.joints.iter().map(|(joint, bone)| (joint.clone(), json!(bone.name()))).collect::<serde_json::Map<_, _>>(),
             "vertex_flags": self.vertex_flags,
             "limits": self.limits.to_json(),
             "length_unit_internal": "cm",

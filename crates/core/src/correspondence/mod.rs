@@ -4,14 +4,17 @@
 //! source surface triangle) and a bone point p_b (a parameter along a source bone). The
 //! [`Correspondence`] trait is that interface; [`SameTopology`] implements it by identity of
 //! barycentric coordinates, valid when source and target share the mesh topology (all
-//! MakeHuman characters do); [`SkeletonDriven`] maps by bone frames and ray casts for
-//! characters of different topology (ALGORITHM.md, last section).
+//! MakeHuman characters do); [`SkeletonDriven`] maps through a skeleton-driven
+//! registration of the source body onto the target body (`registration`), for characters
+//! of different topology (ALGORITHM.md, last section).
 //!
 //! Notation: `SkinPoint { triangle, barycentric }` ≙ p_m; `bone_point(i, τ)` ≙ p̂_b.
 
+mod registration;
 mod same_topology;
 mod skeleton_driven;
 
+pub use registration::register_body;
 pub use same_topology::SameTopology;
 pub use skeleton_driven::SkeletonDriven;
 

@@ -2,88 +2,80 @@
 //! ALGORITHM.md, last section).
 //!
 //! A bone point maps by its parameter along the matching target bone, as in the identity
-//! correspondence. A skin point p_m found from bone i maps by direction: the source direction
-//! d = unit(p_m − p_b) is turned by the shortest-arc rotation R_i taking the source bone's
-//! direction onto the target bone's, and p̂_m is the first exit of the ray p̂_b + s·R_i d
-//! through the target body whose triangle belongs to bone i (a corner vertex weighted > 0.1
-//! to the bone's parent joint, the joint that drives it); without skin weights, or when no
-//! exit belongs to the bone, the first exit. Points on inner garment layers (triangles from
-//! `source_body_triangles` on) map by identity onto the transferred layers.
+//! correspondence. A skin point p_m on a source body triangle maps through the registration
+//! of the source body onto the target body (`registration`): the same barycentrics of the
+//! registered corners, projected onto the target body. Points on inner garment layers
+//! (triangles from `source_body_triangles` on) map by identity onto the transferred layers.
 //!
-//! Notation: p_b, p_m source bone and skin points; p̂_b, p̂_m their images; R_i the bone
-//! rotation.
+//! ALGORITHM.md first proposed rays: rotate unit(p_m − p_b) into the target bone frame and
+//! take the first exit through skin belonging to the bone. On the shipped same-topology
+//! pairs those rays disagreed with the barycentric identity by 5–34 mm on average, with
+//! hits on the wrong limb 10–57 cm away; the registration, which follows the same rays
+//! locally and smooths them over the body, by 4–25 mm with every point within 12 cm, and
+//! the a-line skirt onto the man kept its normals better (3.9° against 5.2° mean
+//! deviation, 0 inside). Its agreement is checked by
+//! `crates/job/tests/correspondence_agreement.rs`.
+//!
+//! Notation: p_b, p_m source bone and skin points; p̂_b, p̂_m their images.
 
-use glam::{DQuat, DVec3};
+use glam::DVec3;
 
+use super::registration::register_body;
 use super::{Correspondence, SkinPoint};
-use crate::character::SkinWeights;
 use crate::skeleton::Bone;
 use crate::spatial::Bvh;
 
 pub struct SkeletonDriven {
-    pub source_bones: Vec<Bone>,
     pub target_bones: Vec<Bone>,
+    /// Image on the target body of every source body vertex.
+    pub registered: Vec<DVec3>,
+    /// The source body's triangles (indices into `registered`).
+    pub source_body: Vec<[u32; 3]>,
     /// The target *body* only.
     pub target_body: Bvh,
-    pub target_weights: Option<Vec<SkinWeights>>,
     /// Combined target surface (body then layers) for the identity part.
     pub target_surface_positions: Vec<DVec3>,
     pub surface_triangles: Vec<[u32; 3]>,
-    /// Leading body triangles of the source and target surfaces; later triangles are layers,
-    /// in the same order on both sides.
-    pub source_body_triangles: usize,
+    /// Leading body triangles of the target surface; later triangles are layers, in the
+    /// same order as the source's layers after `source_body`.
     pub target_body_triangles: usize,
 }
 
 impl SkeletonDriven {
-    fn rotation(&self, bone: usize) -> DQuat {
-        match (self.source_bones.get(bone), self.target_bones.get(bone)) {
-            (Some(s), Some(t)) => {
-                let (a, b) = (s.direction(), t.direction());
-                if a.length_squared() > 0.0 && b.length_squared() > 0.0 {
-                    DQuat::from_rotation_arc(a, b)
-                } else {
-                    DQuat::IDENTITY
-                }
-            }
-            _ => DQuat::IDENTITY,
+    /// Registers the source body (`source_positions`, `source_triangles`) onto `target_body`
+    /// through the matched bones (parallel lists), for bodies alone (no layers yet).
+    pub fn new(source_positions: &[DVec3], source_triangles: &[[u32; 3]], source_bones: &[Bone], target_bones: &[Bone], target_body: Bvh) -> SkeletonDriven {
+        let registered = register_body(source_positions, source_triangles, source_bones, target_bones, &target_body);
+        SkeletonDriven {
+            target_bones: target_bones.to_vec(),
+            registered,
+            source_body: source_triangles.to_vec(),
+            target_surface_positions: target_body.positions.clone(),
+            surface_triangles: target_body.triangles.clone(),
+            target_body_triangles: target_body.triangles.len(),
+            target_body,
         }
-    }
-
-    fn belongs(&self, triangle: u32, bone: usize) -> bool {
-        let (Some(weights), Some(b)) = (&self.target_weights, self.target_bones.get(bone)) else { return true };
-        let Some(tri) = self.target_body.triangles.get(triangle as usize) else { return false };
-        tri.iter().any(|&v| {
-            weights
-                .get(v as usize)
-                .map(|w| w.iter().any(|&(j, wt)| j as usize == b.parent && wt > 0.1))
-                .unwrap_or(false)
-        })
     }
 }
 
 impl Correspondence for SkeletonDriven {
     fn skin_point(&self, p: &SkinPoint) -> DVec3 {
-        if p.triangle as usize >= self.source_body_triangles {
-            let t = p.triangle as usize - self.source_body_triangles + self.target_body_triangles;
-            let Some(&[a, b, c]) = self.surface_triangles.get(t) else { return p.position };
-            let get = |i: u32| self.target_surface_positions.get(i as usize).copied().unwrap_or(DVec3::ZERO);
-            return p.barycentric.x * get(a) + p.barycentric.y * get(b) + p.barycentric.z * get(c);
-        }
-        let Some(source_bone) = self.source_bones.get(p.bone) else { return p.position };
-        let pb = source_bone.point(p.tau);
-        let offset = p.position - pb;
-        let length = offset.length();
-        let Some(dir) = offset.try_normalize() else { return self.bone_point(p.bone, p.tau) };
-        let dir = self.rotation(p.bone) * dir;
-        let origin = self.bone_point(p.bone, p.tau);
-        let reach = 3.0 * length + 50.0;
-        let hits = self.target_body.segment_hits(origin, origin + dir * reach, 1e-10);
-        let exits: Vec<_> = hits.iter().filter(|h| h.exiting).collect();
-        let chosen = exits.iter().find(|h| self.belongs(h.triangle, p.bone)).or(exits.first()).copied();
-        match chosen {
-            Some(h) => origin + dir * (h.s * reach),
-            None => origin + dir * length,
+        let interpolate = |positions: &[DVec3], [a, b, c]: [u32; 3]| {
+            let get = |i: u32| positions.get(i as usize).copied().unwrap_or(DVec3::ZERO);
+            p.barycentric.x * get(a) + p.barycentric.y * get(b) + p.barycentric.z * get(c)
+        };
+        match self.source_body.get(p.triangle as usize) {
+            Some(&corners) => {
+                let q = interpolate(&self.registered, corners);
+                self.target_body.closest_point(q).map_or(q, |cp| cp.point)
+            }
+            None => {
+                let t = p.triangle as usize - self.source_body.len() + self.target_body_triangles;
+                match self.surface_triangles.get(t) {
+                    Some(&corners) => interpolate(&self.target_surface_positions, corners),
+                    None => p.position,
+                }
+            }
         }
     }
 

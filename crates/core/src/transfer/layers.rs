@@ -53,7 +53,8 @@ fn check_mesh(mesh: &TriMesh, what: &str) -> Result<(), TransferError> {
 struct Surfaces {
     /// Identity correspondence (same topology), else skeleton-driven.
     identity: bool,
-    target_weights: Option<Vec<crate::character::SkinWeights>>,
+    /// Skeleton-driven only: where each source body vertex lies on the target body.
+    registered: Vec<DVec3>,
     source_positions: Vec<DVec3>,
     source_triangles: Vec<[u32; 3]>,
     target_positions: Vec<DVec3>,
@@ -89,7 +90,7 @@ impl Surfaces {
         }
     }
 
-    fn correspondence(&self, source_bones: &Bones, target_bones: &[Bone]) -> Box<dyn Correspondence> {
+    fn correspondence(&self, target_bones: &[Bone]) -> Box<dyn Correspondence> {
         if self.identity {
             return Box::new(SameTopology {
                 target_positions: self.target_positions.clone(),
@@ -104,16 +105,15 @@ impl Surfaces {
             .map(|m| m as usize + 1)
             .unwrap_or(0);
         Box::new(SkeletonDriven {
-            source_bones: source_bones.bones.clone(),
             target_bones: target_bones.to_vec(),
+            registered: self.registered.clone(),
+            source_body: self.source_triangles[..self.body_triangles].to_vec(),
             target_body: Bvh::new(
                 self.target_positions[..body_vertices.min(self.target_positions.len())].to_vec(),
                 self.target_triangles[..self.target_body_triangles].to_vec(),
             ),
-            target_weights: self.target_weights.clone(),
             target_surface_positions: self.target_positions.clone(),
             surface_triangles: self.target_triangles.clone(),
-            source_body_triangles: self.body_triangles,
             target_body_triangles: self.target_body_triangles,
         })
     }
@@ -206,9 +206,16 @@ pub(super) fn transfer_layers(
             (b - a).cross(c - a).normalize_or_zero() * body_sign
         })
         .collect();
+    // The registration of the source body onto the target (skeleton-driven correspondence).
+    let registered = if identity {
+        Vec::new()
+    } else {
+        let target_bvh = Bvh::new(target_body.clone(), target.body.triangles.clone());
+        SkeletonDriven::new(&source_body, &source.body.triangles, &source_bones.bones, &target_bones, target_bvh).registered
+    };
     let mut surfaces = Surfaces {
         identity,
-        target_weights: target.skin_weights.clone(),
+        registered,
         source_positions: source_body,
         source_triangles: source.body.triangles.clone(),
         target_positions: target_body,
@@ -337,7 +344,7 @@ fn transfer_layer(
     timings.reference_points = t2 - t1;
 
     // §4.2
-    let correspondence = surfaces.correspondence(source_bones, target_bones);
+    let correspondence = surfaces.correspondence(target_bones);
     let scaled = proportional_scaling(&references, correspondence.as_ref(), &options.scaling);
     let p_hat: Vec<DVec3> = scaled.iter().map(|s| s.position).collect();
     if p_hat.iter().any(|p| !p.is_finite()) {

@@ -51,7 +51,7 @@ pub enum CorrespondenceKind {
     Auto,
     /// Identity by barycentric coordinates; different topologies are an error.
     SameTopology,
-    /// Bone frames and ray casts (works for any topology).
+    /// A skeleton-driven registration of the bodies (works for any topology).
     SkeletonDriven,
 }
 

@@ -1,0 +1,240 @@
+//! Any rigged character as the target (issue 6): a shipped garment transferred from the
+//! shipped woman onto a re-triangulated copy of the shipped man whose joints carry Mixamo
+//! names. The copy is generated here, deterministically: a seeded share of the man's quad
+//! diagonals flipped, a share of the triangles split at their centroid, vertices shuffled,
+//! so it has another vertex count, order and triangulation, and is matched to the woman's
+//! game_engine rig through the canonical humanoid only.
+
+use std::collections::HashSet;
+use std::ops::ControlFlow;
+use std::path::Path;
+
+use glam::Vec3;
+use regrade_core::character::SkinWeights;
+use regrade_core::TriMesh;
+use regrade_formats::{read_character, write_glb, DressedCharacter, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights};
+use regrade_job::{run_job, JobInput, JobOptions};
+use serde_json::{json, Value};
+
+fn public(file: &str) -> Vec<u8> {
+    std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../public").join(file)).expect("shipped file")
+}
+
+fn lcg(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The Mixamo name of a game_engine (UE mannequin) joint, written out here independently
+/// of the core's tables; joints Mixamo has no counterpart for keep their name in the
+/// `mixamorig:` namespace.
+fn mixamo_name(ue: &str) -> String {
+    let side = |s: &str| if s.ends_with("_l") { "Left" } else { "Right" };
+    let name = match ue {
+        "pelvis" => "Hips".to_string(),
+        "spine_01" => "Spine".into(),
+        "spine_02" => "Spine1".into(),
+        "spine_03" => "Spine2".into(),
+        "neck_01" => "Neck".into(),
+        "head" => "Head".into(),
+        s if s.starts_with("clavicle_") => format!("{}Shoulder", side(s)),
+        s if s.starts_with("upperarm_") => format!("{}Arm", side(s)),
+        s if s.starts_with("lowerarm_") => format!("{}ForeArm", side(s)),
+        s if s.starts_with("hand_") => format!("{}Hand", side(s)),
+        s if s.starts_with("thigh_") => format!("{}UpLeg", side(s)),
+        s if s.starts_with("calf_") => format!("{}Leg", side(s)),
+        s if s.starts_with("foot_") => format!("{}Foot", side(s)),
+        s if s.starts_with("ball_") => format!("{}ToeBase", side(s)),
+        other => other.to_string(),
+    };
+    format!("mixamorig:{name}")
+}
+
+/// The four largest of a blend of influences, normalised.
+fn blend(parts: &[(&SkinWeights, f32)]) -> SkinWeights {
+    let mut acc: Vec<(u16, f32)> = Vec::new();
+    for (w, f) in parts {
+        for &(j, x) in w.iter().filter(|e| e.1 > 0.0) {
+            match acc.iter_mut().find(|e| e.0 == j) {
+                Some(e) => e.1 += f * x,
+                None => acc.push((j, f * x)),
+            }
+        }
+    }
+    acc.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    acc.truncate(4);
+    let total: f32 = acc.iter().map(|e| e.1).sum();
+    std::array::from_fn(|k| acc.get(k).map_or((0, 0.0), |&(j, x)| (j, x / total)))
+}
+
+/// Re-triangulates a closed body: flips a share of the diagonals between nearly coplanar
+/// triangle pairs (MakeHuman's quads), splits a share of the triangles at their centroid,
+/// then shuffles the vertices and triangles. The surface stays closed and 2-manifold.
+fn remesh(body: &TriMesh, weights: &[SkinWeights], seed: u64) -> (TriMesh, Vec<SkinWeights>) {
+    let mut rng = lcg(seed);
+    let mut positions = body.positions.clone();
+    let mut weights = weights.to_vec();
+    let mut triangles = body.triangles.clone();
+    let normal = |p: &[Vec3], t: [u32; 3]| {
+        let [a, b, c] = t.map(|i| p[i as usize]);
+        (b - a).cross(c - a).normalize_or_zero()
+    };
+    // Directed edge → triangle.
+    let mut edge_of = std::collections::HashMap::new();
+    for (i, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            edge_of.insert((t[k], t[(k + 1) % 3]), i);
+        }
+    }
+    let mut edges: HashSet<(u32, u32)> = edge_of.keys().map(|&(a, b)| (a.min(b), a.max(b))).collect();
+    let mut touched = vec![false; triangles.len()];
+    let mut flips = 0;
+    for i in 0..triangles.len() {
+        if touched[i] || rng() < 0.5 {
+            continue;
+        }
+        let t1 = triangles[i];
+        for k in 0..3 {
+            let (a, b, c) = (t1[k], t1[(k + 1) % 3], t1[(k + 2) % 3]);
+            let Some(&j) = edge_of.get(&(b, a)) else { continue };
+            if touched[j] {
+                continue;
+            }
+            let t2 = triangles[j];
+            let d = *t2.iter().find(|&&v| v != a && v != b).expect("a triangle of three vertices");
+            if edges.contains(&(c.min(d), c.max(d))) || normal(&positions, t1).dot(normal(&positions, t2)) < 0.985 {
+                continue;
+            }
+            // Quad a, d, b, c counter-clockwise: the new diagonal c–d.
+            let (n1, n2) = ([a, d, c], [d, b, c]);
+            if normal(&positions, n1).dot(normal(&positions, t1)) < 0.9 || normal(&positions, n2).dot(normal(&positions, t1)) < 0.9 {
+                continue;
+            }
+            triangles[i] = n1;
+            triangles[j] = n2;
+            edges.remove(&(a.min(b), a.max(b)));
+            edges.insert((c.min(d), c.max(d)));
+            touched[i] = true;
+            touched[j] = true;
+            flips += 1;
+            break;
+        }
+    }
+    let mut split = Vec::new();
+    for t in triangles {
+        if rng() < 0.3 {
+            let centre = positions.len() as u32;
+            let [a, b, c] = t;
+            positions.push((positions[a as usize] + positions[b as usize] + positions[c as usize]) / 3.0);
+            let third = 1.0 / 3.0;
+            weights.push(blend(&[(&weights[a as usize], third), (&weights[b as usize], third), (&weights[c as usize], third)]));
+            split.extend([[a, b, centre], [b, c, centre], [c, a, centre]]);
+        } else {
+            split.push(t);
+        }
+    }
+    // Shuffle: new index of each vertex, and the triangle order.
+    let mut order: Vec<u32> = (0..positions.len() as u32).collect();
+    for i in (1..order.len()).rev() {
+        order.swap(i, (rng() * (i + 1) as f64) as usize % (i + 1));
+    }
+    let mut new_positions = vec![Vec3::ZERO; positions.len()];
+    let mut new_weights = vec![[(0u16, 0.0f32); 4]; positions.len()];
+    for (old, &new) in order.iter().enumerate() {
+        new_positions[new as usize] = positions[old];
+        new_weights[new as usize] = weights[old];
+    }
+    let mut new_triangles: Vec<[u32; 3]> = split.iter().map(|t| t.map(|v| order[v as usize])).collect();
+    for i in (1..new_triangles.len()).rev() {
+        new_triangles.swap(i, (rng() * (i + 1) as f64) as usize % (i + 1));
+    }
+    assert!(flips > 1000, "{flips} diagonals flipped");
+    (TriMesh::new(new_positions, new_triangles), new_weights)
+}
+
+fn vertex_normals(mesh: &TriMesh) -> Vec<Vec3> {
+    let mut n = vec![Vec3::ZERO; mesh.vertex_count()];
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+        let face = (b - a).cross(c - a);
+        for &i in t {
+            n[i as usize] += face;
+        }
+    }
+    n.iter().map(|v| v.normalize_or(Vec3::Y)).collect()
+}
+
+/// A character as a `.glb`: its body skinned to its skeleton (joints renamed by `rename`).
+fn character_glb(body: &TriMesh, weights: &[SkinWeights], dressed: &DressedCharacter, rename: impl Fn(&str) -> String) -> Vec<u8> {
+    let joints: Vec<(String, Option<usize>, Vec3)> =
+        dressed.character.skeleton.joints.iter().map(|j| (rename(&j.name), j.parent, j.position)).collect();
+    write_glb(&GlbScene {
+        name: "remeshed".into(),
+        skeleton: Some(GlbSkeleton::from_world_heads("Armature", &joints)),
+        meshes: vec![GlbMesh {
+            name: "Body".into(),
+            positions: body.positions.clone(),
+            normals: vertex_normals(body),
+            uvs: None,
+            skin: Some(GlbSkinWeights { joints: weights.iter().map(|w| w.map(|e| e.0)).collect(), weights: weights.iter().map(|w| w.map(|e| e.1)).collect() }),
+            triangles: body.triangles.clone(),
+            material: GlbMaterial::default(),
+            extras: None,
+            node_extras: None,
+        }],
+        ..GlbScene::default()
+    })
+    .expect("the remeshed man writes")
+}
+
+/// The man re-triangulated, with Mixamo joint names, as a `.glb`.
+fn remeshed_mixamo_man() -> (Vec<u8>, usize) {
+    let man = read_character(&public("characters/man.glb")).unwrap();
+    let (body, weights) = remesh(&man.character.body, man.character.skin_weights.as_ref().unwrap(), 6);
+    assert_ne!(body.vertex_count(), man.character.body.vertex_count());
+    (character_glb(&body, &weights, &man, mixamo_name), body.vertex_count())
+}
+
+fn job(target: &[u8], garment: &str, options: Value) -> (Value, Vec<u8>) {
+    let source = public("characters/woman.glb");
+    let garment = public(garment);
+    let garments: [&[u8]; 1] = [&garment];
+    let input = JobInput { source: &source, target, garments: &garments };
+    let options = JobOptions::from_json(&options).expect("valid options");
+    let out = run_job(&input, &options, &mut |_| ControlFlow::Continue(())).expect("the job runs");
+    (out.report, out.glb)
+}
+
+#[test]
+fn a_line_skirt_onto_a_remeshed_mixamo_man_matches_the_same_topology_transfer() {
+    let options = json!({ "patterns": false, "baselines": false });
+    let man = public("characters/man.glb");
+    let (identity, _) = job(&man, "garments/a-line-skirt.glb", options.clone());
+    let (driven, _) = job(&man, "garments/a-line-skirt.glb", json!({ "patterns": false, "baselines": false, "correspondence": "skeleton_driven" }));
+    let (remeshed_glb, vertices) = remeshed_mixamo_man();
+    let (other, glb) = job(&remeshed_glb, "garments/a-line-skirt.glb", options);
+    let (identity, driven, remeshed) = (&identity["garments"][0], &driven["garments"][0], &other["garments"][0]);
+    let deviation = |g: &Value| g["normal_deviation_deg"]["mean"].as_f64().unwrap();
+    eprintln!(
+        "a-line skirt, woman → man: identity {:.3}° ({} inside), skeleton-driven {:.3}° ({} inside); remeshed Mixamo man ({vertices} vertices) {:.3}° ({} inside)",
+        deviation(identity),
+        identity["penetrating_vertices"],
+        deviation(driven),
+        driven["penetrating_vertices"],
+        deviation(remeshed),
+        remeshed["penetrating_vertices"]
+    );
+    assert!(other["target"]["triangles"].as_u64().unwrap() > 26756, "the remeshed body was read");
+    assert_eq!(remeshed["penetrating_vertices"], 0);
+    // Within 10 % of the same-topology transfer, with the identity and with the same
+    // (skeleton-driven) correspondence on the original mesh.
+    assert!(deviation(remeshed) <= 1.10 * deviation(identity), "{} vs {}", deviation(remeshed), deviation(identity));
+    assert!((deviation(remeshed) - deviation(driven)).abs() <= 0.10 * deviation(driven), "{} vs {}", deviation(remeshed), deviation(driven));
+    // The output is skinned to the Mixamo-named skeleton of the remeshed man.
+    let graded = regrade_formats::read_gltf(&glb).unwrap();
+    assert!(graded.skins[0].joint_names.iter().any(|n| n == "mixamorig:LeftUpLeg"));
+    assert!(graded.meshes[0].influences.is_some());
+}
