@@ -107,11 +107,11 @@ impl JobOptions {
     /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
     /// "auto"), alpha_loose, alpha_strong, beta, max_iterations, relative_tolerance,
-    /// collision_batch, max_collision_steps, patterns, pattern_start ("best" | "source" | "lscm"),
+    /// collision_batch, max_collision_steps, low_rank_max_dofs (0 = refactorise on every change), patterns, pattern_start ("best" | "source" | "lscm"),
     /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags,
     /// bone_map (`{ joint name: humanoid bone }` for rigs no built-in convention names),
-    /// correspondence ("auto" | "same_topology" | "skeleton_driven"), and the limits
-    /// (`JobLimits::KEYS`).
+    /// correspondence ("auto" | "same_topology" | "skeleton_driven"), and
+    /// the limits (`JobLimits::KEYS`).
     pub fn from_json(value: &Value) -> Result<JobOptions, JobError> {
         let mut options = JobOptions::default();
         let Some(object) = value.as_object() else {
@@ -141,6 +141,7 @@ impl JobOptions {
                 "relative_tolerance" => t.relative_tolerance = number(v, key)?,
                 "collision_batch" => t.collisions.batch_size = number(v, key)?.max(1.0) as usize,
                 "max_collision_steps" => t.collisions.max_steps = number(v, key)?.max(0.0) as usize,
+                "low_rank_max_dofs" => t.low_rank_max_dofs = Some(number(v, key)?.max(0.0) as usize),
                 "patterns" => options.patterns = boolean(v, key)?,
                 "pattern_start" => {
                     options.grade.start = match v.as_str() {

@@ -144,6 +144,7 @@ pub(crate) fn build(r: &ReportInputs<'_>) -> Value {
         object.insert("collisions_resolved".into(), json!(layer.collisions_resolved));
         object.insert("collisions_left".into(), json!(layer.collisions_left));
         object.insert("factorisations".into(), json!(layer.factorisations));
+        object.insert("low_rank_updates".into(), json!(layer.low_rank_updates));
         object.insert("tight_threshold_mm".into(), json!(layer.tight_threshold as f64 * 1000.0));
         object.insert("tight_triangles".into(), json!(layer.tight_initial.iter().filter(|&&t| t).count()));
         object.insert(

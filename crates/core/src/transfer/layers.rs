@@ -401,7 +401,7 @@ fn transfer_layer(
         regularisation: options.regularisation,
     };
     let mut problem =
-        Problem::new(triangles.clone(), shape, p_hat.clone(), frames, feature_vertex.clone(), tight_initial.clone(), weights, options.solver);
+        Problem::new(triangles.clone(), shape, p_hat.clone(), frames, feature_vertex.clone(), tight_initial.clone(), weights, options.solver, options.low_rank_max_dofs);
     let tight_vertex = problem.tight_vertices();
     problem.hem = HemTerm::new(&topo.boundary_loops, &source, &distances, &tight_vertex, up, &options.hem);
     let mut history = Vec::new();
@@ -547,6 +547,7 @@ fn transfer_layer(
         collisions_resolved: resolved,
         collisions_left: left,
         factorisations: problem.factorisations(),
+        low_rank_updates: problem.low_rank_updates(),
         energy_history: history,
         timings,
     };

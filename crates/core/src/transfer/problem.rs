@@ -71,10 +71,14 @@ impl Problem {
         tight: Vec<bool>,
         weights: Weights,
         solver: SolverKind,
+        low_rank_max_dofs: Option<usize>,
     ) -> Problem {
         let n = p_hat.len();
         let pattern = SystemPattern::new(n, &triangles);
-        let solver = GlobalSolver::new(&pattern, solver);
+        let mut solver = GlobalSolver::new(&pattern, solver);
+        if let Some(dofs) = low_rank_max_dofs {
+            solver = solver.with_max_update_dofs(dofs);
+        }
         let targets = vec![DMat3::ZERO; triangles.len()];
         Problem {
             triangles,
@@ -102,6 +106,11 @@ impl Problem {
 
     pub fn factorisations(&self) -> usize {
         self.solver.factorisations
+    }
+
+    /// Matrix changes absorbed by a low-rank update instead of a factorisation.
+    pub fn low_rank_updates(&self) -> usize {
+        self.solver.low_rank_updates
     }
 
     /// Vertices of tight triangles.

@@ -13,6 +13,21 @@
 //! preconditioner, is [`SolverKind::ConjugateGradient`]; each CG iteration lowers the
 //! quadratic from its warm start, so the energy still never rises.
 //!
+//! Low-rank updates (collision phase, §5.3). A collision step changes A only on the few
+//! vertices of the new constraints (their relative-location/fit forms, and the triangles that
+//! leave the shape term), yet a refactorisation costs 10–15 back-substitutions on the dress.
+//! So after the first factorisation A₀ the solver keeps it and treats the accumulated change
+//! ΔA = A − A₀, supported on the dof set S (|S| = s), by the Woodbury identity: with
+//! W = A₀⁻¹ E_S (one multi-column solve per *new* dof of S), C = ΔA_SS and G = W_S (the S
+//! rows of W), A x = b becomes
+//!
+//!   z = A₀⁻¹ b,   (I + G C) y = z_S,   x = z − W C y,
+//!
+//! exact in exact arithmetic for any symmetric ΔA (up- and downdates alike) while A stays
+//! non-singular. It refactorises when s would exceed the cap (memory: W is n × s), when the
+//! s × s capacitance system is badly conditioned, or when the residual of a solve is not
+//! small; so results agree with a fresh factorisation to the solve's rounding.
+//!
 //! ε = `regularisation` (1e-6 in cm⁻² units) only removes the null space of a garment whose
 //! relative-location frames happen to leave a common direction free; it is zero on the exact
 //! identity transfer.
@@ -201,7 +216,7 @@ impl SystemPattern {
 }
 
 /// A reusable solver for one pattern: keeps the symbolic analysis and the current numeric
-/// factorisation (or the CG preconditioner).
+/// factorisation (or the CG preconditioner), and a low-rank update of that factorisation.
 pub struct GlobalSolver {
     pub kind: SolverKind,
     symbolic_matrix: SymbolicSparseColMat<usize>,
@@ -209,10 +224,36 @@ pub struct GlobalSolver {
     llt: Option<Llt<usize, f64>>,
     values: Vec<f64>,
     inverse_diagonal: Vec<f64>,
+    /// Values of A₀, the factorised matrix (Cholesky only).
+    factored_values: Vec<f64>,
+    /// Largest s of the low-rank update; 0 = refactorise on every change.
+    max_update_dofs: usize,
+    update: Option<LowRankUpdate>,
     /// Number of numeric factorisations done (for reports and tests).
     pub factorisations: usize,
+    /// Matrix changes absorbed by a low-rank update instead of a factorisation.
+    pub low_rank_updates: usize,
     /// CG iterations in the last solve.
     pub last_cg_iterations: usize,
+}
+
+/// The Woodbury correction of A₀⁻¹ for ΔA on the dofs `dofs` (see the module header).
+struct LowRankUpdate {
+    dofs: Vec<usize>,
+    /// `slot[d]` = index of dof d in `dofs`, or `u32::MAX`.
+    slot: Vec<u32>,
+    /// W = A₀⁻¹ E_S, n × s column-major.
+    w: Vec<f64>,
+    /// C = ΔA_SS, s × s column-major (symmetric).
+    c: Vec<f64>,
+    /// LU of I + G C.
+    capacitance: Option<faer::linalg::solvers::PartialPivLu<f64>>,
+}
+
+/// Automatic cap of s: W (n × s doubles) within about 32 MB, and at most 240 dofs (beyond
+/// that a multi-column solve for the new dofs costs more than a refactorisation).
+pub fn automatic_update_dofs(dofs: usize) -> usize {
+    (4_000_000 / dofs.max(1)).min(240)
 }
 
 impl GlobalSolver {
@@ -224,12 +265,23 @@ impl GlobalSolver {
             llt: None,
             values: Vec::new(),
             inverse_diagonal: Vec::new(),
+            factored_values: Vec::new(),
+            max_update_dofs: automatic_update_dofs(pattern.dofs()),
+            update: None,
             factorisations: 0,
+            low_rank_updates: 0,
             last_cg_iterations: 0,
         }
     }
 
-    /// Sets the matrix values (after a constraint change) and refactorises.
+    /// Sets the cap of the low-rank update (0 = refactorise on every change).
+    pub fn with_max_update_dofs(mut self, dofs: usize) -> GlobalSolver {
+        self.max_update_dofs = dofs;
+        self
+    }
+
+    /// Sets the matrix values (after a constraint change): a low-rank update of the current
+    /// factorisation when the change is small enough, else a refactorisation.
     pub fn set_matrix(&mut self, pattern: &SystemPattern, values: Vec<f64>) -> Result<(), SolveFailure> {
         self.inverse_diagonal = pattern
             .diagonal(&values)
@@ -241,28 +293,116 @@ impl GlobalSolver {
         }
         self.values = values;
         if self.kind == SolverKind::Cholesky {
-            if self.symbolic_llt.is_none() {
-                let s = SymbolicLlt::try_new(self.symbolic_matrix.as_ref(), Side::Upper)
-                    .map_err(|e| SolveFailure::Factorisation(format!("{e:?}")))?;
-                self.symbolic_llt = Some(s);
+            if self.try_low_rank_update(pattern) {
+                self.low_rank_updates += 1;
+                return Ok(());
             }
-            let symbolic = self.symbolic_llt.clone().expect("set above");
-            let mat = SparseColMatRef::new(self.symbolic_matrix.as_ref(), &self.values);
-            let llt = Llt::try_new_with_symbolic(symbolic, mat, Side::Upper).map_err(|_| SolveFailure::NotPositiveDefinite)?;
-            self.llt = Some(llt);
-            self.factorisations += 1;
+            self.factorise()?;
         }
         Ok(())
+    }
+
+    fn factorise(&mut self) -> Result<(), SolveFailure> {
+        if self.symbolic_llt.is_none() {
+            let s = SymbolicLlt::try_new(self.symbolic_matrix.as_ref(), Side::Upper)
+                .map_err(|e| SolveFailure::Factorisation(format!("{e:?}")))?;
+            self.symbolic_llt = Some(s);
+        }
+        let symbolic = self.symbolic_llt.clone().expect("set above");
+        let mat = SparseColMatRef::new(self.symbolic_matrix.as_ref(), &self.values);
+        let llt = Llt::try_new_with_symbolic(symbolic, mat, Side::Upper).map_err(|_| SolveFailure::NotPositiveDefinite)?;
+        self.llt = Some(llt);
+        self.factored_values.clone_from(&self.values);
+        self.update = None;
+        self.factorisations += 1;
+        Ok(())
+    }
+
+    /// Absorbs `values − factored_values` into the Woodbury update; false when it does not
+    /// fit (no factorisation yet, too many dofs, or an ill-conditioned capacitance system).
+    fn try_low_rank_update(&mut self, pattern: &SystemPattern) -> bool {
+        let Some(llt) = self.llt.as_ref() else { return false };
+        if self.max_update_dofs == 0 || self.factored_values.len() != self.values.len() {
+            return false;
+        }
+        let n = pattern.dofs();
+        let mut update = self.update.take().unwrap_or_else(|| LowRankUpdate {
+            dofs: Vec::new(),
+            slot: vec![u32::MAX; n],
+            w: Vec::new(),
+            c: Vec::new(),
+            capacitance: None,
+        });
+        // The dofs touched by ΔA, in column order (deterministic).
+        let old = update.dofs.len();
+        for c in 0..n {
+            for k in pattern.col_ptr[c]..pattern.col_ptr[c + 1] {
+                if self.values[k] != self.factored_values[k] {
+                    for d in [c, pattern.row_idx[k]] {
+                        if update.slot[d] == u32::MAX {
+                            update.slot[d] = update.dofs.len() as u32;
+                            update.dofs.push(d);
+                        }
+                    }
+                }
+            }
+            if update.dofs.len() > self.max_update_dofs {
+                return false;
+            }
+        }
+        let s = update.dofs.len();
+        // New columns of W: A₀⁻¹ e_d for the dofs added now.
+        let added = s - old;
+        if added > 0 {
+            let mut columns = vec![0.0; n * added];
+            for (j, &d) in update.dofs[old..].iter().enumerate() {
+                columns[j * n + d] = 1.0;
+            }
+            llt.solve_in_place(MatMut::from_column_major_slice_mut(&mut columns, n, added));
+            update.w.extend_from_slice(&columns);
+        }
+        // C = ΔA_SS (the stored upper triangle, mirrored).
+        update.c = vec![0.0; s * s];
+        for (j, &c) in update.dofs.iter().enumerate() {
+            for k in pattern.col_ptr[c]..pattern.col_ptr[c + 1] {
+                let delta = self.values[k] - self.factored_values[k];
+                if delta != 0.0 {
+                    let i = update.slot[pattern.row_idx[k]] as usize;
+                    update.c[j * s + i] = delta;
+                    update.c[i * s + j] = delta;
+                }
+            }
+        }
+        // M = I + G C, G = W_S.
+        let m = faer::Mat::<f64>::from_fn(s, s, |i, j| {
+            let row = update.dofs[i];
+            let gc: f64 = (0..s).map(|l| update.w[l * n + row] * update.c[j * s + l]).sum();
+            if i == j { 1.0 + gc } else { gc }
+        });
+        let lu = m.partial_piv_lu();
+        // Reject a nearly singular capacitance matrix (A near singular, or cancellation):
+        // compare the smallest and largest pivots of U.
+        let u = lu.U();
+        let pivots: Vec<f64> = (0..s).map(|i| u[(i, i)].abs()).collect();
+        let (lo, hi) = pivots.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        if s > 0 && !(lo > 1e-10 * hi) {
+            return false;
+        }
+        update.capacitance = (s > 0).then_some(lu);
+        self.update = Some(update);
+        true
     }
 
     /// Solves A x = b; `x` holds the warm start on entry (used by CG) and the solution on exit.
     pub fn solve(&mut self, pattern: &SystemPattern, b: &[f64], x: &mut [f64]) -> Result<(), SolveFailure> {
         match self.kind {
             SolverKind::Cholesky => {
-                let llt = self.llt.as_ref().ok_or(SolveFailure::NotPositiveDefinite)?;
-                x.copy_from_slice(b);
-                let n = x.len();
-                llt.solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
+                self.cholesky_solve(b, x)?;
+                if self.update.is_some() && !self.residual_is_small(pattern, b, x) {
+                    // The update lost accuracy: start again from a fresh factorisation.
+                    self.factorise()?;
+                    self.cholesky_solve(b, x)?;
+                }
                 if x.iter().any(|v| !v.is_finite()) {
                     return Err(SolveFailure::NotPositiveDefinite);
                 }
@@ -274,6 +414,37 @@ impl GlobalSolver {
                 Ok(())
             }
         }
+    }
+
+    /// x = (A₀ + ΔA)⁻¹ b through the factorisation and the Woodbury update.
+    fn cholesky_solve(&self, b: &[f64], x: &mut [f64]) -> Result<(), SolveFailure> {
+        let llt = self.llt.as_ref().ok_or(SolveFailure::NotPositiveDefinite)?;
+        x.copy_from_slice(b);
+        let n = x.len();
+        llt.solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
+        if let Some(LowRankUpdate { dofs, w, c, capacitance: Some(lu), .. }) = &self.update {
+            let s = dofs.len();
+            let mut y: Vec<f64> = dofs.iter().map(|&d| x[d]).collect();
+            lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut y, s, 1));
+            for j in 0..s {
+                let cy: f64 = (0..s).map(|l| c[j * s + l] * y[l]).sum();
+                if cy != 0.0 {
+                    for (xi, wi) in x.iter_mut().zip(&w[j * n..(j + 1) * n]) {
+                        *xi -= cy * wi;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// ‖A x − b‖ ≤ 1e-9 ‖b‖.
+    fn residual_is_small(&self, pattern: &SystemPattern, b: &[f64], x: &[f64]) -> bool {
+        let mut ax = vec![0.0; b.len()];
+        pattern.multiply(&self.values, x, &mut ax);
+        let r: f64 = ax.iter().zip(b).map(|(a, b)| (a - b) * (a - b)).sum();
+        let bb: f64 = b.iter().map(|v| v * v).sum();
+        r <= 1e-18 * bb
     }
 }
 
@@ -381,6 +552,89 @@ mod tests {
 }
 
 #[cfg(test)]
+mod low_rank_tests {
+    use super::*;
+
+    /// A strip of triangles with shape-like couplings and per-vertex forms; `tight` triangles
+    /// leave the coupling and `boost` vertices get a stiffer diagonal block (as a collision
+    /// step does).
+    fn strip(n: usize, tight: &[usize], boost: &[usize]) -> (SystemPattern, Vec<f64>) {
+        let triangles: Vec<[u32; 3]> = (0..n as u32 - 2).map(|i| [i, i + 1, i + 2]).collect();
+        let pattern = SystemPattern::new(n, &triangles);
+        let mut values = vec![0.0; pattern.nonzeros()];
+        for (t, tri) in triangles.iter().enumerate() {
+            if tight.contains(&t) {
+                continue;
+            }
+            for e in 0..3 {
+                let (i, j) = (tri[e], tri[(e + 1) % 3]);
+                pattern.add_off_diagonal(&mut values, t, e, i, j, -1.0);
+                pattern.add_diagonal_block(&mut values, i as usize, &DMat3::IDENTITY);
+                pattern.add_diagonal_block(&mut values, j as usize, &DMat3::IDENTITY);
+            }
+        }
+        for j in 0..n {
+            let k = if boost.contains(&j) { 1000.0 } else { 0.5 };
+            let m = DMat3::from_cols(DVec3::new(k, 0.1, 0.0), DVec3::new(0.1, 0.3, 0.05), DVec3::new(0.0, 0.05, 0.2 + 0.01 * j as f64));
+            pattern.add_diagonal_block(&mut values, j, &m);
+        }
+        (pattern, values)
+    }
+
+    fn fresh_solve(pattern: &SystemPattern, values: &[f64], b: &[f64]) -> Vec<f64> {
+        let mut s = GlobalSolver::new(pattern, SolverKind::Cholesky).with_max_update_dofs(0);
+        s.set_matrix(pattern, values.to_vec()).unwrap();
+        let mut x = vec![0.0; b.len()];
+        s.solve(pattern, b, &mut x).unwrap();
+        x
+    }
+
+    /// Constraint changes absorbed by the Woodbury update give the solution of a fresh
+    /// factorisation (to rounding) without refactorising, up- and downdates alike.
+    #[test]
+    fn low_rank_update_matches_a_fresh_factorisation() {
+        let n = 60;
+        let b: Vec<f64> = (0..3 * n).map(|i| ((i * 37 % 11) as f64) - 5.0).collect();
+        let (pattern, v0) = strip(n, &[], &[]);
+        let mut solver = GlobalSolver::new(&pattern, SolverKind::Cholesky);
+        solver.set_matrix(&pattern, v0).unwrap();
+        let steps: [(&[usize], &[usize]); 3] = [(&[10], &[11]), (&[10, 30], &[11, 31, 12]), (&[10, 30, 31], &[11, 31, 12, 40])];
+        for (tight, boost) in steps {
+            let (_, values) = strip(n, tight, boost);
+            solver.set_matrix(&pattern, values.clone()).unwrap();
+            let mut x = vec![0.0; 3 * n];
+            solver.solve(&pattern, &b, &mut x).unwrap();
+            let reference = fresh_solve(&pattern, &values, &b);
+            let scale = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let diff = x.iter().zip(&reference).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(diff <= 1e-10 * scale, "low-rank solve differs by {diff} (scale {scale})");
+        }
+        assert_eq!(solver.factorisations, 1, "every change fitted the update");
+        assert_eq!(solver.low_rank_updates, 3);
+    }
+
+    /// Past the dof cap the solver refactorises (and the update starts again from there).
+    #[test]
+    fn refactorises_when_the_change_outgrows_the_cap() {
+        let n = 60;
+        let (pattern, v0) = strip(n, &[], &[]);
+        let mut solver = GlobalSolver::new(&pattern, SolverKind::Cholesky).with_max_update_dofs(12);
+        solver.set_matrix(&pattern, v0).unwrap();
+        let (_, small) = strip(n, &[], &[5]);
+        solver.set_matrix(&pattern, small).unwrap();
+        assert_eq!((solver.factorisations, solver.low_rank_updates), (1, 1));
+        let (_, large) = strip(n, &[5, 20, 40], &[5, 21, 41]);
+        solver.set_matrix(&pattern, large.clone()).unwrap();
+        assert_eq!((solver.factorisations, solver.low_rank_updates), (2, 1));
+        let b = vec![1.0; 3 * n];
+        let mut x = vec![0.0; 3 * n];
+        solver.solve(&pattern, &b, &mut x).unwrap();
+        let reference = fresh_solve(&pattern, &large, &b);
+        assert!(x.iter().zip(&reference).all(|(a, b)| (a - b).abs() < 1e-12 * b.abs().max(1.0)));
+    }
+}
+
+#[cfg(test)]
 mod timing {
     use super::*;
     use crate::test_support::{a_line_skirt, BodyParams};
@@ -388,7 +642,7 @@ mod timing {
     #[test]
     #[ignore = "timing: prints factorisation and solve times for an 8k-triangle skirt"]
     fn factorisation_and_solve_times() {
-        let g = a_line_skirt(&BodyParams::default(), 60, 72, 0.005, 1.5, 0.30);
+        let g = a_line_skirt(&BodyParams::default(), 96, 96, 0.005, 1.5, 0.30);
         let w = crate::mesh::weld(&g.mesh, None, 1e-6);
         let n = w.mesh.vertex_count();
         for full in [false, true] {
@@ -416,6 +670,15 @@ mod timing {
             s.solve(&pattern, &b, &mut x).unwrap();
         }
         let t3 = now();
+        for k in [6usize, 18, 48] {
+            let mut cols = vec![0.0; 3 * n * k];
+            for j in 0..k {
+                cols[j * 3 * n + 7 * j] = 1.0;
+            }
+            let t = now();
+            s.llt.as_ref().unwrap().solve_in_place(MatMut::from_column_major_slice_mut(&mut cols, 3 * n, k));
+            eprintln!("  solve with {k} columns: {:?}", now() - t);
+        }
         eprintln!(
             "full blocks {full}: n={n} dofs={} nnz(A upper)={}: symbolic+numeric {:?}, numeric {:?}, solve {:?}",
             3 * n,
