@@ -1,0 +1,301 @@
+//! The transfer pipeline (paper §4–§5.4): reference points → proportional scaling →
+//! as-2D-as-possible optimisation with relative location and fit → collisions, layer by
+//! layer from the inside out.
+//!
+//! Entry point: [`transfer`]. Inputs are in metres (glTF). Internally everything runs in
+//! **centimetres**: the weights α = 0.5 / 1000 and β = 1000 balance squared lengths against a
+//! dimensionless gradient residual, so they depend on the length unit; ALGORITHM.md's
+//! prototype found centimetres to match the paper's magnitudes (in metres the same numbers
+//! fold the garment). All weights are in [`TransferOptions`].
+//!
+//! Nothing here reads a clock: wasm32 has no `Instant`. Callers that want phase timings pass
+//! `TransferOptions::clock` (seconds, any origin) and get them in [`TransferResult::timings`];
+//! the progress callback also reports every phase change.
+
+mod alignment;
+pub mod collisions;
+pub mod fit;
+pub mod hem;
+mod layers;
+pub mod problem;
+pub mod proportional_scaling;
+pub mod reference_points;
+pub mod relative_location;
+pub mod shape;
+pub mod solver;
+
+use std::ops::ControlFlow;
+
+use glam::{DVec3, Vec3};
+
+pub use alignment::{rigid_alignment, RigidMap};
+pub use collisions::{CollisionConstraint, CollisionOptions};
+pub use fit::TightThreshold;
+pub use hem::HemOptions;
+pub use problem::EnergyTerms;
+pub use proportional_scaling::ScalingOptions;
+pub use reference_points::{ReferenceOptions, VertexReferences};
+pub use solver::SolverKind;
+
+use crate::character::{Character, Garment};
+use crate::skeleton::BoneOptions;
+
+/// Internal length unit per metre: centimetres.
+pub const INTERNAL_PER_METRE: f64 = 100.0;
+
+/// Which source ↔ target correspondence to use (`correspondence`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum CorrespondenceKind {
+    /// Identity when the bodies share their topology, skeleton-driven otherwise.
+    #[default]
+    Auto,
+    /// Identity by barycentric coordinates; different topologies are an error.
+    SameTopology,
+    /// A skeleton-driven registration of the bodies (works for any topology).
+    SkeletonDriven,
+}
+
+/// Every tunable of the method.
+#[derive(Clone, Debug)]
+pub struct TransferOptions {
+    pub correspondence: CorrespondenceKind,
+    pub bones: BoneOptions,
+    pub references: ReferenceOptions,
+    pub scaling: ScalingOptions,
+    /// α for loose interior vertices (Eq. 2), cm units.
+    pub alpha_loose: f64,
+    /// α on boundaries, seams and tight regions.
+    pub alpha_strong: f64,
+    /// β of the fit term (Eq. 3).
+    pub beta: f64,
+    pub tight_threshold: TightThreshold,
+    /// A tight triangle's outward source normal must satisfy ⟨n, up⟩ > `tight_min_up`.
+    pub tight_min_up: f64,
+    /// World up (glTF: +Y).
+    pub up: Vec3,
+    pub solver: SolverKind,
+    /// Cholesky only: the largest number of dofs a low-rank (Woodbury) update of the
+    /// factorisation absorbs before it refactorises (see `solver`); `None` = automatic (W
+    /// within about 32 MB, at most 240), `Some(0)` = refactorise on every change.
+    pub low_rank_max_dofs: Option<usize>,
+    /// Iteration cap per optimisation (before collisions and after each collision step).
+    pub max_iterations: usize,
+    /// Stop when the relative energy decrease of one iteration is below this. 1e-3: on
+    /// MakeHuman's garments iterating on to 1e-4 (2–3× the iterations) traded normals for
+    /// relative location (A-line skirt on the man: 30 iterations 9.45°, 100 → 9.93°, 293 →
+    /// 10.16° loose normal deviation), and helper-skirt/tights were equal or better at 1e-3.
+    pub relative_tolerance: f64,
+    pub collisions: CollisionOptions,
+    /// With two references, use one frame built from the weighted bone point and direction
+    /// instead of summing the two frames' forms (default; see `relative_location`).
+    pub blend_frames: bool,
+    /// Level-hem remedy (beyond the paper, off by default; see `hem`).
+    pub hem: HemOptions,
+    /// Run §5 at all; `false` returns the proportional scaling of §4 (a baseline).
+    pub optimise: bool,
+    /// ε of the regulariser ε Σ ‖p̃ − p̂‖² (cm⁻²).
+    pub regularisation: f64,
+    /// Garment vertices closer than this (metres) are welded.
+    pub weld_tolerance: f32,
+    /// Factor out a global rigid placement difference of the target (see `alignment`).
+    pub rigid_alignment: bool,
+    pub rigid_snap_degrees: f64,
+    /// Optional clock in seconds for [`TransferResult::timings`].
+    pub clock: Option<fn() -> f64>,
+}
+
+impl Default for TransferOptions {
+    fn default() -> Self {
+        Self {
+            correspondence: CorrespondenceKind::Auto,
+            bones: BoneOptions::default(),
+            references: ReferenceOptions::default(),
+            scaling: ScalingOptions::default(),
+            alpha_loose: 0.5,
+            alpha_strong: 1000.0,
+            beta: 1000.0,
+            tight_threshold: TightThreshold::default(),
+            tight_min_up: 0.0,
+            up: Vec3::Y,
+            solver: SolverKind::Cholesky,
+            low_rank_max_dofs: None,
+            max_iterations: 100,
+            relative_tolerance: 1e-3,
+            collisions: CollisionOptions::default(),
+            optimise: true,
+            hem: HemOptions::default(),
+            blend_frames: true,
+            regularisation: 1e-6,
+            weld_tolerance: 1e-5,
+            rigid_alignment: true,
+            rigid_snap_degrees: 5.0,
+            clock: None,
+        }
+    }
+}
+
+/// Pipeline phases, in order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Prepare,
+    ReferencePoints,
+    ProportionalScaling,
+    Optimisation,
+    Collisions,
+    Done,
+}
+
+impl Phase {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Phase::Prepare => "prepare",
+            Phase::ReferencePoints => "reference_points",
+            Phase::ProportionalScaling => "proportional_scaling",
+            Phase::Optimisation => "optimisation",
+            Phase::Collisions => "collisions",
+            Phase::Done => "done",
+        }
+    }
+}
+
+/// What the progress callback sees.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress<'a> {
+    pub phase: Phase,
+    /// Layer index (0 = innermost) and count.
+    pub layer: usize,
+    pub layer_count: usize,
+    /// Iteration within the current optimisation; collision step within collisions.
+    pub iteration: usize,
+    pub collision_step: usize,
+    /// Current welded garment positions of this layer, metres.
+    pub positions: &'a [Vec3],
+    /// Original (`Garment::mesh`) vertex → index into `positions`, to show the garment as
+    /// authored: `positions[welded_from[i]]` is vertex i.
+    pub welded_from: &'a [u32],
+    pub energy: EnergyTerms,
+    /// Colliding vertices at the last detection.
+    pub collisions_left: usize,
+}
+
+/// Typed failures; `code()` is stable for the bindings.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum TransferError {
+    #[error("the {which} character has no body mesh")]
+    NoBody { which: &'static str },
+    #[error("the source and target bodies differ in topology ({source_vertices}/{source_triangles} vs {target_vertices}/{target_triangles} vertices/triangles)")]
+    TopologyMismatch { source_vertices: usize, source_triangles: usize, target_vertices: usize, target_triangles: usize },
+    #[error(transparent)]
+    SkeletonMismatch(#[from] crate::skeleton::HumanoidError),
+    #[error("the source skeleton has no usable bones")]
+    NoBones,
+    #[error("garment {garment:?} is not manifold: {edges} edges have more than two triangles")]
+    NonManifold { garment: String, edges: usize },
+    #[error("bad input: {0}")]
+    BadInput(String),
+    #[error("the linear system of layer {layer} is not positive definite")]
+    Solver { layer: usize },
+    #[error("cancelled")]
+    Cancelled,
+}
+
+impl TransferError {
+    pub fn code(&self) -> &'static str {
+        match self {
+            TransferError::NoBody { .. } => "no_body",
+            TransferError::TopologyMismatch { .. } => "topology_mismatch",
+            TransferError::SkeletonMismatch(_) => "skeleton_mismatch",
+            TransferError::NoBones => "no_bones",
+            TransferError::NonManifold { .. } => "non_manifold",
+            TransferError::BadInput(_) => "bad_input",
+            TransferError::Solver { .. } => "solver",
+            TransferError::Cancelled => "cancelled",
+        }
+    }
+}
+
+/// Per-phase durations in seconds (only with `TransferOptions::clock`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Timings {
+    pub prepare: f64,
+    pub reference_points: f64,
+    pub proportional_scaling: f64,
+    pub optimisation: f64,
+    pub collisions: f64,
+    pub total: f64,
+}
+
+/// One energy record: (collision step, iteration, energy). Within one collision step the
+/// constraint set is fixed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnergyRecord {
+    pub collision_step: usize,
+    pub iteration: usize,
+    pub energy: EnergyTerms,
+}
+
+/// The result for one layer.
+#[derive(Clone, Debug)]
+pub struct LayerResult {
+    pub name: String,
+    /// Result positions for the garment's own vertices (`Garment::mesh` order), metres.
+    pub positions: Vec<Vec3>,
+    /// The welded garment: positions of the result and of the proportional scaling (p̂ of
+    /// §4.2, before collision updates), metres, and its triangles.
+    pub welded_positions: Vec<Vec3>,
+    pub welded_scaled: Vec<Vec3>,
+    pub welded_source: Vec<Vec3>,
+    pub welded_triangles: Vec<[u32; 3]>,
+    /// Original vertex → welded vertex.
+    pub welded_from: Vec<u32>,
+    /// Initial tight set F (§5.2) and the final one (with collision-added triangles).
+    pub tight_initial: Vec<bool>,
+    pub tight_final: Vec<bool>,
+    /// The tight distance threshold used, metres.
+    pub tight_threshold: f32,
+    /// Boundary or seam vertices (welded).
+    pub feature_vertices: Vec<bool>,
+    /// Primary reference of each welded vertex: source bone index and parameter.
+    pub primary_bone: Vec<(usize, f64)>,
+    /// Outward orientation of each triangle: true when the winding normal points away from
+    /// the body (else the winding is flipped relative to outward).
+    pub outward_winding: Vec<bool>,
+    pub iterations: usize,
+    pub collision_steps: usize,
+    pub collisions_resolved: usize,
+    pub collisions_left: usize,
+    pub factorisations: usize,
+    /// Matrix changes absorbed by a low-rank update of the factorisation (Cholesky).
+    pub low_rank_updates: usize,
+    pub energy_history: Vec<EnergyRecord>,
+    pub timings: Timings,
+}
+
+/// All layers, inner to outer.
+#[derive(Clone, Debug)]
+pub struct TransferResult {
+    pub layers: Vec<LayerResult>,
+    /// Rigid placement factored out (identity in the usual case).
+    pub rigid: RigidMap,
+    pub timings: Timings,
+}
+
+/// Transfers `layers` (inner to outer) from `source` to `target`. Characters must share the
+/// body topology (identity correspondence) and bone names. `progress` is called at every
+/// phase change and every iteration; returning `ControlFlow::Break(())` cancels.
+pub fn transfer(
+    source: &Character,
+    target: &Character,
+    layers: &[Garment],
+    options: &TransferOptions,
+    progress: &mut dyn FnMut(&Progress<'_>) -> ControlFlow<()>,
+) -> Result<TransferResult, TransferError> {
+    layers::transfer_layers(source, target, layers, options, progress)
+}
+
+pub(crate) fn to_metres(p: DVec3) -> Vec3 {
+    (p / INTERNAL_PER_METRE).as_vec3()
+}
+
+#[cfg(test)]
+mod tests;
