@@ -103,9 +103,11 @@ describe('the app in Chromium', () => {
 
   it('shows a readable error for a corrupt file and keeps working', async () => {
     const { page } = browser;
-    await page.setInputFiles('[data-testid="source-input"]', { name: 'broken.glb', mimeType: 'model/gltf-binary', buffer: Buffer.from('glTF this is not a real file') });
+    // A real character cut short, as an interrupted download leaves it.
+    const truncated = Buffer.from(publicFile('characters/man.glb').subarray(0, 4096));
+    await page.setInputFiles('[data-testid="source-input"]', { name: 'broken.glb', mimeType: 'model/gltf-binary', buffer: truncated });
     await page.waitForSelector('[data-testid="error"]:not([hidden])');
-    expect(await page.locator('[data-testid="error"]').textContent()).toMatch(/broken\.glb.*bad_gltf/);
+    expect(await page.locator('[data-testid="error"]').textContent()).toMatch(/broken\.glb: .*truncated.*\[bad_gltf\]/);
     await screenshot(page, 'error-corrupt-file');
     // The previous source is still loaded: a new target and a transfer still work.
     await page.selectOption('[data-testid="target-select"]', 'girl');
