@@ -110,8 +110,8 @@ impl JobOptions {
     /// collision_batch, max_collision_steps, low_rank_max_dofs (0 = refactorise on every change), patterns, pattern_start ("best" | "source" | "lscm"),
     /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags,
     /// bone_map (`{ joint name: humanoid bone }` for rigs no built-in convention names),
-    /// correspondence ("auto" | "same_topology" | "skeleton_driven"), and
-    /// the limits (`JobLimits::KEYS`).
+    /// correspondence ("auto" | "same_topology" | "skeleton_driven"), match_rest_pose
+    /// (default true), and the limits (`JobLimits::KEYS`).
     pub fn from_json(value: &Value) -> Result<JobOptions, JobError> {
         let mut options = JobOptions::default();
         let Some(object) = value.as_object() else {
@@ -156,6 +156,7 @@ impl JobOptions {
                 "svg_source_overlay" => options.svg_source_overlay = boolean(v, key)?,
                 "include_body" => options.include_body = boolean(v, key)?,
                 "bone_map" => t.bones.humanoid = bone_map(v)?,
+                "match_rest_pose" => t.bones.match_rest_pose = boolean(v, key)?,
                 "correspondence" => {
                     t.correspondence = match v.as_str() {
                         Some("auto") => CorrespondenceKind::Auto,
@@ -197,6 +198,7 @@ impl JobOptions {
                 CorrespondenceKind::SameTopology => "same_topology",
                 CorrespondenceKind::SkeletonDriven => "skeleton_driven",
             },
+            "match_rest_pose": t.bones.match_rest_pose,
             "bone_map": t.bones.humanoid.joints.iter().map(|(joint, bone)| (joint.clone(), json!(bone.name()))).collect::<serde_json::Map<_, _>>(),
             "vertex_flags": self.vertex_flags,
             "limits": self.limits.to_json(),

@@ -5,6 +5,7 @@ use glam::Vec3;
 use regrade_core::baselines::{axis_aligned_scaling, skinning_transfer};
 use regrade_core::metrics::{layer_metrics, LayerMetrics, WeightedStats};
 use regrade_core::patterns::GradedPatterns;
+use regrade_core::skeleton::BoneMatching;
 use regrade_core::transfer::{LayerResult, TransferResult};
 use regrade_core::{Character, Garment};
 use regrade_formats::DressedCharacter;
@@ -190,6 +191,18 @@ pub(crate) fn build(r: &ReportInputs<'_>) -> Value {
         "source": { "body": r.source.body_name, "id": extras_name(r.source), "triangles": source.body.triangle_count(), "joints": source.skeleton.joints.len() },
         "target": { "body": r.target.body_name, "id": extras_name(r.target), "triangles": target.body.triangle_count(), "joints": target.skeleton.joints.len() },
         "garments": garments,
+        "bone_matching": match &r.result.bone_matching {
+            BoneMatching::ByName => json!({ "kind": "by_name" }),
+            BoneMatching::Humanoid { source_convention, target_convention } => {
+                json!({ "kind": "humanoid", "source_convention": source_convention, "target_convention": target_convention })
+            }
+        },
+        // A target in another rest pose (T- against A-pose) was re-posed for the transfer.
+        "rest_pose": r.result.rest_pose.as_ref().map(|c| json!({
+            "reposed": true,
+            "upper_arm_degrees": [c.upper_arm_degrees.0, c.upper_arm_degrees.1],
+            "note": "the target was re-posed to the source's arm pose by linear blend skinning for the transfer; the garments were posed back",
+        })).unwrap_or_else(|| json!({ "reposed": false })),
         "timings_ms": {
             "total": r.total_ms,
             "transfer": r.result.timings.total * 1000.0,

@@ -9,11 +9,12 @@ use std::collections::HashSet;
 use std::ops::ControlFlow;
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{DQuat, DVec3, Vec3};
 use regrade_core::character::SkinWeights;
-use regrade_core::TriMesh;
-use regrade_formats::{read_character, write_glb, DressedCharacter, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights};
-use regrade_job::{run_job, JobInput, JobOptions};
+use regrade_core::skeleton::{match_rest_pose, posed_character, HumanoidMap};
+use regrade_core::{Skeleton, TriMesh};
+use regrade_formats::{read_character, write_glb, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights};
+use regrade_job::{run_job, JobInput, JobOptions, JobOutput};
 use serde_json::{json, Value};
 
 fn public(file: &str) -> Vec<u8> {
@@ -168,11 +169,10 @@ fn vertex_normals(mesh: &TriMesh) -> Vec<Vec3> {
 }
 
 /// A character as a `.glb`: its body skinned to its skeleton (joints renamed by `rename`).
-fn character_glb(body: &TriMesh, weights: &[SkinWeights], dressed: &DressedCharacter, rename: impl Fn(&str) -> String) -> Vec<u8> {
-    let joints: Vec<(String, Option<usize>, Vec3)> =
-        dressed.character.skeleton.joints.iter().map(|j| (rename(&j.name), j.parent, j.position)).collect();
+fn character_glb(body: &TriMesh, weights: &[SkinWeights], skeleton: &Skeleton, rename: impl Fn(&str) -> String) -> Vec<u8> {
+    let joints: Vec<(String, Option<usize>, Vec3)> = skeleton.joints.iter().map(|j| (rename(&j.name), j.parent, j.position)).collect();
     write_glb(&GlbScene {
-        name: "remeshed".into(),
+        name: "generated".into(),
         skeleton: Some(GlbSkeleton::from_world_heads("Armature", &joints)),
         meshes: vec![GlbMesh {
             name: "Body".into(),
@@ -187,7 +187,7 @@ fn character_glb(body: &TriMesh, weights: &[SkinWeights], dressed: &DressedChara
         }],
         ..GlbScene::default()
     })
-    .expect("the remeshed man writes")
+    .expect("the generated character writes")
 }
 
 /// The man re-triangulated, with Mixamo joint names, as a `.glb`.
@@ -195,16 +195,20 @@ fn remeshed_mixamo_man() -> (Vec<u8>, usize) {
     let man = read_character(&public("characters/man.glb")).unwrap();
     let (body, weights) = remesh(&man.character.body, man.character.skin_weights.as_ref().unwrap(), 6);
     assert_ne!(body.vertex_count(), man.character.body.vertex_count());
-    (character_glb(&body, &weights, &man, mixamo_name), body.vertex_count())
+    (character_glb(&body, &weights, &man.character.skeleton, mixamo_name), body.vertex_count())
 }
 
-fn job(target: &[u8], garment: &str, options: Value) -> (Value, Vec<u8>) {
+fn job_output(target: &[u8], garment: &str, options: Value) -> JobOutput {
     let source = public("characters/woman.glb");
     let garment = public(garment);
     let garments: [&[u8]; 1] = [&garment];
     let input = JobInput { source: &source, target, garments: &garments };
     let options = JobOptions::from_json(&options).expect("valid options");
-    let out = run_job(&input, &options, &mut |_| ControlFlow::Continue(())).expect("the job runs");
+    run_job(&input, &options, &mut |_| ControlFlow::Continue(())).expect("the job runs")
+}
+
+fn job(target: &[u8], garment: &str, options: Value) -> (Value, Vec<u8>) {
+    let out = job_output(target, garment, options);
     (out.report, out.glb)
 }
 
@@ -237,4 +241,58 @@ fn a_line_skirt_onto_a_remeshed_mixamo_man_matches_the_same_topology_transfer() 
     let graded = regrade_formats::read_gltf(&glb).unwrap();
     assert!(graded.skins[0].joint_names.iter().any(|n| n == "mixamorig:LeftUpLeg"));
     assert!(graded.meshes[0].influences.is_some());
+}
+
+/// The man with his arms raised to the horizontal (a T-pose), by linear blend skinning.
+fn t_posed_man() -> (Vec<u8>, f64) {
+    let man = read_character(&public("characters/man.glb")).unwrap().character;
+    let joint = |name: &str| man.skeleton.joint_index(name).unwrap();
+    let mut rotations = vec![DQuat::IDENTITY; man.skeleton.joints.len()];
+    let mut raised = 0.0f64;
+    for (upper, lower, side) in [("upperarm_l", "lowerarm_l", 1.0), ("upperarm_r", "lowerarm_r", -1.0)] {
+        let arm = (man.skeleton.joints[joint(lower)].position - man.skeleton.joints[joint(upper)].position).as_dvec3().normalize();
+        let horizontal = DVec3::new(side * arm.x.abs().max(1e-3), 0.0, arm.z).normalize();
+        rotations[joint(upper)] = DQuat::from_rotation_arc(arm, horizontal);
+        raised = raised.max(arm.angle_between(horizontal).to_degrees());
+    }
+    let (posed, _) = posed_character(&man, &rotations).unwrap();
+    (character_glb(&posed.body, posed.skin_weights.as_ref().unwrap(), &posed.skeleton, str::to_owned), raised)
+}
+
+fn mean_distance(a: &[Vec3], b: &[Vec3]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x.distance(*y) as f64).sum::<f64>() / a.len() as f64
+}
+
+#[test]
+fn a_t_posed_target_is_reposed_for_the_transfer_and_the_result_posed_back() {
+    // The shipped characters share one rest pose: none is re-posed against the woman.
+    let woman = read_character(&public("characters/woman.glb")).unwrap().character;
+    for name in ["man", "girl", "fat-man", "heavy-man", "pregnant-woman", "short-stocky-woman", "tall-thin-woman"] {
+        let other = read_character(&public(&format!("characters/{name}.glb"))).unwrap().character;
+        assert!(match_rest_pose(&woman, &other, &HumanoidMap::default()).is_none(), "{name} is in the woman's rest pose");
+    }
+    let options = json!({ "patterns": false, "baselines": false });
+    let (t_man, raised) = t_posed_man();
+    let a_pose = job_output(&public("characters/man.glb"), "garments/tunic.glb", options.clone());
+    let reposed = job_output(&t_man, "garments/tunic.glb", options);
+    let as_is = job_output(&t_man, "garments/tunic.glb", json!({ "patterns": false, "baselines": false, "match_rest_pose": false }));
+    let rest_pose = &reposed.report["rest_pose"];
+    assert_eq!(rest_pose["reposed"], true, "{rest_pose}");
+    assert_eq!(a_pose.report["rest_pose"]["reposed"], false);
+    assert_eq!(as_is.report["rest_pose"]["reposed"], false);
+    let degrees = rest_pose["upper_arm_degrees"][0].as_f64().unwrap();
+    assert!((degrees - raised).abs() < 10.0, "{degrees}° measured, arms raised by {raised}°");
+    let with = mean_distance(&reposed.garments[0].1, &a_pose.garments[0].1) * 1000.0;
+    let without = mean_distance(&as_is.garments[0].1, &a_pose.garments[0].1) * 1000.0;
+    let deviation = |o: &JobOutput| o.report["garments"][0]["normal_deviation_deg"]["mean"].as_f64().unwrap();
+    eprintln!(
+        "tunic onto the man T-posed (arms up {raised:.1}°): re-posed {with:.2} mm from the A-pose result ({:.3}° vs {:.3}°, {} inside); not re-posed {without:.2} mm ({:.3}°, {} inside)",
+        deviation(&reposed),
+        deviation(&a_pose),
+        reposed.report["garments"][0]["penetrating_vertices"],
+        deviation(&as_is),
+        as_is.report["garments"][0]["penetrating_vertices"]
+    );
+    assert_eq!(reposed.report["garments"][0]["penetrating_vertices"], 0);
+    assert!(with < 3.0 && with < without, "re-posing brings the result back to the A-pose one: {with} vs {without} mm");
 }

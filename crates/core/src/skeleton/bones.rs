@@ -20,11 +20,14 @@ pub struct BoneOptions {
     /// The user's joint → canonical humanoid bone names, for rigs no built-in convention
     /// covers (see `humanoid`).
     pub humanoid: HumanoidMap,
+    /// Re-pose a target whose upper arms differ from the source's by more than
+    /// `REST_POSE_TOLERANCE_DEGREES` (T-pose against A-pose) for the transfer.
+    pub match_rest_pose: bool,
 }
 
 impl Default for BoneOptions {
     fn default() -> Self {
-        Self { ignored_parent_joints: vec!["Root".to_string()], min_length: 1e-4, humanoid: HumanoidMap::default() }
+        Self { ignored_parent_joints: vec!["Root".to_string()], min_length: 1e-4, humanoid: HumanoidMap::default(), match_rest_pose: true }
     }
 }
 

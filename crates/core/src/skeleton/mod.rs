@@ -1,15 +1,17 @@
 //! Skeletons as glTF gives them (joints with a parent and a rest position), the bones the
 //! method uses (every parent → child pair, ALGORITHM.md "Inputs"), the humanoid mapping
-//! that matches bones between different rigs, bone frames, and skin weights for the
-//! transferred garment.
+//! that matches bones between different rigs, posing by linear blend skinning with the
+//! rest-pose check, bone frames, and skin weights for the transferred garment.
 
 mod bones;
 mod frame;
 mod humanoid;
+mod pose;
 mod skin_weights;
 
 pub use bones::{Bone, BoneOptions, Bones};
 pub use frame::{BoneCoordinates, BoneFrame};
+pub use pose::{joint_matrices, match_rest_pose, posed_character, skin_points, unskin_points, RestPoseChange, REST_POSE_TOLERANCE_DEGREES};
 pub use humanoid::{matched_bones, BoneMatching, HumanBone, HumanoidError, HumanoidJoints, HumanoidMap, MatchedBones};
 pub use skin_weights::garment_skin_weights;
 

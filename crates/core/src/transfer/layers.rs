@@ -167,7 +167,7 @@ pub(super) fn transfer_layers(
         }
     }
     // Bones matched by name (same rig) or through the canonical humanoid (`skeleton::humanoid`).
-    let MatchedBones { source: source_bones, target: mut target_bones, .. } =
+    let MatchedBones { source: source_bones, target: mut target_bones, matching: bone_matching } =
         matched_bones(&source.skeleton, &target.skeleton, &options.bones, SCALE)?;
     if source_bones.is_empty() {
         return Err(TransferError::NoBones);
@@ -268,7 +268,7 @@ pub(super) fn transfer_layers(
         collisions_left: results.iter().map(|r: &LayerResult| r.collisions_left).sum(),
     };
     let _ = progress(&done);
-    Ok(TransferResult { layers: results, rigid, timings })
+    Ok(TransferResult { layers: results, bone_matching, rest_pose: None, rigid, timings })
 }
 
 type LayerOutput = (LayerResult, Vec<DVec3>, Vec<DVec3>, Vec<[u32; 3]>, Vec<bool>);

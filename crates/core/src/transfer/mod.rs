@@ -21,6 +21,7 @@ pub mod problem;
 pub mod proportional_scaling;
 pub mod reference_points;
 pub mod relative_location;
+mod rest_pose;
 pub mod shape;
 pub mod solver;
 
@@ -38,7 +39,7 @@ pub use reference_points::{ReferenceOptions, VertexReferences};
 pub use solver::SolverKind;
 
 use crate::character::{Character, Garment};
-use crate::skeleton::BoneOptions;
+use crate::skeleton::{BoneMatching, BoneOptions, RestPoseChange};
 
 /// Internal length unit per metre: centimetres.
 pub const INTERNAL_PER_METRE: f64 = 100.0;
@@ -275,13 +276,20 @@ pub struct LayerResult {
 #[derive(Clone, Debug)]
 pub struct TransferResult {
     pub layers: Vec<LayerResult>,
+    /// How the source's bones found the target's (same rig by name, or the humanoid map).
+    pub bone_matching: BoneMatching,
+    /// Set when the target was re-posed to the source's rest pose for the transfer (see
+    /// `rest_pose`); the results are back in the target's own pose.
+    pub rest_pose: Option<RestPoseChange>,
     /// Rigid placement factored out (identity in the usual case).
     pub rigid: RigidMap,
     pub timings: Timings,
 }
 
-/// Transfers `layers` (inner to outer) from `source` to `target`. Characters must share the
-/// body topology (identity correspondence) and bone names. `progress` is called at every
+/// Transfers `layers` (inner to outer) from `source` to `target`. Bodies of the same
+/// topology correspond by identity, others through the skeleton-driven registration; bones
+/// match by name or through the canonical humanoid; a target in another rest pose is
+/// re-posed for the transfer and the results posed back. `progress` is called at every
 /// phase change and every iteration; returning `ControlFlow::Break(())` cancels.
 pub fn transfer(
     source: &Character,
@@ -290,7 +298,7 @@ pub fn transfer(
     options: &TransferOptions,
     progress: &mut dyn FnMut(&Progress<'_>) -> ControlFlow<()>,
 ) -> Result<TransferResult, TransferError> {
-    layers::transfer_layers(source, target, layers, options, progress)
+    rest_pose::transfer_in_source_pose(source, target, layers, options, progress)
 }
 
 pub(crate) fn to_metres(p: DVec3) -> Vec3 {
