@@ -47,7 +47,7 @@ pub fn weld(mesh: &TriMesh, uv: Option<&[Vec2]>, tolerance: f32) -> Welded {
         'search: for dx in -1..=1 {
             for dy in -1..=1 {
                 for dz in -1..=1 {
-                    if let Some(list) = grid.get(&(kx + dx, ky + dy, kz + dz)) {
+                    if let Some(list) = grid.get(&(kx.saturating_add(dx), ky.saturating_add(dy), kz.saturating_add(dz))) {
                         for &w in list {
                             if positions[w as usize].distance(p) <= tol {
                                 found = Some(w);
