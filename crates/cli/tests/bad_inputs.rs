@@ -191,3 +191,31 @@ fn characters_with_a_parent_cycle_or_unknown_skin_joints_are_bad_input() {
         assert_eq!(error.code(), "bad_input", "{what}: {error}");
     }
 }
+
+/// Inputs that crashed a fuzz target (tests/fixtures/fuzz, named `TARGET-what`; see
+/// fuzz/README.md): reading each and running each as source, target and garment file of the
+/// tiny job ends in a result or an error, never a panic.
+#[test]
+fn inputs_that_crashed_the_fuzzers_are_errors_not_panics() {
+    let tiny = |name: &str| std::fs::read(fixtures().join("tiny").join(name)).unwrap();
+    let (source, target, skirt) = (tiny("source.glb"), tiny("target.glb"), tiny("skirt.glb"));
+    let mut count = 0;
+    for entry in std::fs::read_dir(fixtures().join("fuzz")).unwrap() {
+        let path = entry.unwrap().path();
+        let bytes = std::fs::read(&path).unwrap();
+        if let Ok(scene) = regrade_formats::validate::read_gltf_checked(&bytes, &Default::default()) {
+            let _ = regrade_formats::character_from_scene(scene);
+        }
+        for input in [
+            JobInput { source: &bytes, target: &target, garments: &[&skirt] },
+            JobInput { source: &source, target: &bytes, garments: &[&skirt] },
+            JobInput { source: &source, target: &target, garments: &[&bytes] },
+        ] {
+            if let Err(error) = run_job(&input, &JobOptions::default(), &mut |_| ControlFlow::Continue(())) {
+                assert!(!error.to_string().is_empty(), "{}", path.display());
+            }
+        }
+        count += 1;
+    }
+    assert!(count > 0);
+}

@@ -1,7 +1,8 @@
 //! Sanity checks of a job's inputs, after reading and before the transfer. The paper's
 //! method assumes a closed body, a manifold garment worn on the source body and characters
 //! in one unit; inputs from anywhere break those silently, so they are checked here:
-//! - each skeleton is a forest and the skin influences name its joints;
+//! - coordinates within 100 km of the origin, each skeleton a forest whose skin influences
+//!   name its joints;
 //! - the two bodies' sizes (a ratio near 100 is centimetres against metres);
 //! - each body is closed: open edges are tolerated (with a warning) while the body still
 //!   encloses its skeleton, i.e. the generalized winding number at its joints stays near 1
@@ -59,8 +60,23 @@ fn bvh_of(mesh: &TriMesh) -> Bvh {
     Bvh::new(mesh.positions.iter().map(|p| p.as_dvec3()).collect(), mesh.triangles.clone())
 }
 
+/// Coordinates beyond this (metres) are no model in metres, and overflow squared distances.
+const MAX_COORDINATE: f32 = 1e5;
+
+fn check_coordinates(what: &str, mesh: &TriMesh) -> Result<(), JobError> {
+    match mesh.positions.iter().find(|p| p.abs().max_element() > MAX_COORDINATE) {
+        Some(p) => Err(JobError::Transfer(TransferError::BadInput(format!(
+            "{what}: a vertex at ({:.3e}, {:.3e}, {:.3e}) lies beyond {MAX_COORDINATE:.0e} m of the origin; glTF is in metres",
+            p.x, p.y, p.z
+        )))),
+        None => Ok(()),
+    }
+}
+
 /// The two characters: same unit, closed bodies.
 pub(crate) fn check_characters(source: &Character, target: &Character, warnings: &mut Vec<String>) -> Result<(), JobError> {
+    check_coordinates("the source body", &source.body)?;
+    check_coordinates("the target body", &target.body)?;
     let (s, t) = (diagonal(&source.body), diagonal(&target.body));
     if s > 0.0 && t > 0.0 {
         let ratio = t / s;
@@ -176,6 +192,7 @@ pub(crate) fn check_garment(garment: &SourceGarment, body: &TriMesh, body_bvh: &
             mesh.triangle_count()
         )));
     }
+    check_coordinates(&format!("garment '{name}'"), mesh)?;
     let body_size = diagonal(body);
     let ratio = diagonal(mesh) / body_size.max(f64::MIN_POSITIVE);
     if ratio > MAX_SIZE_RATIO || ratio < 0.01 {
