@@ -18,7 +18,10 @@ export default defineConfig({
         app: page('./web/index.html'),
         'fitting-room': page('./web/examples/fitting-room.html'),
         'solver-client': page('./web/examples/solver-client.html'),
+        // The service worker must sit at the root to control the whole app.
+        sw: page('./web/sw.ts'),
       },
+      output: { entryFileNames: (chunk) => (chunk.name === 'sw' ? 'sw.js' : 'assets/[name]-[hash].js') },
     },
   },
   worker: { format: 'es' },

@@ -7,6 +7,7 @@
 
 import { Viewer, type ViewMesh } from './app/viewer';
 import { EnergyPlot } from './app/energy-plot';
+import { controlledByOfflineCache, keepForOffline } from './app/offline';
 import { ParametersPanel } from './app/parameters';
 import { showPatterns } from './app/patterns-view';
 import { cornerColors, heatGradientCss, heatMaxDegrees, normalDeviationDegrees } from './app/views';
@@ -513,6 +514,7 @@ function wireInputs(): void {
 async function start(): Promise<void> {
   wireInputs();
   setViewMode('scene');
+  const offline = await controlledByOfflineCache();
   manifest = (await (await fetch('./manifest.json')).json()) as Manifest;
   const sourceEntry = manifest.characters.find((c) => c.source) ?? manifest.characters[0];
   for (const c of manifest.characters.filter((c) => c !== sourceEntry)) {
@@ -533,6 +535,10 @@ async function start(): Promise<void> {
     await selectTarget(firstTarget.id);
   }
   document.body.dataset.ready = 'true';
+  if (offline) {
+    await keepForOffline(manifest.characters.map((c) => c.file));
+    document.body.dataset.offline = 'ready';
+  }
 }
 
 start().catch((error: Error) => {

@@ -302,14 +302,36 @@ describe('the app: parameters, views, comparison, patterns', () => {
 
   it('works offline once loaded, and never fetched beyond its own origin', async () => {
     const { page, context, errors } = browser;
-    // Everything is loaded (and the worker idle) before the network goes.
+    // Everything is loaded and kept by the offline cache (and the worker idle) before the network goes.
+    await page.waitForSelector('body[data-offline="ready"]', { timeout: 30_000 });
     await page.waitForSelector('body[data-comparison="ready"]', { timeout: 60_000 });
     await context.setOffline(true);
     try {
+      const errorsBefore = errors.length;
       expect(await page.evaluate(() => fetch('./manifest.json?offline-probe').then(() => 'online', () => 'offline'))).toBe('offline');
+      // The probe's own failed request is the one error expected here.
+      expect(errors.splice(errorsBefore).every((e) => /ERR_FAILED|ERR_INTERNET_DISCONNECTED/.test(e))).toBe(true);
+      // A target never opened before comes from the offline cache.
+      const target = manifest().characters.find((c: { id: string }) => c.id === 'pregnant-woman');
+      await page.selectOption('[data-testid="target-select"]', target.id);
+      await page.waitForFunction(
+        (height) => document.querySelector('[data-testid="target-measures"]')!.textContent!.includes(`height ${height} cm`),
+        (target.height * 100).toFixed(1),
+      );
+      // Cancelling terminates the worker; the next job's fresh worker loads from the cache.
+      await enabled(page, 'transfer-button');
+      const before = await finishedRuns(page);
+      // Start and cancel in one go: the job is with the worker when Cancel terminates it.
+      await page.evaluate(() => {
+        document.querySelector<HTMLButtonElement>('[data-testid="transfer-button"]')!.click();
+        document.querySelector<HTMLButtonElement>('[data-testid="cancel-button"]')!.click();
+      });
+      await runsFinished(page, before + 1);
+      expect(await page.evaluate(() => document.body.dataset.state)).toBe('cancelled');
       const report = await transfer(page);
       expect(report.garments[0].penetrating_vertices).toBe(0);
       await page.waitForSelector('body[data-comparison="ready"]', { timeout: 60_000 });
+      await screenshot(page, 'offline-transfer');
     } finally {
       await context.setOffline(false);
     }
@@ -317,7 +339,7 @@ describe('the app: parameters, views, comparison, patterns', () => {
     const foreign = requests.filter((url) => !url.startsWith(`${origin}/`) && !url.startsWith('blob:') && !url.startsWith('data:'));
     expect(requests.length).toBeGreaterThan(5);
     expect(foreign).toEqual([]);
-    expect(errors.filter((e) => !e.includes('ERR_INTERNET_DISCONNECTED'))).toEqual([]);
+    expect(errors).toEqual([]);
   });
 });
 

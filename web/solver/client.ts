@@ -136,7 +136,7 @@ export class SolverClient {
       const job = this.running;
       this.stopWorker();
       this.running = null;
-      job?.reject(new RegradeError('worker_crashed', `regrade: the solver worker crashed (${event.message})`));
+      job?.reject(new RegradeError('worker_crashed', `regrade: the solver worker crashed (${event.message || 'it stopped, or its script could not load'})`));
       this.pump();
     };
     this.worker = worker;
