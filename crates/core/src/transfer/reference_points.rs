@@ -63,6 +63,9 @@ pub struct Reference {
     pub offset: f64,
     pub weight: f64,
     pub score: f64,
+    /// ⟨unit(p_m − p_b), d_b⟩ on the source: 0 when p_b is inside its bone, the offset's
+    /// slant beyond a bone end (used by the proportional scaling, §4.2).
+    pub bone_cosine: f64,
 }
 
 /// The one or two references of a vertex (weights sum to 1).
@@ -154,6 +157,7 @@ pub fn reference_points(
                 offset,
                 weight: 1.0,
                 score,
+                bone_cosine: vb.dot(v),
             };
             if !options.single_crossing || body_crossings == 1 {
                 candidates.push(r);
@@ -165,7 +169,7 @@ pub fn reference_points(
             candidates = any_crossing;
         }
         if candidates.is_empty() {
-            out.push(VertexReferences { refs: vec![inside_fallback(pg, surface, &closest)] });
+            out.push(VertexReferences { refs: vec![inside_fallback(pg, surface, bones, &closest)] });
             continue;
         }
         candidates.sort_by(|a, b| a.score.total_cmp(&b.score));
@@ -194,7 +198,7 @@ pub fn reference_points(
 }
 
 /// A vertex inside the body: nearest bone, closest skin point, negative offset.
-fn inside_fallback(pg: DVec3, surface: &ReferenceSurface<'_>, closest: &[(f64, DVec3, f64)]) -> Reference {
+fn inside_fallback(pg: DVec3, surface: &ReferenceSurface<'_>, bones: &Bones, closest: &[(f64, DVec3, f64)]) -> Reference {
     let (bone, &(tau, pb, _)) = closest
         .iter()
         .enumerate()
@@ -202,6 +206,7 @@ fn inside_fallback(pg: DVec3, surface: &ReferenceSurface<'_>, closest: &[(f64, D
         .expect("bones are not empty");
     let cp = surface.bvh.closest_point(pg).expect("surface is not empty");
     let offset = -(cp.point.distance(pg));
+    let bone_cosine = bones.bones[bone].direction().dot((cp.point - pb).normalize_or_zero());
     Reference {
         bone,
         tau,
@@ -210,6 +215,7 @@ fn inside_fallback(pg: DVec3, surface: &ReferenceSurface<'_>, closest: &[(f64, D
         offset,
         weight: 1.0,
         score: f64::INFINITY,
+        bone_cosine,
     }
 }
 
