@@ -254,9 +254,20 @@ function showResult(output: TransferOutput): void {
     }),
   );
   const garments = reportGarments(output.report);
-  $('result-summary').textContent = garments
-    .map((g) => `${g.name}: ${g.iterations} iterations, ${g.tight_triangles} tight triangles, ${g.collisions_resolved} collisions resolved`)
-    .join('; ');
+  const { bone_matching: bones, source: s, target: t, rest_pose: pose } = output.report as {
+    bone_matching?: { kind: string; source_convention?: string; target_convention?: string };
+    source?: { joints: number };
+    target?: { joints: number };
+    rest_pose?: { reposed: boolean };
+  };
+  const matching = bones?.kind === 'humanoid' ? `through the humanoid skeleton (${bones.source_convention} → ${bones.target_convention})` : 'by name';
+  $('result-summary').textContent = [
+    ...garments.map((g) => `${g.name}: ${g.iterations} iterations, ${g.tight_triangles} tight triangles, ${g.collisions_resolved} collisions resolved.`),
+    bones && s && t ? `Bones matched ${matching}: ${s.joints} source and ${t.joints} target joints.` : '',
+    pose?.reposed ? 'The target was re-posed to the source’s arm pose for the transfer.' : '',
+  ]
+    .filter(Boolean)
+    .join(' ');
   result = { report: output.report, svg: output.svg };
   const panels = showPatterns($('patterns-view'), output.svg);
   $('patterns-view').dataset.panels = String(panels);
@@ -493,7 +504,16 @@ function wireInputs(): void {
       input.value = '';
     });
   }
-  for (const tab of document.querySelectorAll<HTMLButtonElement>('[role="tab"]')) tab.addEventListener('click', () => setViewMode(tab.dataset.view as ViewMode));
+  const tabs = [...document.querySelectorAll<HTMLButtonElement>('[role="tab"]')];
+  for (const tab of tabs) tab.addEventListener('click', () => setViewMode(tab.dataset.view as ViewMode));
+  // Arrow keys move between the enabled tabs (WAI-ARIA tabs pattern).
+  $('tab-scene').parentElement!.addEventListener('keydown', (event) => {
+    if (event.key !== 'ArrowRight' && event.key !== 'ArrowLeft') return;
+    const enabled = tabs.filter((t) => !t.disabled);
+    const next = enabled[(enabled.indexOf(event.target as HTMLButtonElement) + (event.key === 'ArrowRight' ? 1 : -1) + enabled.length) % enabled.length];
+    next.focus();
+    next.click();
+  });
   for (const toggle of Object.values(viewToggles)) toggle.addEventListener('change', applyViews);
   const zone = $('viewport');
   zone.addEventListener('dragover', (event) => {

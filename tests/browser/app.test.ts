@@ -241,8 +241,13 @@ describe('the app: parameters, views, comparison, patterns', () => {
     expect(counts.width).toBeGreaterThan(300);
     expect(await page.locator('#viewport').isHidden()).toBe(true);
     await screenshot(page, 'patterns');
-    await page.click('[data-testid="tab-scene"]');
+    // The arrow keys move between the tabs.
+    await page.focus('[data-testid="tab-patterns"]');
+    await page.keyboard.press('ArrowLeft');
+    await page.waitForSelector('body[data-view="comparison"]');
+    await page.keyboard.press('ArrowLeft');
     await page.waitForSelector('body[data-view="scene"]');
+    expect(await page.evaluate(() => document.activeElement?.id)).toBe('tab-scene');
   });
 
   it('takes a source body with a garment and a target by drag and drop', async () => {
@@ -295,7 +300,9 @@ describe('the app: parameters, views, comparison, patterns', () => {
     expect(narrow.garments[0].penetrating_vertices).toBe(0);
     expect(wide.garments[0].penetrating_vertices).toBe(0);
     expect(wide.garments[0].tight_triangles).toBeGreaterThan(narrow.garments[0].tight_triangles);
-    expect(await page.locator('[data-testid="result-summary"]').textContent()).toContain(`${wide.garments[0].tight_triangles} tight triangles`);
+    const summary = await page.locator('[data-testid="result-summary"]').textContent();
+    expect(summary).toContain(`${wide.garments[0].tight_triangles} tight triangles`);
+    expect(summary).toMatch(/Bones matched by name: \d+ source and \d+ target joints/);
     await page.click('[data-testid="parameters-reset"]');
     expect(await page.locator('[data-testid="param-tight-threshold-cm"]').inputValue()).toBe('auto');
   });
