@@ -296,3 +296,26 @@ fn a_t_posed_target_is_reposed_for_the_transfer_and_the_result_posed_back() {
     assert_eq!(reposed.report["garments"][0]["penetrating_vertices"], 0);
     assert!(with < 3.0 && with < without, "re-posing brings the result back to the A-pose one: {with} vs {without} mm");
 }
+
+#[test]
+fn a_rig_no_convention_names_is_a_clear_skeleton_mismatch() {
+    let man = read_character(&public("characters/man.glb")).unwrap().character;
+    let names: Vec<String> = man.skeleton.joints.iter().map(|j| j.name.clone()).collect();
+    let anonymous = character_glb(&man.body, man.skin_weights.as_ref().unwrap(), &man.skeleton, |name| {
+        format!("bone_{}", names.iter().position(|n| n == name).unwrap())
+    });
+    let source = public("characters/woman.glb");
+    let garment = public("garments/a-line-skirt.glb");
+    let garments: [&[u8]; 1] = [&garment];
+    let input = JobInput { source: &source, target: &anonymous, garments: &garments };
+    let e = run_job(&input, &JobOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
+    let message = e.to_string();
+    assert_eq!(e.code(), "skeleton_mismatch", "{message}");
+    for bone in ["hips", "spine", "leftUpperLeg", "rightLowerArm", "bone_map"] {
+        assert!(message.contains(bone), "{message}");
+    }
+    assert!(message.contains("target"), "{message}");
+    let bad = JobOptions::from_json(&json!({ "bone_map": { "bone_3": "leftKnee" } })).unwrap_err();
+    assert_eq!(bad.code(), "bad_option");
+    assert!(bad.to_string().contains("leftKnee"), "{bad}");
+}
