@@ -190,6 +190,64 @@ fn character_glb(body: &TriMesh, weights: &[SkinWeights], skeleton: &Skeleton, r
     .expect("the generated character writes")
 }
 
+/// VRM's humanoid bone name of a game_engine joint, written out here independently of the
+/// core's tables.
+fn vrm_bone(ue: &str) -> Option<String> {
+    let side = |s: &str| if s.ends_with("_l") { "left" } else { "right" };
+    Some(match ue {
+        "pelvis" => "hips".to_string(),
+        "spine_01" => "spine".into(),
+        "spine_02" => "chest".into(),
+        "spine_03" => "upperChest".into(),
+        "neck_01" => "neck".into(),
+        "head" => "head".into(),
+        s if s.starts_with("clavicle_") => format!("{}Shoulder", side(s)),
+        s if s.starts_with("upperarm_") => format!("{}UpperArm", side(s)),
+        s if s.starts_with("lowerarm_") => format!("{}LowerArm", side(s)),
+        s if s.starts_with("hand_") => format!("{}Hand", side(s)),
+        s if s.starts_with("thigh_") => format!("{}UpperLeg", side(s)),
+        s if s.starts_with("calf_") => format!("{}LowerLeg", side(s)),
+        s if s.starts_with("foot_") => format!("{}Foot", side(s)),
+        s if s.starts_with("ball_") => format!("{}Toes", side(s)),
+        _ => return None,
+    })
+}
+
+/// The man as a VRM 1.0 avatar: joints renamed `J_Bip_…` (names no built-in convention
+/// knows), the `VRMC_vrm` humanoid extension naming the bones by node.
+fn vrm_man() -> Vec<u8> {
+    let man = read_character(&public("characters/man.glb")).unwrap();
+    let rename = |n: &str| format!("J_Bip_{n}");
+    let glb = character_glb(&man.character.body, man.character.skin_weights.as_ref().unwrap(), &man.character.skeleton, rename);
+    let word = |at: usize| u32::from_le_bytes(glb[at..at + 4].try_into().unwrap()) as usize;
+    let json_length = word(12);
+    let mut json: Value = serde_json::from_slice(&glb[20..20 + json_length]).unwrap();
+    let nodes: Vec<String> = json["nodes"].as_array().unwrap().iter().map(|n| n["name"].as_str().unwrap_or("").to_string()).collect();
+    let mut bones = serde_json::Map::new();
+    for joint in &man.character.skeleton.joints {
+        if let Some(bone) = vrm_bone(&joint.name) {
+            let node = nodes.iter().position(|n| *n == rename(&joint.name)).unwrap();
+            bones.insert(bone, json!({ "node": node }));
+        }
+    }
+    json["extensionsUsed"] = json!(["VRMC_vrm"]);
+    json["extensions"] = json!({ "VRMC_vrm": { "specVersion": "1.0", "humanoid": { "humanBones": bones } } });
+    let mut text = serde_json::to_vec(&json).unwrap();
+    while text.len() % 4 != 0 {
+        text.push(b' ');
+    }
+    let bin = &glb[20 + json_length..];
+    let mut out = Vec::new();
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&((20 + text.len() + bin.len()) as u32).to_le_bytes());
+    out.extend_from_slice(&(text.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&text);
+    out.extend_from_slice(bin);
+    out
+}
+
 /// The man re-triangulated, with Mixamo joint names, as a `.glb`.
 fn remeshed_mixamo_man() -> (Vec<u8>, usize) {
     let man = read_character(&public("characters/man.glb")).unwrap();
@@ -218,6 +276,9 @@ fn a_line_skirt_onto_a_remeshed_mixamo_man_matches_the_same_topology_transfer() 
     let man = public("characters/man.glb");
     let (identity, _) = job(&man, "garments/a-line-skirt.glb", options.clone());
     let (driven, _) = job(&man, "garments/a-line-skirt.glb", json!({ "patterns": false, "baselines": false, "correspondence": "skeleton_driven" }));
+    // The same man as a VRM avatar: the file's humanoid extension names the bones.
+    let (vrm, _) = job(&vrm_man(), "garments/a-line-skirt.glb", options.clone());
+    assert_eq!(vrm["bone_matching"], json!({ "kind": "humanoid", "source_convention": "ue_mannequin", "target_convention": "vrm" }));
     let (remeshed_glb, vertices) = remeshed_mixamo_man();
     let (other, glb) = job(&remeshed_glb, "garments/a-line-skirt.glb", options);
     let (identity, driven, remeshed) = (&identity["garments"][0], &driven["garments"][0], &other["garments"][0]);
@@ -231,6 +292,9 @@ fn a_line_skirt_onto_a_remeshed_mixamo_man_matches_the_same_topology_transfer() 
         deviation(remeshed),
         remeshed["penetrating_vertices"]
     );
+    let vrm = &vrm["garments"][0];
+    assert!((deviation(vrm) - deviation(identity)).abs() < 0.05 && vrm["penetrating_vertices"] == 0, "VRM avatar: {vrm}");
+    assert_eq!(other["bone_matching"]["target_convention"], "mixamo");
     assert!(other["target"]["triangles"].as_u64().unwrap() > 26756, "the remeshed body was read");
     assert_eq!(remeshed["penetrating_vertices"], 0);
     // Within 10 % of the same-topology transfer, with the identity and with the same
