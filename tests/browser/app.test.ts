@@ -8,7 +8,7 @@ import { launchBrowser, screenshot, servePreview, type Browser, type Served } fr
 import { manifest } from '../support/wasm';
 
 type Report = {
-  options: { solver: string; tight_threshold_cm: number | string };
+  options: { solver: string; tight_threshold_cm: number | string; collision_batch: number };
   garments: { name: string; penetrating_vertices: number; tight_triangles: number; tight_vertices: number[]; collision_vertices: number[] }[];
 };
 
@@ -134,10 +134,11 @@ describe('the app: parameters, views, comparison, patterns', () => {
         .map((e) => e.id),
     );
     expect(unnamed).toEqual([]);
-    // The fat man with the iterative solver: the longest of the demo's transfers (collision
-    // steps), so the screenshot catches it mid-way.
+    // The fat man with the iterative solver and one collision per step: the longest of the
+    // demo's transfers, so the screenshot catches it mid-way.
     await page.selectOption('[data-testid="target-select"]', 'fat-man');
     await page.selectOption('[data-testid="param-solver"]', 'cg');
+    await page.fill('[data-testid="param-collision-batch"]', '1');
     await enabled(page, 'transfer-button');
     await page.focus('[data-testid="transfer-button"]');
     const midway = progressReaches(page, 6);
@@ -157,7 +158,7 @@ describe('the app: parameters, views, comparison, patterns', () => {
     if (process.env.REGRADE_UPDATE_DOCS === '1') expect(caught).toBe(true);
     await runsFinished(page, 1);
     expect(await page.evaluate(() => document.body.dataset.state)).toBe('done');
-    await page.selectOption('[data-testid="param-solver"]', 'cholesky');
+    expect((await downloadedReport(page)).options).toMatchObject({ solver: 'cg', collision_batch: 1 });
   });
 
   it('shows tight regions, collisions and the normal deviation heat map on the result', async () => {
@@ -248,6 +249,7 @@ describe('the app: parameters, views, comparison, patterns', () => {
     await page.keyboard.press('ArrowLeft');
     await page.waitForSelector('body[data-view="scene"]');
     expect(await page.evaluate(() => document.activeElement?.id)).toBe('tab-scene');
+    await page.click('[data-testid="parameters-reset"]');
   });
 
   it('takes a source body with a garment and a target by drag and drop', async () => {
