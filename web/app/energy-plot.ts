@@ -7,6 +7,7 @@ export class EnergyPlot {
   private frame = 0;
 
   constructor(private readonly canvas: HTMLCanvasElement) {
+    new ResizeObserver(() => this.draw()).observe(canvas);
     this.clear();
   }
 
@@ -24,9 +25,13 @@ export class EnergyPlot {
   private draw(): void {
     const context = this.canvas.getContext('2d');
     if (!context) return;
+    // Drawn at twice its displayed size, whatever that is, so text stays sharp and unstretched.
+    const k = 2;
+    const [cssWidth, cssHeight] = [this.canvas.clientWidth, this.canvas.clientHeight];
+    if (cssWidth > 0 && cssHeight > 0 && (this.canvas.width !== cssWidth * k || this.canvas.height !== cssHeight * k)) {
+      [this.canvas.width, this.canvas.height] = [cssWidth * k, cssHeight * k];
+    }
     const { width, height } = this.canvas;
-    // Canvas pixels per CSS pixel: the canvas is drawn at twice its displayed size.
-    const k = this.canvas.clientWidth > 0 ? width / this.canvas.clientWidth : 2;
     context.clearRect(0, 0, width, height);
     context.font = `${11 * k}px sans-serif`;
     context.fillStyle = '#666';
