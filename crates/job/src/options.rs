@@ -107,7 +107,7 @@ impl JobOptions {
     /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
     /// "auto"), alpha_loose, alpha_strong, beta, max_iterations, relative_tolerance,
-    /// collision_batch, max_collision_steps, low_rank_max_dofs (0 = refactorise on every change), patterns, pattern_start ("best" | "source" | "lscm"),
+    /// collision_batch, max_collision_steps, low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
     /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags,
     /// bone_map (`{ joint name: humanoid bone }` for rigs no built-in convention names),
     /// correspondence ("auto" | "same_topology" | "skeleton_driven"), match_rest_pose
@@ -142,6 +142,7 @@ impl JobOptions {
                 "collision_batch" => t.collisions.batch_size = number(v, key)?.max(1.0) as usize,
                 "max_collision_steps" => t.collisions.max_steps = number(v, key)?.max(0.0) as usize,
                 "low_rank_max_dofs" => t.low_rank_max_dofs = Some(number(v, key)?.max(0.0) as usize),
+                "level_hem" => t.hem.enabled = boolean(v, key)?,
                 "patterns" => options.patterns = boolean(v, key)?,
                 "pattern_start" => {
                     options.grade.start = match v.as_str() {
@@ -187,6 +188,8 @@ impl JobOptions {
             "relative_tolerance": t.relative_tolerance,
             "collision_batch": t.collisions.batch_size,
             "max_collision_steps": t.collisions.max_steps,
+            "low_rank_max_dofs": t.low_rank_max_dofs.map_or(json!("auto"), |d| json!(d)),
+            "level_hem": t.hem.enabled,
             "patterns": self.patterns,
             "pattern_start": match self.grade.start { PatternStart::Source => "source", PatternStart::Lscm => "lscm", PatternStart::Best => "best" },
             "baselines": self.baselines,
