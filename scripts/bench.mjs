@@ -1,7 +1,9 @@
 #!/usr/bin/env node
-// `npm run bench [-- --garments a,b --targets x,y --skip-cg --skip-wasm]`: not a test. For
+// `npm run bench [-- --garments a,b --targets x,y --skip-cg --skip-refactor --skip-wasm]`: not a test. For
 // each shipped garment × target it runs, in this one process run and on this machine:
-//   - the native `regrade` (release build) with the sparse Cholesky solver, and with CG;
+//   - the native `regrade` (release build) with the sparse Cholesky solver (low-rank updates
+//     on, the default), with it refactorising on every change (`low_rank_max_dofs: 0`), and
+//     with CG;
 //   - the same transfer through the wasm core in node (the API users call);
 // and prints a table like the paper's Table 1 (triangles, total and init time, iterations,
 // collisions) with the paper's own figures beside it, the CG/Cholesky and wasm/native time
@@ -45,9 +47,9 @@ run('cargo', ['build', '--release', '-q', '-p', 'regrade-cli'], { what: 'cargo b
 const regrade = join(root, 'target', 'release', 'regrade');
 const work = mkdtempSync(join(tmpdir(), 'regrade-bench-'));
 
-function native(garment, target, solver) {
+function native(garment, target, solver, options = {}) {
   const report = join(work, 'report.json');
-  const argv = ['transfer', '--quiet', '--source', `public/${source.file}`, '--target', `public/${target.file}`, '--garment', `public/${garment.file}`, '--out', join(work, 'out.glb'), '--report', report, '--solver', solver, '--options', '{"baselines":false}'];
+  const argv = ['transfer', '--quiet', '--source', `public/${source.file}`, '--target', `public/${target.file}`, '--garment', `public/${garment.file}`, '--out', join(work, 'out.glb'), '--report', report, '--solver', solver, '--options', JSON.stringify({ baselines: false, ...options })];
   const once = () => {
     const result = spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
     if (result.status !== 0) throw new Error(`regrade failed: ${result.stderr}`);
@@ -74,12 +76,13 @@ async function wasm(garment, target) {
 const rows = [];
 const fmt = (x, d = 0) => (x === undefined || x === null ? '–' : Number(x).toFixed(d));
 console.log(`\nRegrade benchmark: source ${source.id}; ${garments.length} garments × ${targets.length} targets; machine: ${process.arch}, node ${process.version}\n`);
-const header = '| garment | target | triangles | native total ms | init ms | iterations | collisions | inside | CG ms | CG/Cholesky | wasm ms | wasm/native | paper (Table 1) |';
+const header = '| garment | target | triangles | native total ms | init ms | iterations | collisions | inside | factorisations | refactorising ms | low-rank speed-up | CG ms | CG/Cholesky | wasm ms | wasm/native | paper (Table 1) |';
 console.log(header);
 console.log(header.replace(/[^|]/g, '-'));
 for (const garment of garments) {
   for (const target of targets) {
     const cholesky = native(garment, target, 'cholesky');
+    const refactor = args.includes('--skip-refactor') ? null : native(garment, target, 'cholesky', { low_rank_max_dofs: 0 });
     const cg = args.includes('--skip-cg') ? null : native(garment, target, 'cg');
     const w = args.includes('--skip-wasm') ? null : await wasm(garment, target);
     const g = cholesky.garments;
@@ -94,12 +97,14 @@ for (const garment of garments) {
       iterations: sum('iterations'),
       collisions: sum('collisions_resolved'),
       inside: sum('penetrating_vertices'),
+      factorisations: `${sum('factorisations')}${refactor ? ` (${refactor.garments.reduce((n, x) => n + x.factorisations, 0)})` : ''}`,
+      refactor: refactor?.timings_ms.total,
       cg: cg?.timings_ms.total,
       wasm: w?.ms,
     };
     rows.push(row);
     console.log(
-      `| ${row.garment} | ${row.target} | ${row.triangles} | ${fmt(total)} | ${fmt(row.init)} | ${row.iterations} | ${row.collisions} | ${row.inside} | ${fmt(row.cg)} | ${row.cg ? fmt(row.cg / total, 2) : '–'} | ${fmt(row.wasm)} | ${row.wasm ? fmt(row.wasm / total, 2) : '–'} | ${paper[`${garment.id}:${target.id}`] ?? ''} |`,
+      `| ${row.garment} | ${row.target} | ${row.triangles} | ${fmt(total)} | ${fmt(row.init)} | ${row.iterations} | ${row.collisions} | ${row.inside} | ${row.factorisations} | ${fmt(row.refactor)} | ${row.refactor ? fmt(row.refactor / total, 2) : '–'} | ${fmt(row.cg)} | ${row.cg ? fmt(row.cg / total, 2) : '–'} | ${fmt(row.wasm)} | ${row.wasm ? fmt(row.wasm / total, 2) : '–'} | ${paper[`${garment.id}:${target.id}`] ?? ''} |`,
     );
   }
 }
@@ -108,3 +113,5 @@ const ratios = rows.filter((r) => r.wasm).map((r) => r.wasm / r.total);
 if (ratios.length) console.log(`wasm/native time ratio: median ${fmt(ratios.sort((a, b) => a - b)[Math.floor(ratios.length / 2)], 2)}, max ${fmt(Math.max(...ratios), 2)}`);
 const cgRatios = rows.filter((r) => r.cg).map((r) => r.cg / r.total);
 if (cgRatios.length) console.log(`CG/Cholesky time ratio: median ${fmt(cgRatios.sort((a, b) => a - b)[Math.floor(cgRatios.length / 2)], 2)}`);
+const lowRank = rows.filter((r) => r.refactor).map((r) => r.refactor / r.total);
+if (lowRank.length) console.log(`refactorising/low-rank time ratio: median ${fmt(lowRank.sort((a, b) => a - b)[Math.floor(lowRank.length / 2)], 2)}, max ${fmt(Math.max(...lowRank), 2)}`);
