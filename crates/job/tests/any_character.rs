@@ -213,25 +213,31 @@ fn vrm_bone(ue: &str) -> Option<String> {
     })
 }
 
-/// The man as a VRM 1.0 avatar: joints renamed `J_Bip_…` (names no built-in convention
-/// knows), the `VRMC_vrm` humanoid extension naming the bones by node.
-fn vrm_man() -> Vec<u8> {
+/// The man as a VRM 0.x avatar: turned to face −Z as VRM 0.x avatars do, joints renamed
+/// `J_Bip_…` (names no built-in convention knows), the `VRM` humanoid extension naming the
+/// bones by node.
+fn vrm0_man() -> Vec<u8> {
     let man = read_character(&public("characters/man.glb")).unwrap();
     let rename = |n: &str| format!("J_Bip_{n}");
-    let glb = character_glb(&man.character.body, man.character.skin_weights.as_ref().unwrap(), &man.character.skeleton, rename);
+    let turn = |p: Vec3| Vec3::new(-p.x, p.y, -p.z);
+    let mut body = man.character.body.clone();
+    body.positions.iter_mut().for_each(|p| *p = turn(*p));
+    let mut skeleton = man.character.skeleton.clone();
+    skeleton.joints.iter_mut().for_each(|j| j.position = turn(j.position));
+    let glb = character_glb(&body, man.character.skin_weights.as_ref().unwrap(), &skeleton, rename);
     let word = |at: usize| u32::from_le_bytes(glb[at..at + 4].try_into().unwrap()) as usize;
     let json_length = word(12);
     let mut json: Value = serde_json::from_slice(&glb[20..20 + json_length]).unwrap();
     let nodes: Vec<String> = json["nodes"].as_array().unwrap().iter().map(|n| n["name"].as_str().unwrap_or("").to_string()).collect();
-    let mut bones = serde_json::Map::new();
+    let mut bones = Vec::new();
     for joint in &man.character.skeleton.joints {
         if let Some(bone) = vrm_bone(&joint.name) {
             let node = nodes.iter().position(|n| *n == rename(&joint.name)).unwrap();
-            bones.insert(bone, json!({ "node": node }));
+            bones.push(json!({ "bone": bone, "node": node }));
         }
     }
-    json["extensionsUsed"] = json!(["VRMC_vrm"]);
-    json["extensions"] = json!({ "VRMC_vrm": { "specVersion": "1.0", "humanoid": { "humanBones": bones } } });
+    json["extensionsUsed"] = json!(["VRM"]);
+    json["extensions"] = json!({ "VRM": { "specVersion": "0.0", "humanoid": { "humanBones": bones } } });
     let mut text = serde_json::to_vec(&json).unwrap();
     while text.len() % 4 != 0 {
         text.push(b' ');
@@ -274,11 +280,20 @@ fn job(target: &[u8], garment: &str, options: Value) -> (Value, Vec<u8>) {
 fn a_line_skirt_onto_a_remeshed_mixamo_man_matches_the_same_topology_transfer() {
     let options = json!({ "patterns": false, "baselines": false });
     let man = public("characters/man.glb");
-    let (identity, _) = job(&man, "garments/a-line-skirt.glb", options.clone());
+    let identity_output = job_output(&man, "garments/a-line-skirt.glb", options.clone());
+    let identity = identity_output.report.clone();
     let (driven, _) = job(&man, "garments/a-line-skirt.glb", json!({ "patterns": false, "baselines": false, "correspondence": "skeleton_driven" }));
-    // The same man as a VRM avatar: the file's humanoid extension names the bones.
-    let (vrm, _) = job(&vrm_man(), "garments/a-line-skirt.glb", options.clone());
+    // The same man as a VRM 0.x avatar facing −Z: the file's humanoid extension names the
+    // bones, the rigid placement turns him, and the result is the original one turned.
+    let vrm_output = job_output(&vrm0_man(), "garments/a-line-skirt.glb", options.clone());
+    let vrm = &vrm_output.report;
     assert_eq!(vrm["bone_matching"], json!({ "kind": "humanoid", "source_convention": "ue_mannequin", "target_convention": "vrm" }));
+    assert_eq!(vrm["rest_pose"]["reposed"], false, "turned as a whole is the same pose");
+    assert_eq!(vrm["garments"][0]["penetrating_vertices"], 0);
+    let turned_back: Vec<Vec3> = vrm_output.garments[0].1.iter().map(|p| Vec3::new(-p.x, p.y, -p.z)).collect();
+    let gap = mean_distance(&turned_back, &identity_output.garments[0].1) * 1000.0;
+    eprintln!("VRM 0.x man facing −Z: the result turned back is {gap:.3} mm from the original man's");
+    assert!(gap < 1.0, "{gap} mm");
     let (remeshed_glb, vertices) = remeshed_mixamo_man();
     let (other, glb) = job(&remeshed_glb, "garments/a-line-skirt.glb", options);
     let (identity, driven, remeshed) = (&identity["garments"][0], &driven["garments"][0], &other["garments"][0]);
@@ -292,8 +307,6 @@ fn a_line_skirt_onto_a_remeshed_mixamo_man_matches_the_same_topology_transfer() 
         deviation(remeshed),
         remeshed["penetrating_vertices"]
     );
-    let vrm = &vrm["garments"][0];
-    assert!((deviation(vrm) - deviation(identity)).abs() < 0.05 && vrm["penetrating_vertices"] == 0, "VRM avatar: {vrm}");
     assert_eq!(other["bone_matching"]["target_convention"], "mixamo");
     assert!(other["target"]["triangles"].as_u64().unwrap() > 26756, "the remeshed body was read");
     assert_eq!(remeshed["penetrating_vertices"], 0);
@@ -333,7 +346,8 @@ fn a_t_posed_target_is_reposed_for_the_transfer_and_the_result_posed_back() {
     let woman = read_character(&public("characters/woman.glb")).unwrap().character;
     for name in ["man", "girl", "fat-man", "heavy-man", "pregnant-woman", "short-stocky-woman", "tall-thin-woman"] {
         let other = read_character(&public(&format!("characters/{name}.glb"))).unwrap().character;
-        assert!(match_rest_pose(&woman, &other, &HumanoidMap::default()).is_none(), "{name} is in the woman's rest pose");
+        let change = match_rest_pose(&woman, &other, &HumanoidMap::default()).map(|(_, c)| c.upper_arm_degrees);
+        assert!(change.is_none(), "{name} is in the woman's rest pose: {change:?}");
     }
     let options = json!({ "patterns": false, "baselines": false });
     let (t_man, raised) = t_posed_man();

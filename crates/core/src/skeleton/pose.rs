@@ -7,15 +7,16 @@
 //! skinning). Unposing inverts the blended matrix Σ_j w_j S_j of each point.
 //!
 //! Rest-pose check: the direction of each upper arm (canonical leftUpperArm →
-//! leftLowerArm, see `humanoid`) on the source and the target. When they differ by more
-//! than [`REST_POSE_TOLERANCE_DEGREES`] (a T-pose against an A-pose is 35–45°), the
-//! target is re-posed: each upper arm turns onto the source's upper-arm direction about
-//! its shoulder joint, then each forearm onto the source's forearm direction about its
-//! elbow; every other joint keeps its rest.
+//! leftLowerArm, see `humanoid`) on the source and the target, each in its body's frame
+//! (hips, neck, upper legs), so a character turned as a whole is not re-posed. When the
+//! directions differ by more than [`REST_POSE_TOLERANCE_DEGREES`] (a T-pose against an
+//! A-pose is 35–50°), the target is re-posed: each upper arm turns onto the source's
+//! upper-arm direction about its shoulder joint, then each forearm onto the source's
+//! forearm direction about its elbow; every other joint keeps its rest.
 //!
 //! Notation: p_j rest joint position, R_j joint rotation, S_j joint matrix, w_j skin weight.
 
-use glam::{DMat4, DQuat, DVec3, Vec3};
+use glam::{DMat3, DMat4, DQuat, DVec3, Vec3};
 
 use super::{HumanBone, HumanoidJoints, HumanoidMap, Skeleton};
 use crate::character::{Character, SkinWeights};
@@ -105,18 +106,34 @@ fn direction(skeleton: &Skeleton, joints: &HumanoidJoints, from: HumanBone, to: 
     (skeleton.joints[*b].position - skeleton.joints[*a].position).as_dvec3().try_normalize()
 }
 
+/// A body frame from the hips, the trunk and the upper legs: columns side (left → right
+/// hip), up (hips → neck, or the highest spine joint the rig has, orthogonalised), forward. It factors out a global rotation (a
+/// VRM 0.x avatar faces −Z) so only the pose is compared.
+fn body_frame(skeleton: &Skeleton, joints: &HumanoidJoints) -> Option<DMat3> {
+    let at = |h: HumanBone| joints.joints.get(&h).map(|&j| skeleton.joints[j].position.as_dvec3());
+    let side = (at(HumanBone::RightUpperLeg)? - at(HumanBone::LeftUpperLeg)?).try_normalize()?;
+    // The longest trunk line the rig has: a tilted pelvis barely turns it.
+    let top = [HumanBone::Neck, HumanBone::UpperChest, HumanBone::Chest, HumanBone::Spine].into_iter().find_map(at)?;
+    let up = top - at(HumanBone::Hips)?;
+    let up = (up - side * up.dot(side)).try_normalize()?;
+    Some(DMat3::from_cols(side, up, side.cross(up)))
+}
+
 /// The target re-posed to the source's arm pose when their upper arms differ by more than
-/// [`REST_POSE_TOLERANCE_DEGREES`]; `None` when they agree, when either lacks arms, or when
-/// the target has no skin weights to pose its body with.
+/// [`REST_POSE_TOLERANCE_DEGREES`] (compared in each body's own frame); `None` when they
+/// agree, when either lacks arms, or when the target has no skin weights to pose with.
 pub fn match_rest_pose(source: &Character, target: &Character, user: &HumanoidMap) -> Option<(Character, RestPoseChange)> {
     let (s, t) = (HumanoidJoints::of(&source.skeleton, user), HumanoidJoints::of(&target.skeleton, user));
+    let (source_frame, target_frame) = (body_frame(&source.skeleton, &s)?, body_frame(&target.skeleton, &t)?);
+    // A source direction as the target's world direction with the same place in its body.
+    let in_target = |d: DVec3| target_frame * (source_frame.transpose() * d);
     let sides = [
         (HumanBone::LeftUpperArm, HumanBone::LeftLowerArm, HumanBone::LeftHand),
         (HumanBone::RightUpperArm, HumanBone::RightLowerArm, HumanBone::RightHand),
     ];
     // Per side, when both characters have that arm (0 otherwise).
     let angles = sides.map(|(upper, lower, _)| match (direction(&source.skeleton, &s, upper, lower), direction(&target.skeleton, &t, upper, lower)) {
-        (Some(a), Some(b)) => a.angle_between(b).to_degrees(),
+        (Some(a), Some(b)) => in_target(a).angle_between(b).to_degrees(),
         _ => 0.0,
     });
     if angles.iter().all(|&a| a <= REST_POSE_TOLERANCE_DEGREES) {
@@ -125,11 +142,11 @@ pub fn match_rest_pose(source: &Character, target: &Character, user: &HumanoidMa
     let mut rotations = vec![DQuat::IDENTITY; target.skeleton.joints.len()];
     for &(upper, lower, hand) in &sides {
         let (Some(source_upper), Some(target_upper)) = (direction(&source.skeleton, &s, upper, lower), direction(&target.skeleton, &t, upper, lower)) else { continue };
-        let turn = DQuat::from_rotation_arc(target_upper, source_upper);
+        let turn = DQuat::from_rotation_arc(target_upper, in_target(source_upper));
         rotations[t.joints[&upper]] = turn;
         // The forearm, in the rest frame: R_lower takes it onto turn⁻¹ · source forearm.
         if let (Some(source_fore), Some(target_fore)) = (direction(&source.skeleton, &s, lower, hand), direction(&target.skeleton, &t, lower, hand)) {
-            rotations[t.joints[&lower]] = DQuat::from_rotation_arc(target_fore, turn.inverse() * source_fore);
+            rotations[t.joints[&lower]] = DQuat::from_rotation_arc(target_fore, turn.inverse() * in_target(source_fore));
         }
     }
     let (posed, matrices) = posed_character(target, &rotations)?;
@@ -151,6 +168,8 @@ mod tests {
                 j("LeftArm", Some(1), Vec3::new(0.2, 1.0, 0.0)),
                 j("LeftForeArm", Some(2), Vec3::new(0.4, 0.8, 0.0)),
                 j("LeftHand", Some(3), Vec3::new(0.6, 0.6, 0.0)),
+                j("LeftUpLeg", Some(0), Vec3::new(0.1, -0.05, 0.0)),
+                j("RightUpLeg", Some(0), Vec3::new(-0.1, -0.05, 0.0)),
             ],
             declared_humanoid: None,
         };
@@ -163,7 +182,7 @@ mod tests {
     #[test]
     fn skinning_rotates_about_joints_down_the_hierarchy_and_unskinning_inverts_it() {
         let c = arm();
-        let mut rotations = vec![DQuat::IDENTITY; 5];
+        let mut rotations = vec![DQuat::IDENTITY; 7];
         rotations[2] = DQuat::from_rotation_z(0.5);
         rotations[3] = DQuat::from_rotation_z(-0.3);
         let (posed, m) = posed_character(&c, &rotations).unwrap();
@@ -182,7 +201,7 @@ mod tests {
     #[test]
     fn a_t_posed_target_is_reposed_to_the_source_arms() {
         let source = arm();
-        let mut rotations = vec![DQuat::IDENTITY; 5];
+        let mut rotations = vec![DQuat::IDENTITY; 7];
         rotations[2] = DQuat::from_rotation_z(0.785);
         let (t_posed, _) = posed_character(&source, &rotations).unwrap();
         assert!(match_rest_pose(&source, &source, &HumanoidMap::default()).is_none(), "same pose: nothing to do");
@@ -190,6 +209,20 @@ mod tests {
         assert!((change.upper_arm_degrees.0 - 45.0).abs() < 0.1, "{:?}", change.upper_arm_degrees);
         for (a, b) in reposed.skeleton.joints.iter().zip(&source.skeleton.joints) {
             assert!(a.position.distance(b.position) < 1e-5, "{}: {:?} vs {:?}", a.name, a.position, b.position);
+        }
+        // Turned as a whole (a VRM 0.x avatar faces −Z), the same pose is not re-posed; the
+        // T-pose still is, in the turned frame.
+        let turn = DMat4::from_rotation_y(std::f64::consts::PI);
+        let turned = |c: &Character| {
+            let mut c = c.clone();
+            c.body.positions = c.body.positions.iter().map(|p| turn.transform_point3(p.as_dvec3()).as_vec3()).collect();
+            c.skeleton.joints.iter_mut().for_each(|j| j.position = turn.transform_point3(j.position.as_dvec3()).as_vec3());
+            c
+        };
+        assert!(match_rest_pose(&source, &turned(&source), &HumanoidMap::default()).is_none());
+        let (reposed, _) = match_rest_pose(&source, &turned(&t_posed), &HumanoidMap::default()).expect("45° apart");
+        for (a, b) in reposed.skeleton.joints.iter().zip(&turned(&source).skeleton.joints) {
+            assert!(a.position.distance(b.position) < 1e-5, "turned {}: {:?} vs {:?}", a.name, a.position, b.position);
         }
     }
 }
