@@ -200,7 +200,9 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
     // the seam and at most 6 mm.
     let worst_relative = sewn.iter().map(|s| s.mismatch / s.lengths.0.max(s.lengths.1).max(1e-9)).fold(0.0, f64::max);
     assert!(!sewn.is_empty(), "{file}/{name}: no sewn seams");
-    assert!(worst_mismatch <= 0.006 && worst_relative <= 0.02, "{file}/{name}: seam sides differ by {worst_mismatch} m ({:.2} %)", worst_relative * 100.0);
+    let worst_seam = sewn.iter().max_by(|a, b| (a.mismatch / a.lengths.0.max(a.lengths.1)).total_cmp(&(b.mismatch / b.lengths.0.max(b.lengths.1))));
+    let worst_panels = worst_seam.map(|s| (panel_names[s.panels.0 as usize].clone(), panel_names[s.panels.1 as usize].clone()));
+    assert!(worst_mismatch <= 0.006 && worst_relative <= 0.02, "{file}/{name}: seam sides differ by {worst_mismatch} m ({:.2} %, worst between {worst_panels:?})", worst_relative * 100.0);
 
     // Mirror symmetry x → −x within 1 mm (hash grid of 2 mm cells).
     let cell = 0.002;
@@ -245,6 +247,7 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
     // is nearest to the feet).
     let axis_z = positions.iter().map(|p| p.z).sum::<f64>() / positions.len() as f64;
     let mut inward = 0;
+    let mut inward_at = Vec::new();
     for t in triangles {
         let p = t.map(|v| positions[v as usize]);
         let n = (p[1] - p[0]).cross(p[2] - p[0]);
@@ -254,9 +257,10 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
         let away = if skin.distance(centroid) <= 0.10 { n.dot(centroid - skin) } else { n.dot(radial) };
         if away <= 0.0 {
             inward += 1;
+            inward_at.push((panel_names[panel_of_vertex[t[0] as usize]].clone(), (centroid * 1e3).round() / 1e3));
         }
     }
-    assert_eq!(inward, 0, "{file}/{name}: triangles facing the body");
+    assert_eq!(inward, 0, "{file}/{name}: triangles facing the body (panel, centroid): {inward_at:?}");
 
     // Tight where the design says, loose at the hem.
     let design = &extras["design"];

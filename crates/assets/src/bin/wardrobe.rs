@@ -9,8 +9,9 @@
 //! cargo run --release -p regrade-assets --bin wardrobe -- --body public/characters/woman.glb --out public/garments
 //! ```
 //!
-//! `--experimental-t-shirt` also writes the unfinished t-shirt (its sleeves form a shelf
-//! under the arms, so it is not shipped).
+//! `--experimental-t-shirt` also writes the unfinished t-shirt (armholes at the arm root,
+//! two-piece short sleeves, wide shoulder yokes; not shipped: the flattened front and yoke
+//! sides of its yoke seam still differ by 2.1 %, above the test's 2 %).
 //!
 //! Pipeline per layer: horizontal convex body sections read as radial functions around a
 //! vertical axis (`section`) → the design's ease and flare profile (`profile`) on a
@@ -64,7 +65,7 @@ use error::WardrobeError;
 struct Arguments {
     body: PathBuf,
     out: PathBuf,
-    /// Also build the unfinished t-shirt (its sleeves make a shelf under the arms: not shipped).
+    /// Also build the unfinished t-shirt (its yoke seam's sides differ by 2.1 %: not shipped).
     experimental: bool,
 }
 

@@ -21,6 +21,7 @@ const CONVERGE_ROWS: usize = 7;
 const SLEEVE_KEY: usize = 5_000_000;
 const EASE: f64 = 0.012;
 const HEM_FRACTION: f64 = 0.6;
+const BLEND_ROWS: f64 = 3.0;
 
 fn smoothstep(x: f64) -> f64 {
     let x = x.clamp(0.0, 1.0);
@@ -125,7 +126,9 @@ pub fn sleeve(
                     h
                 }
             };
-            let w = smoothstep((tau - tau0) / 0.05);
+            // Angles and radii blend to the arm's within 5 cm along the bone, and within the
+            // first rows whatever the τ step (the underarm leaves the torso side at once).
+            let w = smoothstep((tau - tau0) / 0.05).max(smoothstep(r as f64 / BLEND_ROWS));
             let psi = psi_top[c] + (psi_even[c] - psi_top[c]) * w;
             let target = radial(&hull, DVec2::ZERO, psi).map_or(r0, |s| s + EASE);
             let mut rad = r0 + (target - r0) * w;

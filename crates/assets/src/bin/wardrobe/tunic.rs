@@ -23,8 +23,11 @@ use crate::profile::{build, Profile};
 use crate::seams::{derive, Seam};
 use crate::section::{convex_hull, radial};
 
-/// Strap rows over the shoulder (front half + back half).
+/// Strap rows over the shoulder (front half + back half): the tunic's narrow straps, the
+/// t-shirt's wide yokes (their outer columns are close together: shorter rows keep the
+/// triangles well shaped).
 const STRAP_ROWS: usize = 32;
+const YOKE_ROWS: usize = 40;
 /// Weld-key rows of strap vertices (far from any tube row).
 const STRAP_KEY: usize = 1_000_000;
 
@@ -61,14 +64,16 @@ fn top(body: &Body, sleeves: bool) -> Result<Garment, WardrobeError> {
     let id = if sleeves { "t-shirt" } else { "tunic" };
     let l = body.levels;
     let n = 128;
-    let top = l.armpit - if sleeves { 0.03 } else { 0.018 };
-    let hem = l.hip - if sleeves { 0.03 } else { 0.05 };
+    // The t-shirt's armhole bottom is just under the armpit crease (its sleeve's underside
+    // then runs along the arm, no shelf); the tunic's armhole is open.
+    let top = l.armpit - if sleeves { 0.006 } else { 0.018 };
+    let hem = if sleeves { l.hip + 0.02 } else { l.hip - 0.05 };
     let profile = Profile {
         breaks: vec![top, hem],
         step: 0.012,
         columns: n,
         ease: if sleeves {
-            vec![(top, 0.008), (l.bust, 0.012), (l.waist, 0.02), (l.hip, 0.02)]
+            vec![(top, 0.005), (l.bust, 0.012), (l.waist, 0.02), (l.hip, 0.02)]
         } else {
             vec![(top, 0.008), (l.bust, 0.02), (l.waist, 0.035), (l.hip, 0.035)]
         },
@@ -87,13 +92,17 @@ fn top(body: &Body, sleeves: bool) -> Result<Garment, WardrobeError> {
     let mut seams: Vec<Seam> = derive(&cuts, n, &|_| "seam".into());
 
     // Her left strap: front columns whose top-edge vertex lies between neck and shoulder.
-    let outer = if sleeves { 0.132 } else { 0.125 };
-    let strap_columns: Vec<usize> = (1..n / 4).filter(|&j| (0.065..=outer).contains(&tube.position(0, j).x)).collect();
+    let strap_columns: Vec<usize> = if sleeves {
+        (1..n / 4 - 6).filter(|&j| tube.position(0, j).x >= 0.065).collect()
+    } else {
+        (1..n / 4).filter(|&j| (0.065..=0.125).contains(&tube.position(0, j).x)).collect()
+    };
     if strap_columns.len() < 3 {
         return Err(WardrobeError::Design { garment: id.into(), reason: "no room for shoulder straps".into() });
     }
     let shoulder_top = l.armpit + 0.25;
-    let mut grid: Vec<Vec<DVec3>> = vec![Vec::new(); STRAP_ROWS + 1];
+    let strap_rows = if sleeves { YOKE_ROWS } else { STRAP_ROWS };
+    let mut grid: Vec<Vec<DVec3>> = vec![Vec::new(); strap_rows + 1];
     for &j in &strap_columns {
         let (front, back) = (tube.position(0, j), tube.position(0, n / 2 - j));
         let c = 0.5 * (front + back);
@@ -104,9 +113,9 @@ fn top(body: &Body, sleeves: bool) -> Result<Garment, WardrobeError> {
         points.push(DVec2::new(-half, 0.0));
         let hull = convex_hull(points);
         for (i, row) in grid.iter_mut().enumerate() {
-            let phi = std::f64::consts::PI * i as f64 / STRAP_ROWS as f64;
+            let phi = std::f64::consts::PI * i as f64 / strap_rows as f64;
             let at = |r: f64| c + (u * phi.cos() + DVec3::Y * phi.sin()) * r;
-            if i == 0 || i == STRAP_ROWS {
+            if i == 0 || i == strap_rows {
                 row.push(if i == 0 { front } else { back });
                 continue;
             }
@@ -122,7 +131,7 @@ fn top(body: &Body, sleeves: bool) -> Result<Garment, WardrobeError> {
             row.push(at(r));
         }
     }
-    let half = STRAP_ROWS / 2;
+    let half = strap_rows / 2;
     let mut extra = Vec::new();
     let (mut sleeve_names, mut sleeve_panels): (Vec<String>, Vec<GridPanel>) = (Vec::new(), Vec::new());
     for side in 0..2 {
@@ -133,13 +142,13 @@ fn top(body: &Body, sleeves: bool) -> Result<Garment, WardrobeError> {
         let key = |i: usize, k: usize| {
             if i == 0 {
                 (0, front_column(strap_columns[k]))
-            } else if i == STRAP_ROWS {
+            } else if i == strap_rows {
                 (0, back_column(strap_columns[k]))
             } else {
                 (STRAP_KEY + side * 1000 + i, k)
             }
         };
-        for (part, range) in [("front", 0..=half), ("back", half..=STRAP_ROWS)] {
+        for (part, range) in [("front", 0..=half), ("back", half..=strap_rows)] {
             let points: Vec<Vec<DVec3>> = range.clone().map(|i| grid[i].iter().map(|&p| mirror(p)).collect()).collect();
             let keys: Vec<Vec<(usize, usize)>> = range.clone().map(|i| (0..strap_columns.len()).map(|k| key(i, k)).collect()).collect();
             // Orientation: the first triangle's normal must point away from the strap's centre line.
@@ -162,7 +171,7 @@ fn top(body: &Body, sleeves: bool) -> Result<Garment, WardrobeError> {
             for j in (j_last..=n / 4).rev() {
                 armhole.push((mirror(tube.position(0, j)), (0, front_column(j))));
             }
-            for i in 1..STRAP_ROWS {
+            for i in 1..strap_rows {
                 armhole.push((mirror(grid[i][k_last]), key(i, k_last)));
             }
             for j in (n / 4..=n / 2 - j_last).rev() {
@@ -172,13 +181,24 @@ fn top(body: &Body, sleeves: bool) -> Result<Garment, WardrobeError> {
                 let p = body.joints.get(&format!("{name}_l")).copied().unwrap_or(DVec3::ZERO);
                 mirror(p)
             };
-            let panel = crate::sleeve::sleeve(body, &armhole, arm("upperarm"), arm("lowerarm"), side, &format!("{label}-sleeve"))?;
-            sleeve_names.push(panel.name.clone());
-            seams.push(Seam { name: format!("{label} front armhole seam"), panels: [panel.name.clone(), "front".into()] });
-            seams.push(Seam { name: format!("{label} front sleeve cap seam"), panels: [panel.name.clone(), format!("{label}-strap-front")] });
-            seams.push(Seam { name: format!("{label} back sleeve cap seam"), panels: [panel.name.clone(), format!("{label}-strap-back")] });
-            seams.push(Seam { name: format!("{label} back armhole seam"), panels: [panel.name.clone(), back_panel.into()] });
-            sleeve_panels.push(panel);
+            let sleeve = crate::sleeve::sleeve(body, &armhole, arm("upperarm"), arm("lowerarm"), side, &format!("{label}-sleeve"))?;
+            // Two pieces, cut over the shoulder point (the shoulder seam's end) and under
+            // the arm: each half is close to developable (L² stretch ≤ 1.01).
+            let over_shoulder = n / 4 - j_last + half;
+            let halves = [("front", 0..=over_shoulder), ("back", over_shoulder..=armhole.len() - 1)].map(|(part, range)| GridPanel {
+                name: format!("{label}-sleeve-{part}"),
+                points: sleeve.points.iter().map(|row| row[range.clone()].to_vec()).collect(),
+                keys: sleeve.keys.iter().map(|row| row[range.clone()].to_vec()).collect(),
+                flip: sleeve.flip,
+            });
+            let [front_half, back_half] = [halves[0].name.clone(), halves[1].name.clone()];
+            seams.push(Seam { name: format!("{label} front armhole seam"), panels: [front_half.clone(), "front".into()] });
+            seams.push(Seam { name: format!("{label} front sleeve cap seam"), panels: [front_half.clone(), format!("{label}-strap-front")] });
+            seams.push(Seam { name: format!("{label} sleeve seam"), panels: [front_half.clone(), back_half.clone()] });
+            seams.push(Seam { name: format!("{label} back sleeve cap seam"), panels: [back_half.clone(), format!("{label}-strap-back")] });
+            seams.push(Seam { name: format!("{label} back armhole seam"), panels: [back_half.clone(), back_panel.into()] });
+            sleeve_names.extend([front_half, back_half]);
+            sleeve_panels.extend(halves);
         }
         seams.push(Seam { name: format!("{label} front strap seam"), panels: [format!("{label}-strap-front"), "front".into()] });
         seams.push(Seam { name: format!("{label} shoulder seam"), panels: [format!("{label}-strap-front"), format!("{label}-strap-back")] });
