@@ -220,7 +220,9 @@ fn check_bounds(root: &Value, bin: Option<&[u8]>) -> Result<(), FormatError> {
     let mut buffer_lengths = Vec::with_capacity(buffers.len());
     for (i, buffer) in buffers.iter().enumerate() {
         let declared = integer(buffer, "byteLength", 0, &format!("buffer {i}"))?;
-        if let Some(present) = present_buffer_bytes(buffer, if i == 0 { bin } else { None }) {
+        // A meshopt fallback buffer has no data by design (the reader reports the extension).
+        let fallback = buffer.pointer("/extensions/EXT_meshopt_compression/fallback").and_then(Value::as_bool) == Some(true);
+        if let Some(present) = present_buffer_bytes(buffer, if i == 0 { bin } else { None }).filter(|_| !fallback) {
             if present < declared {
                 return Err(bad(format!("buffer {i} declares {declared} bytes, the file holds {present}")));
             }
@@ -369,4 +371,21 @@ pub fn read_gltf_checked(bytes: &[u8], limits: &Limits) -> Result<crate::GltfSce
 pub fn read_character_checked(bytes: &[u8], limits: &Limits) -> Result<crate::DressedCharacter, FormatError> {
     check_gltf(bytes, limits)?;
     crate::read_character(bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gltf(buffers: &str) -> Vec<u8> {
+        format!(r#"{{"asset": {{"version": "2.0"}}, "buffers": [{{"byteLength": 4, "uri": "data:application/octet-stream;base64,AAAAAA=="}}, {buffers}]}}"#).into_bytes()
+    }
+
+    #[test]
+    fn a_meshopt_fallback_buffer_needs_no_data_but_another_buffer_does() {
+        let fallback = gltf(r#"{"byteLength": 100, "extensions": {"EXT_meshopt_compression": {"fallback": true}}}"#);
+        assert!(check_gltf(&fallback, &Limits::default()).is_ok());
+        let missing = gltf(r#"{"byteLength": 100}"#);
+        assert_eq!(check_gltf(&missing, &Limits::default()).map_err(|e| e.code()), Err("bad_gltf"));
+    }
 }
