@@ -1,15 +1,16 @@
 #!/usr/bin/env node
-// `npm run bench [-- --garments a,b --targets x,y --skip-cg --skip-refactor --skip-wasm]`: not a test. For
-// each shipped garment × target it runs, in this one process run and on this machine:
+// `npm run bench [-- --garments a,b --targets x,y --skip-cg --skip-refactor --skip-wasm]`:
+// not a test. For each shipped garment × target it runs, in this one process run and on this machine:
 //   - the native `regrade` (release build) with the sparse Cholesky solver (low-rank updates
 //     on, the default), with it refactorising on every change (`low_rank_max_dofs: 0`), and
 //     with CG;
 //   - the same transfer through the wasm core in node (the API users call);
 // and prints a table like the paper's Table 1 (triangles, total and init time, iterations,
 // collisions) with the paper's own figures beside it, the CG/Cholesky and wasm/native time
-// ratios, and the peak wasm memory. Each measurement follows one warm-up run of the same job.
+// ratios (wall clock, and CPU time where GNU time is present), and the peak wasm memory.
+// Each measurement follows one warm-up run of the same job.
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -50,10 +51,17 @@ const work = mkdtempSync(join(tmpdir(), 'regrade-bench-'));
 function native(garment, target, solver, options = {}) {
   const report = join(work, 'report.json');
   const argv = ['transfer', '--quiet', '--source', `public/${source.file}`, '--target', `public/${target.file}`, '--garment', `public/${garment.file}`, '--out', join(work, 'out.glb'), '--report', report, '--solver', solver, '--options', JSON.stringify({ baselines: false, ...options })];
+  // CPU seconds of the child through GNU time when present (robust on a loaded machine).
+  const timed = existsSync('/usr/bin/time');
   const once = () => {
-    const result = spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
+    const result = timed
+      ? spawnSync('/usr/bin/time', ['-f', 'cpu %U %S', regrade, ...argv], { cwd: root, encoding: 'utf8' })
+      : spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
     if (result.status !== 0) throw new Error(`regrade failed: ${result.stderr}`);
-    return JSON.parse(readFileSync(report, 'utf8'));
+    const parsed = JSON.parse(readFileSync(report, 'utf8'));
+    const cpu = /cpu ([\d.]+) ([\d.]+)/.exec(result.stderr);
+    parsed.cpu_s = cpu ? Number(cpu[1]) + Number(cpu[2]) : undefined;
+    return parsed;
   };
   once(); // warm-up: page cache, allocator
   return once();
@@ -69,14 +77,16 @@ async function wasm(garment, target) {
   const request = { source: file(source.file), target: file(target.file), garments: [file(garment.file)], options: { baselines: false } };
   await transferGarment(request); // warm-up: compiles the module
   const started = performance.now();
+  const cpu = process.cpuUsage();
   const { report } = await transferGarment(request);
-  return { ms: performance.now() - started, report };
+  const used = process.cpuUsage(cpu);
+  return { ms: performance.now() - started, cpu_s: (used.user + used.system) / 1e6, report };
 }
 
 const rows = [];
 const fmt = (x, d = 0) => (x === undefined || x === null ? '–' : Number(x).toFixed(d));
 console.log(`\nRegrade benchmark: source ${source.id}; ${garments.length} garments × ${targets.length} targets; machine: ${process.arch}, node ${process.version}\n`);
-const header = '| garment | target | triangles | native total ms | init ms | iterations | collisions | inside | factorisations | refactorising ms | low-rank speed-up | CG ms | CG/Cholesky | wasm ms | wasm/native | paper (Table 1) |';
+const header = '| garment | target | triangles | native total ms | init ms | iterations | collisions | inside | factorisations | refactorising ms | low-rank speed-up | CG ms | CG/Cholesky | wasm ms | wasm/native | wasm/native CPU | paper (Table 1) |';
 console.log(header);
 console.log(header.replace(/[^|]/g, '-'));
 for (const garment of garments) {
@@ -101,16 +111,19 @@ for (const garment of garments) {
       refactor: refactor?.timings_ms.total,
       cg: cg?.timings_ms.total,
       wasm: w?.ms,
+      cpuRatio: w?.cpu_s && cholesky.cpu_s ? w.cpu_s / cholesky.cpu_s : undefined,
     };
     rows.push(row);
     console.log(
-      `| ${row.garment} | ${row.target} | ${row.triangles} | ${fmt(total)} | ${fmt(row.init)} | ${row.iterations} | ${row.collisions} | ${row.inside} | ${row.factorisations} | ${fmt(row.refactor)} | ${row.refactor ? fmt(row.refactor / total, 2) : '–'} | ${fmt(row.cg)} | ${row.cg ? fmt(row.cg / total, 2) : '–'} | ${fmt(row.wasm)} | ${row.wasm ? fmt(row.wasm / total, 2) : '–'} | ${paper[`${garment.id}:${target.id}`] ?? ''} |`,
+      `| ${row.garment} | ${row.target} | ${row.triangles} | ${fmt(total)} | ${fmt(row.init)} | ${row.iterations} | ${row.collisions} | ${row.inside} | ${row.factorisations} | ${fmt(row.refactor)} | ${row.refactor ? fmt(row.refactor / total, 2) : '–'} | ${fmt(row.cg)} | ${row.cg ? fmt(row.cg / total, 2) : '–'} | ${fmt(row.wasm)} | ${row.wasm ? fmt(row.wasm / total, 2) : '–'} | ${fmt(row.cpuRatio, 2)} | ${paper[`${garment.id}:${target.id}`] ?? ''} |`,
     );
   }
 }
 if (!args.includes('--skip-wasm')) console.log(`\npeak wasm memory over the run: ${(wasmMemoryBytes() / 2 ** 20).toFixed(1)} MiB`);
 const ratios = rows.filter((r) => r.wasm).map((r) => r.wasm / r.total);
 if (ratios.length) console.log(`wasm/native time ratio: median ${fmt(ratios.sort((a, b) => a - b)[Math.floor(ratios.length / 2)], 2)}, max ${fmt(Math.max(...ratios), 2)}`);
+const cpuRatios = rows.filter((r) => r.cpuRatio).map((r) => r.cpuRatio);
+if (cpuRatios.length) console.log(`wasm/native CPU-time ratio (the job's process time; wasm includes V8's compile threads): median ${fmt(cpuRatios.sort((a, b) => a - b)[Math.floor(cpuRatios.length / 2)], 2)}, max ${fmt(Math.max(...cpuRatios), 2)}`);
 const cgRatios = rows.filter((r) => r.cg).map((r) => r.cg / r.total);
 if (cgRatios.length) console.log(`CG/Cholesky time ratio: median ${fmt(cgRatios.sort((a, b) => a - b)[Math.floor(cgRatios.length / 2)], 2)}`);
 const lowRank = rows.filter((r) => r.refactor).map((r) => r.refactor / r.total);
