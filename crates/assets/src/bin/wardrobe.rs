@@ -10,8 +10,9 @@
 //! ```
 //!
 //! `--experimental-t-shirt` also writes the unfinished t-shirt (armholes at the arm root,
-//! two-piece short sleeves, wide shoulder yokes; not shipped: the flattened front and yoke
-//! sides of its yoke seam still differ by 2.1 %, above the test's 2 %).
+//! two-piece short sleeves, one front panel over the shoulders, back yokes; not shipped:
+//! 26 of its 14240 triangles, in the sleeves' first row under the arm and at the front of
+//! the cap, still face the nearest skin).
 //!
 //! Pipeline per layer: horizontal convex body sections read as radial functions around a
 //! vertical axis (`section`) → the design's ease and flare profile (`profile`) on a
@@ -65,7 +66,7 @@ use error::WardrobeError;
 struct Arguments {
     body: PathBuf,
     out: PathBuf,
-    /// Also build the unfinished t-shirt (its yoke seam's sides differ by 2.1 %: not shipped).
+    /// Also build the unfinished t-shirt (26 triangles at its armholes face the skin: not shipped).
     experimental: bool,
 }
 

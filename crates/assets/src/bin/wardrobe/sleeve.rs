@@ -22,6 +22,8 @@ const SLEEVE_KEY: usize = 5_000_000;
 const EASE: f64 = 0.012;
 const HEM_FRACTION: f64 = 0.6;
 const BLEND_ROWS: f64 = 3.0;
+const ARMHOLE_EASE: f64 = 0.003;
+const EASE_LENGTH: f64 = 0.04;
 
 fn smoothstep(x: f64) -> f64 {
     let x = x.clamp(0.0, 1.0);
@@ -130,7 +132,10 @@ pub fn sleeve(
             // first rows whatever the τ step (the underarm leaves the torso side at once).
             let w = smoothstep((tau - tau0) / 0.05).max(smoothstep(r as f64 / BLEND_ROWS));
             let psi = psi_top[c] + (psi_even[c] - psi_top[c]) * w;
-            let target = radial(&hull, DVec2::ZERO, psi).map_or(r0, |s| s + EASE);
+            // Close to the arm at the armhole (as close as the body is to the torso side, so
+            // the underarm turns around the crease), full ease 4 cm down the sleeve.
+            let ease = ARMHOLE_EASE + (EASE - ARMHOLE_EASE) * smoothstep((tau - tau_near) / EASE_LENGTH);
+            let target = radial(&hull, DVec2::ZERO, psi).map_or(r0, |s| s + ease);
             let mut rad = r0 + (target - r0) * w;
             let at = |rad: f64| {
                 let d = direction(psi);

@@ -193,41 +193,58 @@ fn top(body: &Body, sleeves: bool) -> Result<Garment, WardrobeError> {
             });
             let [front_half, back_half] = [halves[0].name.clone(), halves[1].name.clone()];
             seams.push(Seam { name: format!("{label} front armhole seam"), panels: [front_half.clone(), "front".into()] });
-            seams.push(Seam { name: format!("{label} front sleeve cap seam"), panels: [front_half.clone(), format!("{label}-strap-front")] });
             seams.push(Seam { name: format!("{label} sleeve seam"), panels: [front_half.clone(), back_half.clone()] });
             seams.push(Seam { name: format!("{label} back sleeve cap seam"), panels: [back_half.clone(), format!("{label}-strap-back")] });
             seams.push(Seam { name: format!("{label} back armhole seam"), panels: [back_half.clone(), back_panel.into()] });
             sleeve_names.extend([front_half, back_half]);
             sleeve_panels.extend(halves);
         }
-        seams.push(Seam { name: format!("{label} front strap seam"), panels: [format!("{label}-strap-front"), "front".into()] });
-        seams.push(Seam { name: format!("{label} shoulder seam"), panels: [format!("{label}-strap-front"), format!("{label}-strap-back")] });
+        if sleeves {
+            seams.push(Seam { name: format!("{label} shoulder seam"), panels: ["front".into(), format!("{label}-strap-back")] });
+        } else {
+            seams.push(Seam { name: format!("{label} front strap seam"), panels: [format!("{label}-strap-front"), "front".into()] });
+            seams.push(Seam { name: format!("{label} shoulder seam"), panels: [format!("{label}-strap-front"), format!("{label}-strap-back")] });
+        }
         seams.push(Seam { name: format!("{label} back strap seam"), panels: [format!("{label}-strap-back"), back_panel.into()] });
     }
-    let straps: Vec<String> = extra.iter().map(|p| p.name.clone()).collect();
     if sleeves {
+        // One front panel from the hem over the shoulders (no yoke seam): the tube's front
+        // columns joined with both front yokes at their shared top-edge vertices.
+        let front = &cuts[0];
+        let grid = GridPanel {
+            name: "front".into(),
+            points: (front.first_row..=front.last_row).map(|r| (front.first_column..=front.last_column).map(|c| tube.position(r, c)).collect()).collect(),
+            keys: (front.first_row..=front.last_row).map(|r| (front.first_column..=front.last_column).map(|c| (r, c % n)).collect()).collect(),
+            flip: false,
+        };
+        let (yokes, backs): (Vec<GridPanel>, Vec<GridPanel>) = extra.into_iter().partition(|p| p.name.ends_with("-front"));
+        let mut joined = vec![("front".to_owned(), std::iter::once(grid).chain(yokes).collect::<Vec<_>>())];
+        joined.extend(sleeve_panels.into_iter().map(|p| (p.name.clone(), vec![p])));
+        let mut tight: Vec<String> = vec!["front".into()];
+        tight.extend(backs.iter().map(|p| p.name.clone()));
         return Ok(Garment {
             id: id.into(),
             name: "T-shirt: front, two back panels, shoulder yokes, short set-in sleeves".into(),
             layers: vec![Layer {
                 name: id.into(),
                 tube,
-                cuts,
+                cuts: cuts[1..].to_vec(),
                 seams,
                 material: ("heather grey jersey".into(), [0.55, 0.56, 0.58, 1.0]),
-                extra_panels: extra,
-                joined_panels: sleeve_panels.into_iter().map(|p| (p.name.clone(), vec![p])).collect(),
+                extra_panels: backs,
+                joined_panels: joined,
                 design: json!({
                     "hem_height_m": hem,
                     "hem_reference": "hip",
                     "neckline": "scoop, between the yokes",
                     "sleeves": sleeve_names,
-                    "tight": [{ "panels": straps, "height_range_m": [l.armpit + 0.10, shoulder_top], "max_offset_m": 0.02, "median_offset_max_m": 0.012 }],
+                    "tight": [{ "panels": tight, "height_range_m": [l.armpit + 0.10, shoulder_top], "max_offset_m": 0.02, "median_offset_max_m": 0.012 }],
                     "loose": [{ "panels": ["front", "back-left", "back-right"], "median_offset_min_m": 0.01 }],
                 }),
             }],
         });
     }
+    let straps: Vec<String> = extra.iter().map(|p| p.name.clone()).collect();
     let design = json!({
         "hem_height_m": hem,
         "hem_reference": "hip",
