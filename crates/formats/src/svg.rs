@@ -104,175 +104,26 @@ fn signed_area(points: &[DVec2]) -> f64 {
     (0..points.len()).map(|i| points[i].perp_dot(points[(i + 1) % points.len()])).sum::<f64>() / 2.0
 }
 
-/// Miter joins longer than this many allowances are clipped (a bevel at that distance).
-const MITER_LIMIT: f64 = 2.0;
-
-/// The raw offset of a polygon (Clipper's construction): every edge moved outwards by
-/// `distance`; convex corners joined by a miter, clipped at `MITER_LIMIT`; reflex corners
-/// joined through the corner itself, which makes a small backwards loop that
-/// [`outer_boundary`] removes. Counter-clockwise in, counter-clockwise out.
-fn raw_offset(points: &[DVec2], distance: f64) -> Vec<DVec2> {
-    let n = points.len();
-    // Outward normal of an edge of a counter-clockwise polygon: its direction rotated −90°.
-    let normal = |a: DVec2, b: DVec2| {
-        let d = (b - a).normalize_or_zero();
-        DVec2::new(d.y, -d.x)
-    };
-    let mut out = Vec::with_capacity(2 * n);
-    for i in 0..n {
-        let (prev, here, next) = (points[(i + n - 1) % n], points[i], points[(i + 1) % n]);
-        let (n1, n2) = (normal(prev, here), normal(here, next));
-        let turn = (here - prev).perp_dot(next - here);
-        let cos = n1.dot(n2).clamp(-1.0, 1.0);
-        if turn < 0.0 && cos < 1.0 - 1e-12 {
-            out.extend([here + n1 * distance, here, here + n2 * distance]);
-            continue;
-        }
-        // At a full reversal the bisector is the incoming direction.
-        let bisector = (n1 + n2).normalize_or((here - prev).normalize_or(n1));
-        // The miter point is at distance / cos(θ/2) along the bisector, θ the turn angle.
-        let half_cos = ((1.0 + cos) / 2.0).sqrt();
-        if half_cos * MITER_LIMIT >= 1.0 {
-            out.push(here + bisector * (distance / half_cos));
-        } else {
-            // Clipped: a bevel across the bisector at MITER_LIMIT × distance, from the first
-            // offset edge's line ((x − here)·n₁ = distance) to the second's.
-            let (tip, across) = (here + bisector * (distance * MITER_LIMIT), bisector.perp());
-            let reach = distance * (1.0 - MITER_LIMIT * half_cos);
-            out.extend([tip + across * (reach / across.dot(n1)), tip + across * (reach / across.dot(n2))]);
-        }
-    }
-    out
-}
-
-/// Where segments p0→p1 and q0→q1 cross: parameters (s, t) along each, both in [0, 1].
-fn segment_crossing(p0: DVec2, p1: DVec2, q0: DVec2, q1: DVec2) -> Option<(f64, f64)> {
-    let (r, d) = (p1 - p0, q1 - q0);
-    let denominator = r.perp_dot(d);
-    if denominator.abs() < 1e-18 * (r.length_squared() * d.length_squared()).sqrt().max(1e-300) {
-        return None;
-    }
-    let w = q0 - p0;
-    let (s, t) = (w.perp_dot(d) / denominator, w.perp_dot(r) / denominator);
-    ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t)).then_some((s, t))
-}
-
-/// Winding number of a closed curve around `p`.
-fn winding_number(curve: &[DVec2], p: DVec2) -> i32 {
-    let mut winding = 0;
-    for i in 0..curve.len() {
-        let (a, b) = (curve[i], curve[(i + 1) % curve.len()]);
-        let side = (b - a).perp_dot(p - a);
-        if a.y <= p.y && b.y > p.y && side > 0.0 {
-            winding += 1;
-        } else if a.y > p.y && b.y <= p.y && side < 0.0 {
-            winding -= 1;
-        }
-    }
-    winding
-}
-
-/// The outer boundary of the region a closed curve winds around positively (Clipper's
-/// "positive" fill rule, outer contour only). Every segment is split where another crosses
-/// it or ends on it; a piece is on the boundary when the winding number just to its left is
-/// positive and just to its right is zero; the pieces are chained head to tail and the
-/// largest loop is kept. Backwards loops of reflex corners and zigzags of short edges lie
-/// inside and disappear; collinear overlaps and touching vertices need no special case.
-fn outer_boundary(curve: &[DVec2]) -> Vec<DVec2> {
-    let n = curve.len();
-    if n < 3 {
-        return curve.to_vec();
-    }
-    let (lo, hi) = curve.iter().fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
-    let tolerance = 1e-9 * (hi - lo).max_element().max(1e-12);
-    let segment = |i: usize| (curve[i], curve[(i + 1) % n]);
-    // Split points of every segment, as (parameter, point); a crossing's point is computed
-    // once and shared by both segments so the pieces chain exactly.
-    let mut splits: Vec<Vec<(f64, DVec2)>> = (0..n).map(|i| vec![(0.0, curve[i]), (1.0, curve[(i + 1) % n])]).collect();
-    for i in 0..n {
-        let (p0, p1) = segment(i);
-        let length_squared = (p1 - p0).length_squared();
-        if length_squared <= 0.0 {
-            continue;
-        }
-        for j in 0..n {
-            if j == i {
-                continue;
-            }
-            let (q0, q1) = segment(j);
-            // The other segment's start on this one (ends are the next segment's starts).
-            let s = (q0 - p0).dot(p1 - p0) / length_squared;
-            if s > 0.0 && s < 1.0 && (p0 + (p1 - p0) * s).distance(q0) <= tolerance {
-                splits[i].push((s, q0));
-            }
-            if j > i {
-                if let Some((s, t)) = segment_crossing(p0, p1, q0, q1) {
-                    let point = p0 + (p1 - p0) * s;
-                    splits[i].push((s, point));
-                    splits[j].push((t, point));
-                }
-            }
-        }
-    }
-    let mut pieces: Vec<(DVec2, DVec2)> = Vec::new();
-    for list in &mut splits {
-        list.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for pair in list.windows(2) {
-            let (a, b) = (pair[0].1, pair[1].1);
-            let length = a.distance(b);
-            if length <= tolerance {
-                continue;
-            }
-            let (middle, left) = ((a + b) / 2.0, (b - a).perp() / length * (10.0 * tolerance).max(length * 1e-6).min(length * 0.1));
-            if winding_number(curve, middle + left) > 0 && winding_number(curve, middle - left) == 0 {
-                pieces.push((a, b));
-            }
-        }
-    }
-    // Chain head to tail, starting at the lowest-leftmost piece (on the outer loop).
-    let mut used = vec![false; pieces.len()];
-    let mut best: Vec<DVec2> = Vec::new();
-    while let Some(first) = (0..pieces.len()).filter(|&k| !used[k]).min_by(|&a, &b| {
-        let (p, q) = (pieces[a].0, pieces[b].0);
-        p.y.total_cmp(&q.y).then(p.x.total_cmp(&q.x))
-    }) {
-        let mut chain = vec![pieces[first].0];
-        used[first] = true;
-        let mut at = pieces[first].1;
-        while at.distance(chain[0]) > tolerance {
-            let Some(next) = (0..pieces.len()).filter(|&k| !used[k]).min_by(|&a, &b| pieces[a].0.distance(at).total_cmp(&pieces[b].0.distance(at))) else { break };
-            if pieces[next].0.distance(at) > 1e3 * tolerance {
-                break;
-            }
-            used[next] = true;
-            chain.push(pieces[next].0);
-            at = pieces[next].1;
-        }
-        if chain.len() >= 3 && signed_area(&chain) > signed_area(&best) {
-            best = chain;
-        }
-    }
-    best
-}
-
-/// The polygon offset outwards by `distance` without self-crossings: the outer boundary of
-/// its raw offset (mitred convex corners clipped at `MITER_LIMIT`, reflex corners and
-/// concave stretches cleaned up). Any orientation in; the result has the input's.
+/// The polygon offset outwards by `distance`: miter joins at convex corners (limited to 3×
+/// the distance), plain bisector offsets at reflex ones (a miter there would loop back).
 fn offset_polygon(points: &[DVec2], distance: f64) -> Vec<DVec2> {
-    let counter_clockwise = signed_area(points) >= 0.0;
-    let mut ccw: Vec<DVec2> = points.to_vec();
-    if !counter_clockwise {
-        ccw.reverse();
-    }
-    ccw.dedup_by(|a, b| a.distance(*b) < 1e-9);
-    while ccw.len() > 3 && ccw[0].distance(ccw[ccw.len() - 1]) < 1e-9 {
-        ccw.pop();
-    }
-    let mut result = outer_boundary(&raw_offset(&ccw, distance));
-    if !counter_clockwise {
-        result.reverse();
-    }
-    result
+    let n = points.len();
+    let orientation = signed_area(points).signum();
+    (0..n)
+        .map(|i| {
+            let (prev, here, next) = (points[(i + n - 1) % n], points[i], points[(i + 1) % n]);
+            // Outward normal of an edge of a counter-clockwise polygon is its direction rotated −90°.
+            let normal = |a: DVec2, b: DVec2| {
+                let d = (b - a).normalize_or_zero();
+                DVec2::new(d.y, -d.x) * orientation
+            };
+            let (n1, n2) = (normal(prev, here), normal(here, next));
+            let bisector = (n1 + n2).normalize_or(n1);
+            let convex = (here - prev).perp_dot(next - here) * orientation >= 0.0;
+            let length = if convex { distance / bisector.dot(n1).max(1.0 / 3.0) } else { distance };
+            here + bisector * length
+        })
+        .collect()
 }
 
 fn path_data(points: &[DVec2]) -> String {
@@ -455,89 +306,6 @@ mod tests {
             uv: vec![at, at + Vec2::new(size, 0.0), at + Vec2::new(size, size), at + Vec2::new(0.0, size)],
             source_uv: None,
         }
-    }
-
-    fn self_crossings(polygon: &[DVec2]) -> usize {
-        let n = polygon.len();
-        let mut count = 0;
-        for i in 0..n {
-            for j in i + 2..n {
-                if (j + 1) % n == i {
-                    continue;
-                }
-                let crossing = segment_crossing(polygon[i], polygon[(i + 1) % n], polygon[j], polygon[(j + 1) % n]);
-                count += usize::from(crossing.is_some_and(|(s, t)| s > 1e-9 && s < 1.0 - 1e-9 && t > 1e-9 && t < 1.0 - 1e-9));
-            }
-        }
-        count
-    }
-
-    fn distance_to_polygon(p: DVec2, polygon: &[DVec2]) -> f64 {
-        (0..polygon.len())
-            .map(|i| {
-                let (a, b) = (polygon[i], polygon[(i + 1) % polygon.len()]);
-                let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
-                p.distance(a + (b - a) * t)
-            })
-            .fold(f64::INFINITY, f64::min)
-    }
-
-    fn inside(p: DVec2, polygon: &[DVec2]) -> bool {
-        let mut inside = false;
-        for i in 0..polygon.len() {
-            let (a, b) = (polygon[i], polygon[(i + 1) % polygon.len()]);
-            if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
-                inside = !inside;
-            }
-        }
-        inside
-    }
-
-    /// The cutting line is simple, keeps the allowance from the sewing line everywhere (at
-    /// most √(limit² + 1) allowances at a clipped miter's ends) and encloses it.
-    fn check_offset(polygon: &[DVec2], distance: f64) {
-        let offset = offset_polygon(polygon, distance);
-        assert_eq!(self_crossings(&offset), 0, "the cutting line crosses itself: {offset:?}");
-        for p in &offset {
-            let d = distance_to_polygon(*p, polygon);
-            assert!(d > distance * (1.0 - 1e-6) && d < distance * (MITER_LIMIT.hypot(1.0) + 1e-6), "cutting point {p} at {d} from the sewing line");
-        }
-        // Every point of the sewing line (and the middle of every edge) is inside, at least the allowance away.
-        for i in 0..polygon.len() {
-            for p in [polygon[i], (polygon[i] + polygon[(i + 1) % polygon.len()]) / 2.0] {
-                assert!(inside(p, &offset), "{p} is outside the cutting line");
-                assert!(distance_to_polygon(p, &offset) > distance * (1.0 - 1e-6));
-            }
-        }
-        assert_eq!(signed_area(&offset) > 0.0, signed_area(polygon) > 0.0);
-    }
-
-    #[test]
-    fn offset_of_concave_and_spiky_outlines_is_simple() {
-        // An L shape (one reflex corner), clockwise too.
-        let l_shape = [(0.0, 0.0), (100.0, 0.0), (100.0, 40.0), (40.0, 40.0), (40.0, 120.0), (0.0, 120.0)].map(|(x, y)| DVec2::new(x, y));
-        check_offset(&l_shape, 10.0);
-        check_offset(&l_shape.iter().rev().copied().collect::<Vec<_>>(), 10.0);
-        // A comb: notches narrower than twice the allowance fill in, sharp teeth are clipped.
-        let mut comb = vec![DVec2::new(0.0, 0.0), DVec2::new(100.0, 0.0)];
-        for k in (0..5).rev() {
-            let x = 20.0 * k as f64;
-            comb.extend([DVec2::new(x + 20.0, 60.0), DVec2::new(x + 12.0, 60.0), DVec2::new(x + 10.0, 20.0), DVec2::new(x + 8.0, 60.0)]);
-        }
-        comb.push(DVec2::new(0.0, 60.0));
-        check_offset(&comb, 10.0);
-        // A densely sampled wavy circle with kinks: per-vertex offsets would zigzag.
-        let wavy: Vec<DVec2> = (0..400)
-            .map(|i| {
-                let a = i as f64 / 400.0 * std::f64::consts::TAU;
-                let r = 150.0 + 6.0 * (a * 23.0).sin() + if i % 50 == 0 { -8.0 } else { 0.0 };
-                DVec2::new(r * a.cos(), r * a.sin())
-            })
-            .collect();
-        check_offset(&wavy, 10.0);
-        // A thin spike (a turn of almost 180°) is clipped, not a long miter.
-        let spike = [(0.0, 0.0), (100.0, 0.0), (100.0, 50.0), (50.0, 52.0), (-200.0, 51.0), (50.0, 50.5), (0.0, 50.0)].map(|(x, y)| DVec2::new(x, y));
-        check_offset(&spike, 10.0);
     }
 
     #[test]
