@@ -6,6 +6,7 @@ use glam::{DVec2, DVec3, Vec2, Vec3};
 
 use super::arap::{refine_arap, ArapOptions};
 use super::charts::panels;
+use super::curvature::max_angle_defect;
 use super::lscm::flatten_lscm;
 use super::seams::{seam_lengths, Seam};
 use super::stretch::{l2_stretch, Stretch};
@@ -52,6 +53,9 @@ pub struct GradedPanel {
     pub source_area: Option<f64>,
     pub source_perimeter: Option<f64>,
     pub arap_iterations: usize,
+    /// The largest angle defect of the 3D panel, radians, and its split vertex
+    /// ([`max_angle_defect`]): curvature the flattening cannot remove.
+    pub angle_defect_max: Option<(f64, u32)>,
 }
 
 /// All graded panels and seams of a garment.
@@ -119,6 +123,7 @@ pub fn grade_patterns(
             panel_of_vertex[v as usize] = index as u32;
         }
         graded.push(GradedPanel {
+            angle_defect_max: max_angle_defect(&p3, &panel.triangles).map(|(d, local)| (d, panel.vertices[local as usize])),
             vertices: panel.vertices,
             triangles: panel.triangles,
             uv: uv.iter().map(|p| p.as_vec2()).collect(),

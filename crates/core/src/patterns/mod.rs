@@ -8,11 +8,13 @@
 //!
 //! Pipeline: [`charts::panels`] → [`lscm::flatten_lscm`] (or the source pattern as the start)
 //! → [`arap::refine_arap`] (stretch-minimising refinement) → [`align::align_rigid`] onto the
-//! source panel → [`stretch::l2_stretch`] and [`seams::seam_lengths`].
+//! source panel → [`stretch::l2_stretch`], [`curvature::max_angle_defect`] (what no
+//! flattening can remove) and [`seams::seam_lengths`].
 
 pub mod align;
 pub mod arap;
 pub mod charts;
+pub mod curvature;
 pub mod grade;
 pub mod lscm;
 pub mod seams;
