@@ -1,6 +1,6 @@
 // Determinism of the wasm core: the same job twice gives byte-identical GLB and SVG and the
 // same report apart from timings; and the wasm result agrees with the native command's within
-// 0.1 mm, positions and patterns, on the tiny fixture job (transfer.test.ts checks the
+// 0.1 mm, positions and the patterns' sewing lines, on the tiny fixture job (transfer.test.ts checks the
 // positions on a shipped job).
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync } from 'node:fs';
@@ -29,7 +29,9 @@ const skirtPositions = (glb: Uint8Array) => {
   const mesh = parsed.json.meshes!.find((m) => m.name === 'skirt')!;
   return readVec3(parsed, mesh.primitives[0].attributes.POSITION);
 };
-const numbers = (svg: string) => Array.from(svg.matchAll(/-?\d+(?:\.\d+)?(?:e-?\d+)?/g), (m) => Number(m[0]));
+/** The numbers of the SVG's sewing lines: the graded panels' outlines, in millimetres. */
+const sewingLines = (svg: string) =>
+  Array.from(svg.matchAll(/class="sewing-line" d="([^"]*)"/g)).flatMap((path) => Array.from(path[1].matchAll(/-?\d+(?:\.\d+)?/g), (m) => Number(m[0])));
 
 describe('determinism (wasm in node)', () => {
   it('gives byte-identical GLB and SVG and the same report on two runs', async () => {
@@ -57,8 +59,11 @@ describe('determinism (wasm in node)', () => {
     let worst = 0;
     for (let i = 0; i < a.length; i++) worst = Math.max(worst, Math.abs(a[i] - b[i]));
     expect(worst).toBeLessThan(1e-4); // metres
-    // The SVG is in millimetres: every coordinate within 0.1.
-    const [na, nb] = [numbers(readFileSync(join(dir, 'out.svg'), 'utf8')), numbers(result.svg!)];
+    // The SVG is in millimetres: every sewing-line coordinate within 0.1. (The cutting line,
+    // an offset outline derived from it, can gain or lose a clipped corner vertex on float
+    // noise, so its vertex lists are not compared one to one.)
+    const [na, nb] = [sewingLines(readFileSync(join(dir, 'out.svg'), 'utf8')), sewingLines(result.svg!)];
+    expect(na.length).toBeGreaterThan(20);
     expect(na.length).toBe(nb.length);
     let worstMm = 0;
     for (let i = 0; i < na.length; i++) worstMm = Math.max(worstMm, Math.abs(na[i] - nb[i]));
