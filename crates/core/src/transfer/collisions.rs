@@ -11,6 +11,14 @@
 //! layer crossing), and the resolved target is p̂ = p̂_b + (h_s + 2ε)·unit(p̃ − p̂_b): 2ε so
 //! a vertex that lands near its new p̂ is not detected again.
 //!
+//! Beyond the paper: a vertex inside another part of the body than its bone's (the ray left
+//! the bone's own lobe and entered another one before p̃, as between the arm and the torso
+//! of a heavy target) goes 2ε out of its closest skin point instead. Going on along the ray
+//! crosses the whole other part: on the tunic onto the fat man, armhole vertices whose
+//! primary bone is the upper arm were sent through the torso to its far side (80 cm away, at
+//! thigh height), and the neighbours held at their current positions by each new tight
+//! triangle dragged the armhole down the torso step after step.
+//!
 //! Active set: after each converged optimisation the `batch_size` (2, for the symmetric
 //! pair) highest colliding vertices get the new p̂, the highest triangle adjacent to each
 //! joins F (fit + strong relative location), and the optimisation is repeated. Constraints
@@ -133,6 +141,7 @@ pub fn test_vertex(
     };
     let mut w = w0;
     let mut w_at_point = w0;
+    let mut exited_before = false;
     let mut exit_beyond: Option<f64> = None;
     let mut reentry_beyond: Option<f64> = None;
     for h in hits.iter().filter(|h| is_body(h)) {
@@ -140,6 +149,7 @@ pub fn test_vertex(
         w += if h.exiting { -1 } else { 1 };
         if hh < d - margin {
             w_at_point = w;
+            exited_before |= h.exiting;
         }
         if hh > d - margin && w <= 0 && exit_beyond.is_none() {
             exit_beyond = Some(hh);
@@ -159,6 +169,14 @@ pub fn test_vertex(
     let layer_collides = layer_h > d - margin;
     if !body_collides && !layer_collides {
         return None;
+    }
+    // Inside another part of the body than the bone's own (the ray left the bone's lobe and
+    // entered this one before p̃): going on along the ray crosses that part, so the vertex
+    // goes to its closest skin point instead (see the module header).
+    if body_collides && exited_before && !layer_collides {
+        if let Some(body) = surface.body {
+            return inside_backstop_at(x, body, surface.body_sign, margin);
+        }
     }
     let mut skin = f64::NEG_INFINITY;
     if body_collides {
@@ -250,6 +268,11 @@ fn inside_backstop(p: DVec3, body: &Bvh, sign: f64, margin: f64) -> Option<DVec3
     if body.winding_number(p, 2.0) * sign <= 0.5 {
         return None;
     }
+    inside_backstop_at(p, body, sign, margin)
+}
+
+/// The closest body point to `p`, pushed 2ε out along its triangle's outward normal.
+fn inside_backstop_at(p: DVec3, body: &Bvh, sign: f64, margin: f64) -> Option<DVec3> {
     let cp = body.closest_point(p)?;
     let [a, b, c] = body.corners(cp.triangle as usize);
     let n = (b - a).cross(c - a).normalize_or_zero() * sign;
@@ -305,6 +328,28 @@ mod tests {
         assert_eq!(found.len(), 1);
         assert_eq!(found[0].vertex, 0);
         assert!(!bvh.contains(found[0].resolved), "resolved outside: {}", found[0].resolved);
+    }
+
+    /// Regression (tunic onto the fat man): a vertex deep inside another body part than its
+    /// bone's lobe goes to the near skin of that part, not along the ray through it.
+    #[test]
+    fn vertex_inside_another_body_part_goes_to_its_near_skin() {
+        let (p, t) = uv_sphere(5.0, 32, 24);
+        let mut positions: Vec<DVec3> = p.iter().map(|q| *q + DVec3::new(-6.0, 0.0, 0.0)).collect();
+        let mut triangles = t.clone();
+        let base = positions.len() as u32;
+        // The "torso": a large sphere beside the "arm".
+        positions.extend(p.iter().map(|q| 4.0 * *q + DVec3::new(21.0, 0.0, 0.0)));
+        triangles.extend(t.iter().map(|tri| tri.map(|i| i + base)));
+        let n = triangles.len();
+        let bvh = Bvh::new(positions, triangles);
+        let bone = DVec3::new(-6.0, 0.0, 0.0);
+        let x = DVec3::new(3.0, 0.5, 0.0); // 2 cm inside the torso's near side (x = 1)
+        let surface = CollisionSurface { bvh: &bvh, body_triangles: n, body: Some(&bvh), body_sign: 1.0, layers: None };
+        let mut hits = Vec::new();
+        let resolved = test_vertex(x, bone, &surface, 0.3, &mut hits).expect("collides");
+        assert!(!bvh.contains(resolved), "resolved outside: {resolved}");
+        assert!(resolved.distance(x) < 3.0, "near skin, not the far side (x = 41): {resolved}");
     }
 
     /// Regression (flamenco tiers on the fat man): an outer-tier vertex behind the middle tier
