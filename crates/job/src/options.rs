@@ -2,7 +2,7 @@
 
 use regrade_core::patterns::{GradeOptions, PatternStart};
 use regrade_core::skeleton::{HumanBone, HumanoidMap};
-use regrade_core::transfer::{CorrespondenceKind, SolverKind, TightThreshold, TransferOptions};
+use regrade_core::transfer::{CorrespondenceKind, ReferenceBlend, SolverKind, TightThreshold, TransferOptions};
 use serde_json::{json, Value};
 
 use crate::{JobError, JobLimits};
@@ -143,6 +143,14 @@ impl JobOptions {
                 "max_collision_steps" => t.collisions.max_steps = number(v, key)?.max(0.0) as usize,
                 "low_rank_max_dofs" => t.low_rank_max_dofs = Some(number(v, key)?.max(0.0) as usize),
                 "level_hem" => t.hem.enabled = boolean(v, key)?,
+                "reference_blend" => {
+                    t.references.blend = match v.as_str() {
+                        Some("scores") => ReferenceBlend::Scores,
+                        Some("pair") => ReferenceBlend::Pair,
+                        _ => return Err(JobError::BadOption("'reference_blend' must be \"scores\" or \"pair\"".into())),
+                    }
+                }
+                "tie_ratio" => t.references.tie_ratio = number(v, key)?.max(1.0),
                 "patterns" => options.patterns = boolean(v, key)?,
                 "pattern_start" => {
                     options.grade.start = match v.as_str() {
@@ -190,6 +198,8 @@ impl JobOptions {
             "max_collision_steps": t.collisions.max_steps,
             "low_rank_max_dofs": t.low_rank_max_dofs.map_or(json!("auto"), |d| json!(d)),
             "level_hem": t.hem.enabled,
+            "reference_blend": match t.references.blend { ReferenceBlend::Scores => "scores", ReferenceBlend::Pair => "pair" },
+            "tie_ratio": t.references.tie_ratio,
             "patterns": self.patterns,
             "pattern_start": match self.grade.start { PatternStart::Source => "source", PatternStart::Lscm => "lscm", PatternStart::Best => "best" },
             "baselines": self.baselines,

@@ -152,11 +152,14 @@ fn every_shipped_pair_runs_and_grades_its_patterns() {
 }
 
 /// The issue's bound (the paper reports 1.0002–1.003). Ignored because it fails on the
-/// current solver: the transferred 3D garment is crumpled on many pairs (interior vertices
-/// with angle defects of 10°–330° where the source panel has under 6°: intrinsic curvature
-/// no flattening can remove), see issue 5's report. Run with `--ignored` to list them.
+/// current solver: the transferred 3D garment is crumpled on some pairs (interior vertices
+/// with angle defects of tens of degrees where the source panel has under 6°: intrinsic
+/// curvature no flattening can remove), see issue 5's report. 19 panels fail (30 before the
+/// score blend of the references and the collision fix of 2026-12-17): worst tunic →
+/// fat-man 1.49, flamenco tier 0 → fat-man 2.49, dress → fat-man 1.06. Run with
+/// `--ignored` to list them.
 #[test]
-#[ignore = "fails while the transfer crumples garments (3D angle defects up to 330°); see issue 5"]
+#[ignore = "19 panels above 1.003 (tunic/flamenco → fat-man 1.49/2.49, dress → fat-man 1.06): crumpled 3D garments; see issue 5"]
 fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
     let mut failures = Vec::new();
     for pair in shipped_pairs() {
@@ -173,10 +176,8 @@ fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
 }
 
 /// The identity transfer keeps the source garment, which is flattenable: its graded
-/// patterns must reach the paper's range. Ignored: the t-shirt (added while this was
-/// written) gives 1.00339 onto the woman herself; not yet looked into.
+/// patterns must reach the paper's range.
 #[test]
-#[ignore = "t-shirt → woman gives 1.00339 (not yet looked into); see issue 5"]
 fn l2_stretch_of_identity_transfers_is_at_most_1_003() {
     let mut failures = Vec::new();
     for pair in shipped_pairs().iter().filter(|p| p.is_identity()) {
@@ -190,11 +191,8 @@ fn l2_stretch_of_identity_transfers_is_at_most_1_003() {
     assert_none("identity L2 stretch > 1.003", failures);
 }
 
-/// Two edges sewn together must have the same length (the issue: within 1 mm). Ignored
-/// for the same reason as the stretch bound: it fails only on pairs whose 3D garment is
-/// crumpled (tunic → fat-man 1.4 mm, tunic → heavy-man 1.2 mm at L2 stretch 13.7 and 4.1).
+/// Two edges sewn together must have the same length (the issue: within 1 mm).
 #[test]
-#[ignore = "fails on the two pairs with the most crumpled 3D garments (tunic on fat-man, heavy-man); see issue 5"]
 fn seam_length_mismatch_is_at_most_1_mm_on_every_pair() {
     let mut failures = Vec::new();
     for pair in shipped_pairs() {
@@ -446,10 +444,10 @@ fn svg_is_xml_at_true_scale_with_panels_apart() {
 }
 
 /// The cutting line (sewing line offset by the seam allowance) must not cross itself.
-/// Ignored: the per-vertex offset crosses itself at corners and short edges on 37 of the
+/// Ignored: the per-vertex offset crosses itself at corners and short edges on 35 of the
 /// pairs' panels; a union-based offset was tried and is not robust yet (see issue 5).
 #[test]
-#[ignore = "the per-vertex cutting-line offset crosses itself at corners (37 failures); see issue 5"]
+#[ignore = "the per-vertex cutting-line offset crosses itself at corners (35 failures); see issue 5"]
 fn cutting_lines_do_not_cross_themselves() {
     let mut failures = Vec::new();
     for pair in shipped_pairs() {
@@ -630,11 +628,8 @@ fn no_garment_vertex_is_inside_the_body() {
     assert_none("penetrations", failures);
 }
 
-/// No vertex of an outer layer behind an inner one (§5.4). Ignored because it fails on one
-/// pair: flamenco → fat-man, tier 2 ends with 6 vertices behind tier 1 (the collision loop
-/// stops with 2 collisions left; 4 before this session's scaling change).
+/// No vertex of an outer layer behind an inner one (§5.4).
 #[test]
-#[ignore = "flamenco → fat-man: 6 vertices of tier 2 behind tier 1 (collision loop stops with 2 left); see issue 4"]
 fn no_garment_vertex_is_behind_an_inner_layer() {
     let mut failures = Vec::new();
     for pair in shipped_pairs() {
@@ -689,10 +684,12 @@ fn normal_deviation_is_below_the_baselines() {
 }
 
 /// Issue 4's bound: below half of proportional scaling on every pair. Ignored because it is
-/// not met: the method reaches 0.28–0.9 of proportional scaling (and 1.0–1.15 on the
-/// pregnant woman); the table of `normal_deviation_is_below_the_baselines` lists every pair.
+/// not met: 30 of the 60 layer-pairs off the pregnant woman meet it, the method reaching
+/// 0.25–0.85 of proportional scaling (and 0.92–1.18 on the pregnant woman, whose garments
+/// proportional scaling already keeps within 1–6°); the table of
+/// `normal_deviation_is_below_the_baselines` lists every pair.
 #[test]
-#[ignore = "not met: 0.28–0.9 of proportional scaling, 1.0–1.15 on the pregnant woman; see issue 4"]
+#[ignore = "not met: 0.25–0.85 of proportional scaling (30 of 60 pairs ≤ 0.5), 0.92–1.18 on the pregnant woman; see issue 4"]
 fn normal_deviation_is_below_half_of_proportional_scaling() {
     let mut failures = Vec::new();
     for pair in shipped_pairs().iter().filter(|p| !p.is_identity()) {

@@ -35,7 +35,7 @@ pub use fit::TightThreshold;
 pub use hem::HemOptions;
 pub use problem::EnergyTerms;
 pub use proportional_scaling::ScalingOptions;
-pub use reference_points::{ReferenceOptions, VertexReferences};
+pub use reference_points::{ReferenceBlend, ReferenceOptions, VertexReferences};
 pub use solver::SolverKind;
 
 use crate::character::{Character, Garment};

@@ -11,13 +11,20 @@
 //!   nearest bone and the segment crosses the *body* exactly once (`single_crossing`); far
 //!   bones whose end happens to be orthogonal otherwise win at hollows. Crossings of inner
 //!   garment layers (§5.4) do not count against that rule but can be p_m.
-//! - Two references are kept when the second-best score is within `tie_ratio` of the best.
-//!   To avoid a jump at that ratio, the second reference fades in continuously: with
-//!   r = s₂/s₁ ∈ [1, tie_ratio], λ(r) = 1 − smoothstep((r − 1)/(tie_ratio − 1)), and the
-//!   weights are w₂ = λ·b(t), w₁ = 1 − w₂, where b(t) is the paper's arctan blend on the
-//!   parameter t of p_g projected on [p_b¹, p_b²], renormalised to span [0, 1]:
-//!   b(t) = (atan(5(t − ½)) + atan(5/2)) / (2 atan(5/2)). b(1 − t) = 1 − b(t), so the weights
-//!   are continuous where best and second best swap (r = 1).
+//! - Several references (`ReferenceBlend::Scores`, the default): every candidate whose score
+//!   ratio to the best, r = s/s₁, is below `tie_ratio` (2) is kept, with weight
+//!   w ∝ λ(r) = 1 − smoothstep((r − 1)/(tie_ratio − 1)), normalised to sum 1. The weights are
+//!   then continuous wherever the scores are. The paper keeps only the best two: where a
+//!   third candidate overtakes the second the reference jumps, and at the symmetry plane,
+//!   where the left and right bones tie and take both places, every change of which pair of
+//!   bones ties is a jump. Measured on the dress and the A-line skirt onto the man
+//!   (proportional scaling, vertices whose angle defect changed by more than 10°): 111 → 44
+//!   and 106 → 31; the method's normal deviation 9.62° → 8.51° and 8.70° → 7.33°.
+//! - `ReferenceBlend::Pair` (the paper's rule, for comparison): the second best fades in
+//!   below `tie_ratio` with λ(r), and the weights are w₂ = λ·b(t), w₁ = 1 − w₂, where b(t) is
+//!   the paper's arctan blend on the parameter t of p_g projected on [p_b¹, p_b²],
+//!   renormalised to span [0, 1]: b(t) = (atan(5(t − ½)) + atan(5/2)) / (2 atan(5/2)).
+//!   b(1 − t) = 1 − b(t), so the weights are continuous where best and second swap (r = 1).
 //! - Fallbacks, so every vertex gets a reference: without a single-crossing candidate any
 //!   crossing is accepted; a vertex inside the body (no crossing at all) references its
 //!   nearest bone and the closest skin point with a negative offset.
@@ -40,16 +47,28 @@ pub struct ReferenceOptions {
     pub candidate_distance_factor: f64,
     /// Require exactly one crossing of the body along [p_b, p_g].
     pub single_crossing: bool,
-    /// Second reference fades in below this score ratio (≥ 1; 1 disables two references).
+    /// Further references fade in below this score ratio to the best (≥ 1; 1 keeps one).
     pub tie_ratio: f64,
+    /// How references within the tie ratio are weighted.
+    pub blend: ReferenceBlend,
     /// k of the arctan blend b(t) ∝ atan(k(t − ½)) (5 in the paper; smaller is smoother).
     pub blend_steepness: f64,
 }
 
 impl Default for ReferenceOptions {
     fn default() -> Self {
-        Self { sigma: 0.1, candidate_distance_factor: 2.0, single_crossing: true, tie_ratio: 1.25, blend_steepness: 5.0 }
+        Self { sigma: 0.1, candidate_distance_factor: 2.0, single_crossing: true, tie_ratio: 2.0, blend: ReferenceBlend::Scores, blend_steepness: 5.0 }
     }
+}
+
+/// The weights of the references of a vertex (see the module header).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReferenceBlend {
+    /// Every candidate within the tie ratio, weighted by its score ratio (the default).
+    Scores,
+    /// The paper's rule: the best and the second best, blended by the arctan of the
+    /// position between their bone points.
+    Pair,
 }
 
 /// One reference pair of a garment vertex.
@@ -101,6 +120,13 @@ pub fn blend_with(t: f64, steepness: f64) -> f64 {
     let k = steepness.max(1e-6);
     let half = (0.5 * k).atan();
     ((k * (t - 0.5)).atan() + half) / (2.0 * half)
+}
+
+/// s / s_best, with a floor so that tight vertices (offsets near 0) do not make tiny
+/// differences look like large ratios.
+fn score_ratio(r: &Reference, best: &Reference) -> f64 {
+    const SCORE_FLOOR: f64 = 1e-3;
+    (r.score + SCORE_FLOOR) / (best.score + SCORE_FLOOR)
 }
 
 fn smoothstep(x: f64) -> f64 {
@@ -175,10 +201,18 @@ pub fn reference_points(
         candidates.sort_by(|a, b| a.score.total_cmp(&b.score));
         let best = candidates[0];
         let mut refs = vec![best];
-        if candidates.len() > 1 && options.tie_ratio > 1.0 {
+        if options.blend == ReferenceBlend::Scores && candidates.len() > 1 && options.tie_ratio > 1.0 {
+            // Every candidate within the tie ratio, weighted by how close its score is to
+            // the best one's: continuous wherever the scores are.
+            let fade = |r: &Reference| 1.0 - smoothstep((score_ratio(r, &best) - 1.0) / (options.tie_ratio - 1.0));
+            refs = candidates.iter().filter(|r| fade(r) > 0.0).copied().collect();
+            let total: f64 = refs.iter().map(fade).sum();
+            for r in &mut refs {
+                r.weight = fade(r) / total;
+            }
+        } else if candidates.len() > 1 && options.tie_ratio > 1.0 {
             let second = candidates[1];
-            const SCORE_FLOOR: f64 = 1e-3;
-            let ratio = (second.score + SCORE_FLOOR) / (best.score + SCORE_FLOOR);
+            let ratio = score_ratio(&second, &best);
             let lambda = 1.0 - smoothstep((ratio - 1.0) / (options.tie_ratio - 1.0));
             if lambda > 0.0 {
                 let seg = second.bone_point - best.bone_point;
@@ -256,7 +290,7 @@ mod tests {
     fn between_the_legs_two_references_blend_continuously() {
         let (bvh, bones) = legs();
         let surface = ReferenceSurface { bvh: &bvh, body_triangles: bvh.triangles.len() };
-        let points: Vec<DVec3> = (0..=40).map(|k| DVec3::new(-2.0 + 0.1 * k as f64, 0.0, 9.0)).collect();
+        let points: Vec<DVec3> = (0..=40).map(|k| DVec3::new(-4.0 + 0.2 * k as f64, 0.0, 9.0)).collect();
         let refs = reference_points(&points, &surface, &bones, &ReferenceOptions::default()).unwrap();
         let weight_right = |vr: &VertexReferences| vr.refs.iter().filter(|r| r.bone == 1).map(|r| r.weight).sum::<f64>();
         let mid = &refs[20];
@@ -268,6 +302,47 @@ mod tests {
             assert!(b >= a - 1e-9, "weights of the right leg grow to the right");
         }
         assert!(weight_right(&refs[0]) < 0.2 && weight_right(&refs[40]) > 0.8);
+    }
+
+    /// The legs plus a horizontal hip bone above them in its own ellipsoid: going up the
+    /// symmetry plane in front of the crotch, the tied left and right legs hand over to the
+    /// hip. The paper's best-two rule jumps there (the tied pair fills both places until the
+    /// hip wins, then one leg is dropped with half the weight); the score blend does not.
+    #[test]
+    fn weights_are_continuous_where_a_third_bone_takes_over() {
+        let (legs, mut bones) = legs();
+        let (p, t) = uv_sphere(1.0, 32, 24);
+        let mut positions = legs.positions.clone();
+        let mut triangles = legs.triangles.clone();
+        let base = positions.len() as u32;
+        positions.extend(p.iter().map(|q| DVec3::new(22.0 * q.x, 36.0 + 8.0 * q.y, 7.0 * q.z)));
+        triangles.extend(t.iter().map(|tri| tri.map(|i| i + base)));
+        let bvh = Bvh::new(positions, triangles);
+        bones.bones.push(Bone { parent: 2, child: 3, name: "hip".into(), head: DVec3::new(-12.0, 36.0, 0.0), tail: DVec3::new(12.0, 36.0, 0.0) });
+        let surface = ReferenceSurface { bvh: &bvh, body_triangles: bvh.triangles.len() };
+        let points: Vec<DVec3> = (0..=80).map(|k| DVec3::new(0.0, 10.0 + 0.25 * k as f64, 10.0)).collect();
+        let weights = |options: &ReferenceOptions| -> Vec<[f64; 3]> {
+            reference_points(&points, &surface, &bones, options)
+                .unwrap()
+                .iter()
+                .map(|vr| {
+                    let mut w = [0.0; 3];
+                    for r in &vr.refs {
+                        w[r.bone] += r.weight;
+                    }
+                    w
+                })
+                .collect()
+        };
+        let largest_step = |w: &[[f64; 3]]| {
+            w.windows(2).map(|p| (0..3).map(|b| (p[0][b] - p[1][b]).abs()).fold(0.0, f64::max)).fold(0.0, f64::max)
+        };
+        let scores = weights(&ReferenceOptions::default());
+        // The hand-over happens: legs first, the hip at the end.
+        assert!(scores[0][2] < 0.05 && scores[80][2] > 0.95, "{:?} … {:?}", scores[0], scores[80]);
+        assert!(largest_step(&scores) < 0.15, "score blend jumps by {}", largest_step(&scores));
+        let pair = weights(&ReferenceOptions { blend: ReferenceBlend::Pair, tie_ratio: 1.25, ..Default::default() });
+        assert!(largest_step(&pair) > 0.3, "the paper's rule was expected to jump ({})", largest_step(&pair));
     }
 
     #[test]
