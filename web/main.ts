@@ -13,7 +13,7 @@ import { showPatterns } from './app/patterns-view';
 import { cornerColors, heatGradientCss, heatMaxDegrees, normalDeviationDegrees } from './app/views';
 import { SolverClient } from './solver/client';
 import type { RegradeError } from './solver/errors';
-import type { Inspection, MeshInfo, TransferOutput, TransferProgress } from './solver/protocol';
+import type { BoneMatch, Inspection, MeshInfo, TransferOutput, TransferProgress } from './solver/protocol';
 
 interface ManifestCharacter {
   id: string;
@@ -79,10 +79,13 @@ const errorBox = $('error');
 const transferButton = $<HTMLButtonElement>('transfer-button');
 const cancelButton = $<HTMLButtonElement>('cancel-button');
 const targetSelect = $<HTMLSelectElement>('target-select');
+const garmentSelect = $<HTMLSelectElement>('garment-select');
 const viewToggles = { tight: $<HTMLInputElement>('view-tight'), collisions: $<HTMLInputElement>('view-collisions'), heat: $<HTMLInputElement>('view-heat') };
 
 let manifest: Manifest = { characters: [] };
 let source: Loaded | null = null;
+/** The shipped source character (for the garment picker). */
+let shippedSource: Loaded | null = null;
 let sourceGarments: Loaded[] = [];
 let target: Loaded | null = null;
 let running: AbortController | null = null;
@@ -144,6 +147,7 @@ function renderSource(): void {
   if (!body) showError(`${source.name}: no skinned body mesh found. The source must be a rigged character.`);
   else if (garments.length === 0) showError(`${source.name}: no garment found beside the body. Open a dressed character, or the body with garment files.`);
   clearResult();
+  void checkBones();
 }
 
 function renderTarget(): void {
@@ -156,10 +160,48 @@ function renderTarget(): void {
     ? `height ${cm(entry.height)} · bust ${cm(entry.bust)} · waist ${cm(entry.waist)} · hips ${cm(entry.hip)}`
     : `${target.name}: ${body?.triangles ?? 0} triangles`;
   clearResult();
+  void checkBones();
+}
+
+/**
+ * Says how the transfer will match the two skeletons, as soon as both characters are open
+ * (the same matching the job does, with the current `bone_map`): by name, or through the
+ * humanoid map with each rig's convention; or which essential bones a rig lacks.
+ */
+let boneCheck = 0;
+/** False while the two open skeletons are known not to match (the transfer would fail). */
+let bonesMatch = true;
+async function checkBones(): Promise<void> {
+  const line = $('bone-match');
+  bonesMatch = true;
+  if (!source || !target || !bodyOf(source) || !bodyOf(target)) {
+    line.textContent = '';
+    return;
+  }
+  const check = ++boneCheck;
+  let options: Record<string, unknown> = {};
+  try {
+    options = parametersPanel.values();
+  } catch {
+    // Unparsable parameters are reported when the transfer starts; match with the defaults.
+  }
+  try {
+    const m: BoneMatch = await solver.matchBones(copyBytes(source.bytes), copyBytes(target.bytes), options);
+    if (check !== boneCheck) return;
+    const how = m.kind === 'humanoid' ? `through the humanoid skeleton (${m.source_convention} → ${m.target_convention})` : 'by name (the same rig)';
+    line.textContent = `Bones: ${m.bones.length} matched ${how}; ${m.source_joints} source and ${m.target_joints} target joints.`;
+    line.dataset.state = 'ok';
+  } catch (error) {
+    if (check !== boneCheck) return;
+    line.textContent = `Bones: ${describeError(error as RegradeError)}`;
+    line.dataset.state = 'error';
+    bonesMatch = false;
+  }
+  updateButtons();
 }
 
 function updateButtons(): void {
-  const ready = !!source && !!target && !!bodyOf(source) && sourceGarmentMeshes().length > 0;
+  const ready = !!source && !!target && !!bodyOf(source) && sourceGarmentMeshes().length > 0 && bonesMatch;
   transferButton.disabled = !ready || !!running;
   cancelButton.disabled = !running;
   const hasResult = !!result && !running;
@@ -184,6 +226,16 @@ async function fetchBytes(path: string): Promise<ArrayBuffer> {
   const response = await fetch(`./${path}`);
   if (!response.ok) throw new Error(`could not load ${path} (${response.status})`);
   return response.arrayBuffer();
+}
+
+/** Dresses the shipped source woman in a shipped garment. */
+async function selectGarment(id: string): Promise<void> {
+  const entry = manifest.garments?.find((g) => g.id === id);
+  if (!entry || !shippedSource) return;
+  const garment = await load(entry.file.split('/').pop()!, await fetchBytes(entry.file));
+  source = shippedSource;
+  sourceGarments = [garment];
+  renderSource();
 }
 
 async function selectTarget(id: string): Promise<void> {
@@ -488,6 +540,7 @@ async function openFiles(files: File[], side: 'source' | 'target'): Promise<void
   if (empty) return showError(`${empty.name}: no meshes in this file.`);
   if (characters.length === 1) source = characters[0];
   sourceGarments = garmentFiles;
+  garmentSelect.value = '';
   renderSource();
   renderTarget(); // clears a previous result from the target
 }
@@ -496,6 +549,7 @@ function wireInputs(): void {
   transferButton.addEventListener('click', () => void runTransfer());
   cancelButton.addEventListener('click', () => running?.abort());
   targetSelect.addEventListener('change', () => void selectTarget(targetSelect.value).catch((e: Error) => showError(e.message)));
+  garmentSelect.addEventListener('change', () => void selectGarment(garmentSelect.value).catch((e: Error) => showError(e.message)));
   for (const role of ['source', 'target'] as const) {
     const input = $<HTMLInputElement>(`${role}-input`);
     input.addEventListener('change', () => {
@@ -543,11 +597,16 @@ async function start(): Promise<void> {
   const blank = new Option('(opened file)', '');
   blank.disabled = true;
   targetSelect.add(blank);
+  for (const g of manifest.garments ?? []) garmentSelect.add(new Option(g.name ?? g.id, g.id));
+  const opened = new Option('(opened files)', '');
+  opened.disabled = true;
+  garmentSelect.add(opened);
   // The demo garment: the manifest's demo garment, else MakeHuman's own helper-skirt.
   const demo = manifest.garments?.find((g) => g.demo) ?? manifest.garments?.[0];
   const demoFile = demo?.file ?? manifest.baselines?.find((b) => b.role === 'source-garment' && b.garment === 'helper-skirt')?.file;
-  source = await load(sourceEntry.file.split('/').pop()!, await fetchBytes(sourceEntry.file));
+  source = shippedSource = await load(sourceEntry.file.split('/').pop()!, await fetchBytes(sourceEntry.file));
   sourceGarments = demoFile ? [await load(demoFile.split('/').pop()!, await fetchBytes(demoFile))] : [];
+  garmentSelect.value = demo?.id ?? '';
   renderSource();
   const firstTarget = manifest.characters.find((c) => c.id === 'man') ?? manifest.characters.find((c) => c !== sourceEntry);
   if (firstTarget) {
@@ -556,7 +615,7 @@ async function start(): Promise<void> {
   }
   document.body.dataset.ready = 'true';
   if (offline) {
-    await keepForOffline(manifest.characters.map((c) => c.file));
+    await keepForOffline([...manifest.characters.map((c) => c.file), ...(manifest.garments ?? []).map((g) => g.file)]);
     document.body.dataset.offline = 'ready';
   }
 }

@@ -1,6 +1,7 @@
 // The app in a real browser (Debian's Chromium through playwright-core) against the built
 // app served on localhost: the demo loads, a transfer runs in the worker with the garment
 // updating on screen, the downloads are valid, errors are recoverable, cancel works.
+import { readFileSync } from 'node:fs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launchBrowser, screenshot, servePreview, type Browser, type Served } from '../support/browser';
 import { parseGlb } from '../support/glb';
@@ -38,6 +39,13 @@ describe('the app in Chromium', () => {
     const targetId = await page.locator('[data-testid="target-select"]').inputValue();
     const target = manifest().characters.find((c: { id: string }) => c.id === targetId);
     expect(await page.locator('#target-measures').textContent()).toContain(`height ${(target.height * 100).toFixed(1)} cm`);
+    // The demo garment is the manifest's (the dress), picked in the garment list.
+    const demo = manifest().garments.find((g: { demo?: boolean }) => g.demo);
+    expect(await page.locator('[data-testid="garment-select"]').inputValue()).toBe(demo.id);
+    expect(rows[1]).toContain(demo.layers[0]);
+    // Before any transfer the page says how the bones will be matched (same rig: by name).
+    await page.waitForSelector('[data-testid="bone-match"][data-state="ok"]');
+    expect(await page.locator('[data-testid="bone-match"]').textContent()).toMatch(/^Bones: \d+ matched by name/);
     await screenshot(page, 'demo-loaded');
     // three.js drew the characters: enough skin-coloured pixels on the canvas.
     const skinShare = await page.locator('[data-testid="viewport-canvas"]').evaluate((element: HTMLCanvasElement) => {
@@ -114,6 +122,29 @@ describe('the app in Chromium', () => {
     await page.waitForFunction(() => !(document.querySelector('[data-testid="transfer-button"]') as HTMLButtonElement).disabled);
     await page.click('[data-testid="transfer-button"]');
     await page.waitForSelector('body[data-state="done"]', { timeout: 120_000 });
+  });
+
+  it('says before a transfer that the bones of a target do not match, and recovers with the next target', async () => {
+    const { page } = browser;
+    const odd = readFileSync(new URL('../fixtures/bad/no-common-bones.glb', import.meta.url));
+    await page.setInputFiles('[data-testid="target-input"]', { name: 'no-common-bones.glb', mimeType: 'model/gltf-binary', buffer: odd });
+    await page.waitForSelector('[data-testid="bone-match"][data-state="error"]');
+    expect(await page.locator('[data-testid="bone-match"]').textContent()).toMatch(/essential humanoid bones .*\[skeleton_mismatch\]/);
+    // Nothing to run until a matching target is open.
+    expect(await page.locator('[data-testid="transfer-button"]').isDisabled()).toBe(true);
+    await screenshot(page, 'bones-do-not-match');
+    await page.selectOption('[data-testid="target-select"]', 'girl');
+    await page.waitForSelector('[data-testid="bone-match"][data-state="ok"]');
+  });
+
+  it('dresses the source in another shipped garment from the list', async () => {
+    const { page } = browser;
+    const skirt = manifest().garments.find((g: { id: string }) => g.id === 'a-line-skirt');
+    await page.selectOption('[data-testid="garment-select"]', skirt.id);
+    await page.waitForFunction((name) => document.querySelector('[data-testid="mesh-summary"] tbody tr:nth-child(2)')?.getAttribute('data-mesh') === name, skirt.layers[0]);
+    const rows = await page.locator('[data-testid="mesh-summary"] tbody tr').allTextContents();
+    expect(rows).toHaveLength(2);
+    expect(rows[1]).toContain(String(skirt.triangles));
   });
 
   it('cancels a running transfer and runs the next one', async () => {

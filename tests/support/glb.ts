@@ -47,3 +47,25 @@ export function meshArea(positions: Float32Array, indices: Uint32Array): number 
   }
   return area;
 }
+
+/** A GLB from a JSON chunk and a BIN chunk (the inverse of `parseGlb`; both chunks padded). */
+export function writeGlb(json: unknown, bin: Uint8Array): Uint8Array {
+  const pad = (n: number) => (n + 3) & ~3;
+  const text = new TextEncoder().encode(JSON.stringify(json));
+  const jsonLength = pad(text.length);
+  const binLength = pad(bin.byteLength);
+  const out = new Uint8Array(12 + 8 + jsonLength + 8 + binLength);
+  const view = new DataView(out.buffer);
+  view.setUint32(0, 0x46546c67, true);
+  view.setUint32(4, 2, true);
+  view.setUint32(8, out.byteLength, true);
+  view.setUint32(12, jsonLength, true);
+  view.setUint32(16, 0x4e4f534a, true);
+  out.fill(0x20, 20, 20 + jsonLength);
+  out.set(text, 20);
+  const binStart = 20 + jsonLength;
+  view.setUint32(binStart, binLength, true);
+  view.setUint32(binStart + 4, 0x004e4942, true);
+  out.set(bin, binStart + 8);
+  return out;
+}

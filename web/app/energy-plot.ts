@@ -57,6 +57,6 @@ export class EnergyPlot {
       });
       context.stroke();
     });
-    context.fillText(`energy (log) · ${values.length} iterations`, 6 * k, 13 * k);
+    context.fillText(`energy (log) · ${values.length} iterations and collision steps`, 6 * k, 13 * k);
   }
 }

@@ -9,11 +9,11 @@
 
 import { RegradeError } from '../solver/errors.js';
 import { SolverClient } from '../solver/client.js';
-import type { TransferOutput, TransferProgress } from '../solver/protocol.js';
+import type { BoneMatch, TransferOutput, TransferProgress } from '../solver/protocol.js';
 
 export { RegradeError } from '../solver/errors.js';
 export type { RegradeErrorCode } from '../solver/errors.js';
-export type { MeshCharacter, MeshGarment, TransferOutput, TransferProgress } from '../solver/protocol.js';
+export type { BoneMatch, MeshCharacter, MeshGarment, TransferOutput, TransferProgress } from '../solver/protocol.js';
 import type { MeshCharacter, MeshGarment } from '../solver/protocol.js';
 
 export type Bytes = ArrayBuffer | Uint8Array;
@@ -106,4 +106,28 @@ export async function transferMeshes(request: TransferMeshesRequest): Promise<Tr
   }
   const { transferMeshes: run } = await import('../solver/worker.js');
   return run(body, observe(request), request.wasm ?? (await nodeWasm()));
+}
+
+export interface MatchBonesRequest {
+  source: Bytes;
+  target: Bytes;
+  /** Job options; `bone_map` is the one that matters here. */
+  options?: Record<string, unknown>;
+  /** Node only: the wasm module's bytes, when not next to this file. */
+  wasm?: BufferSource | WebAssembly.Module;
+}
+
+/**
+ * How `transferGarment` with these options would match the bones of `source` and
+ * `target`, without running it: `{ kind: 'by_name' | 'humanoid', source_convention?,
+ * target_convention?, bones, source_joints, target_joints }`. Rejects as the transfer would
+ * (`skeleton_mismatch` naming the essential bones one side lacks, `bad_gltf`, …).
+ */
+export async function matchBones(request: MatchBonesRequest): Promise<BoneMatch> {
+  if (inBrowser) {
+    client ??= browserClient();
+    return client.matchBones(copy(request.source), copy(request.target), request.options ?? {});
+  }
+  const { matchBones: run } = await import('../solver/worker.js');
+  return run(copy(request.source), copy(request.target), request.options ?? {}, request.wasm ?? (await nodeWasm()));
 }

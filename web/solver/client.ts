@@ -6,6 +6,7 @@
 import { RegradeError } from './errors.js';
 import {
   transferables,
+  type BoneMatch,
   type Inspection,
   type SolverRequest,
   type SolverResponse,
@@ -43,6 +44,14 @@ export class SolverClient {
   inspect(bytes: ArrayBuffer, signal?: AbortSignal): Promise<Inspection> {
     return this.submit({ type: 'inspect', id: this.nextId++, bytes }, signal).then((response) => {
       if (response.type !== 'inspected') throw new RegradeError('internal', 'regrade: unexpected worker response');
+      return response.result;
+    });
+  }
+
+  /** How a transfer with `options` would match the bones of `source` and `target` (GLB bytes, transferred). */
+  matchBones(source: ArrayBuffer, target: ArrayBuffer, options: Record<string, unknown> = {}, signal?: AbortSignal): Promise<BoneMatch> {
+    return this.submit({ type: 'matchBones', id: this.nextId++, source, target, options }, signal).then((response) => {
+      if (response.type !== 'bonesMatched') throw new RegradeError('internal', 'regrade: unexpected worker response');
       return response.result;
     });
   }

@@ -37,6 +37,17 @@ export interface TransferProgress {
   positions?: Float32Array;
 }
 
+/** How a transfer would match the two skeletons (the report's `bone_matching`). */
+export interface BoneMatch {
+  kind: 'by_name' | 'humanoid';
+  source_convention?: string;
+  target_convention?: string;
+  /** The bones the method uses, by name (`parent>child` for the humanoid map). */
+  bones: string[];
+  source_joints: number;
+  target_joints: number;
+}
+
 export interface TransferRequestBody {
   source: ArrayBuffer;
   target: ArrayBuffer;
@@ -87,11 +98,13 @@ export interface TransferOutput {
 
 export type SolverRequest =
   | { type: 'inspect'; id: number; bytes: ArrayBuffer }
+  | { type: 'matchBones'; id: number; source: ArrayBuffer; target: ArrayBuffer; options: Record<string, unknown> }
   | ({ type: 'transfer'; id: number } & TransferRequestBody)
   | ({ type: 'transferMeshes'; id: number } & TransferMeshesRequestBody);
 
 export type SolverResponse =
   | { type: 'inspected'; id: number; result: Inspection }
+  | { type: 'bonesMatched'; id: number; result: BoneMatch }
   | { type: 'progress'; id: number; progress: TransferProgress }
   | { type: 'transferred'; id: number; result: TransferOutput }
   | { type: 'error'; id: number; code: RegradeErrorCode; message: string };
@@ -107,6 +120,8 @@ export function transferables(message: SolverResponse | SolverRequest): Transfer
       return [message.result.glb.buffer, ...(message.result.garments ?? []).map((g) => g.positions.buffer)];
     case 'inspect':
       return [message.bytes];
+    case 'matchBones':
+      return [message.source, message.target];
     case 'transfer':
       return [message.source, message.target, ...message.garments];
     default:

@@ -5,6 +5,7 @@ import { discardRaw, loadRaw, type RawModule } from './raw.js';
 import { toRegradeError } from './errors.js';
 import {
   transferables,
+  type BoneMatch,
   type Inspection,
   type SolverRequest,
   type SolverResponse,
@@ -29,6 +30,22 @@ export async function inspect(bytes: ArrayBuffer | Uint8Array, wasmModule?: Wasm
   const raw = await loadRaw(wasmModule);
   try {
     return raw.inspectGltf(bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes)) as Inspection;
+  } catch (error) {
+    throw failure(error, raw);
+  }
+}
+
+/** How a transfer with `options` would match the bones of two characters (GLB bytes). */
+export async function matchBones(
+  source: ArrayBuffer | Uint8Array,
+  target: ArrayBuffer | Uint8Array,
+  options: Record<string, unknown> = {},
+  wasmModule?: WasmSource,
+): Promise<BoneMatch> {
+  const raw = await loadRaw(wasmModule);
+  const bytes = (b: ArrayBuffer | Uint8Array) => (b instanceof Uint8Array ? b : new Uint8Array(b));
+  try {
+    return JSON.parse(raw.matchBones(bytes(source), bytes(target), JSON.stringify(options))) as BoneMatch;
   } catch (error) {
     throw failure(error, raw);
   }
@@ -111,6 +128,9 @@ export async function handle(request: SolverRequest, post: (response: SolverResp
     switch (request.type) {
       case 'inspect':
         post({ type: 'inspected', id: request.id, result: await inspect(request.bytes) });
+        return;
+      case 'matchBones':
+        post({ type: 'bonesMatched', id: request.id, result: await matchBones(request.source, request.target, request.options) });
         return;
       case 'transfer': {
         const result = await transfer(request, (progress) => post({ type: 'progress', id: request.id, progress }));

@@ -92,6 +92,28 @@ pub fn run_job_on_characters(
     run_prepared(source, target, garments, started, options, progress)
 }
 
+/// How the bones of a source and a target would be matched by a job with these options,
+/// before running it (the page shows it as soon as both characters are open):
+/// `{ kind: "by_name" | "humanoid", source_convention?, target_convention?, bones: [names],
+/// source_joints, target_joints }`. Fails as the job would: `skeleton_mismatch` naming the
+/// essential bones one side lacks, `no_bones` when nothing matches.
+pub fn match_bones(source: &[u8], target: &[u8], options: &JobOptions) -> Result<serde_json::Value, JobError> {
+    use regrade_core::skeleton::matched_bones;
+    let limits = &options.limits.input;
+    let source = read_character_checked(source, limits).map_err(|e| JobError::input("source", e))?;
+    let target = read_character_checked(target, limits).map_err(|e| JobError::input("target", e))?;
+    let (s, t) = (&source.character.skeleton, &target.character.skeleton);
+    let matched = matched_bones(s, t, &options.transfer.bones, 1.0).map_err(regrade_core::TransferError::from)?;
+    if matched.source.is_empty() {
+        return Err(regrade_core::TransferError::NoBones.into());
+    }
+    let mut value = report::bone_matching_json(&matched.matching);
+    value["bones"] = serde_json::json!(matched.source.bones.iter().map(|b| b.name.as_str()).collect::<Vec<_>>());
+    value["source_joints"] = serde_json::json!(s.joints.len());
+    value["target_joints"] = serde_json::json!(t.joints.len());
+    Ok(value)
+}
+
 /// Checks the inputs (`checks`), then runs the job within its time budget (`limits`).
 fn run_prepared(
     source: DressedCharacter,

@@ -194,12 +194,7 @@ pub(crate) fn build(r: &ReportInputs<'_>) -> Value {
         "source": { "body": r.source.body_name, "id": extras_name(r.source), "triangles": source.body.triangle_count(), "joints": source.skeleton.joints.len() },
         "target": { "body": r.target.body_name, "id": extras_name(r.target), "triangles": target.body.triangle_count(), "joints": target.skeleton.joints.len() },
         "garments": garments,
-        "bone_matching": match &r.result.bone_matching {
-            BoneMatching::ByName => json!({ "kind": "by_name" }),
-            BoneMatching::Humanoid { source_convention, target_convention } => {
-                json!({ "kind": "humanoid", "source_convention": source_convention, "target_convention": target_convention })
-            }
-        },
+        "bone_matching": bone_matching_json(&r.result.bone_matching),
         // A target in another rest pose (T- against A-pose) was re-posed for the transfer.
         "rest_pose": r.result.rest_pose.as_ref().map(|c| json!({
             "reposed": true,
@@ -212,4 +207,15 @@ pub(crate) fn build(r: &ReportInputs<'_>) -> Value {
             "patterns": r.patterns_ms,
         },
     })
+}
+
+/// The report's `bone_matching`: `{ kind: "by_name" }` or `{ kind: "humanoid",
+/// source_convention, target_convention }`.
+pub(crate) fn bone_matching_json(matching: &BoneMatching) -> Value {
+    match matching {
+        BoneMatching::ByName => json!({ "kind": "by_name" }),
+        BoneMatching::Humanoid { source_convention, target_convention } => {
+            json!({ "kind": "humanoid", "source_convention": source_convention, "target_convention": target_convention })
+        }
+    }
 }

@@ -136,3 +136,13 @@ pub fn transfer_garment(
         output.map(|o| job_output(o, false)).map_err(|e| coded_error(e.code(), &e.to_string()))
     })
 }
+
+/// How a job with these `options` (JSON) would match the bones of `source` and `target`
+/// (GLB bytes), without running it: the report's `bone_matching` with the matched `bones`
+/// and each side's joint count, as JSON text. Throws like `transferGarment` would
+/// (`skeleton_mismatch` naming the missing essential bones, `bad_gltf`, …).
+#[wasm_bindgen(js_name = matchBones)]
+pub fn match_bones(source: &[u8], target: &[u8], options: &str) -> Result<String, JsValue> {
+    let job_options = parse_options(options)?;
+    regrade_job::match_bones(source, target, &job_options).map(|v| v.to_string()).map_err(|e| coded_error(e.code(), &e.to_string()))
+}

@@ -145,8 +145,9 @@ fn run() -> Result<(), WardrobeError> {
     merge_into_manifest(&args.out, &index)
 }
 
-/// The demo garment the app opens on: quick to transfer, loose enough to show the method.
-const DEMO_GARMENT: &str = "a-line-skirt";
+/// The demo garment the app opens on: the paper's Fig. 12 dress (fitted bodice, flared
+/// skirt), which shows tight regions, loose regions and collisions in one transfer.
+const DEMO_GARMENT: &str = "dress";
 
 /// Writes the garment list into `manifest.json` beside the output folder (the one the app
 /// and the tests read), when it exists: `regrade-assets` writes the characters and keeps
