@@ -126,6 +126,50 @@ fn offset_polygon(points: &[DVec2], distance: f64) -> Vec<DVec2> {
         .collect()
 }
 
+/// Where segments [a, b] and [c, d] cross (not at their ends), as the parameter on [a, b].
+fn crossing(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> Option<f64> {
+    let (r, s) = (b - a, d - c);
+    let den = r.perp_dot(s);
+    if den.abs() < 1e-12 {
+        return None;
+    }
+    let (t, u) = ((c - a).perp_dot(s) / den, (c - a).perp_dot(r) / den);
+    const END: f64 = 1e-6;
+    (t > END && t < 1.0 - END && u > END && u < 1.0 - END).then_some(t)
+}
+
+/// Removes the loops an offset polygon makes where it crosses itself: at a crossing of edges
+/// i and j the polygon splits into [X, p_{i+1} … p_j] and the rest; the part kept is the one
+/// with the larger area in the polygon's own orientation (an outward offset's spurious loops
+/// at reflex corners and narrow gaps are small or turned the other way). Repeats until no
+/// edges cross (each split removes at least one vertex, so it ends).
+fn without_self_crossings(mut points: Vec<DVec2>) -> Vec<DVec2> {
+    let orientation = signed_area(&points).signum();
+    'split: while points.len() > 3 {
+        let n = points.len();
+        for i in 0..n {
+            for j in i + 2..n {
+                if (j + 1) % n == i {
+                    continue;
+                }
+                let (a, b) = (points[i], points[(i + 1) % n]);
+                let Some(t) = crossing(a, b, points[j], points[(j + 1) % n]) else { continue };
+                let x = a + (b - a) * t;
+                let mut inner = vec![x];
+                inner.extend_from_slice(&points[i + 1..=j]);
+                let mut outer = points[..=i].to_vec();
+                outer.push(x);
+                outer.extend_from_slice(&points[j + 1..]);
+                let kept = |l: &[DVec2]| if l.len() >= 3 { signed_area(l) * orientation } else { f64::NEG_INFINITY };
+                points = if kept(&inner) > kept(&outer) { inner } else { outer };
+                continue 'split;
+            }
+        }
+        break;
+    }
+    points
+}
+
 fn path_data(points: &[DVec2]) -> String {
     let mut d = String::with_capacity(points.len() * 16);
     for (i, p) in points.iter().enumerate() {
@@ -158,7 +202,7 @@ pub fn layout_patterns_svg(panels: &[SvgPanel], seams: &[SvgSeam], options: &Svg
         .map(|panel| {
             let loops = boundary_loops(&panel.triangles);
             let sewing: Vec<Vec<DVec2>> = loops.iter().map(|l| l.iter().map(|&v| to_mm(panel.uv[v as usize])).collect()).collect();
-            let cutting: Vec<Vec<DVec2>> = if allowance > 0.0 { sewing.iter().take(1).map(|s| offset_polygon(s, allowance)).collect() } else { Vec::new() };
+            let cutting: Vec<Vec<DVec2>> = if allowance > 0.0 { sewing.iter().take(1).map(|s| without_self_crossings(offset_polygon(s, allowance))).collect() } else { Vec::new() };
             let source: Vec<Vec<DVec2>> = match (&panel.source_uv, options.source_overlay) {
                 (Some(uv), true) => loops.iter().map(|l| l.iter().map(|&v| to_mm(uv[v as usize])).collect()).collect(),
                 _ => Vec::new(),
@@ -306,6 +350,32 @@ mod tests {
             uv: vec![at, at + Vec2::new(size, 0.0), at + Vec2::new(size, size), at + Vec2::new(0.0, size)],
             source_uv: None,
         }
+    }
+
+    fn self_crossings(p: &[DVec2]) -> usize {
+        let n = p.len();
+        (0..n).flat_map(|i| (i + 2..n).map(move |j| (i, j))).filter(|&(i, j)| (j + 1) % n != i && crossing(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n]).is_some()).count()
+    }
+
+    /// A comb (narrow slots between teeth, short edges at sharp reflex corners): the
+    /// per-vertex offset crosses itself there; the cutting line must not, and must still
+    /// enclose the sewing line at the allowance along the outer edges.
+    #[test]
+    fn the_cutting_line_of_a_comb_does_not_cross_itself() {
+        let mut comb = vec![DVec2::new(0.0, 0.0), DVec2::new(100.0, 0.0)];
+        for k in (0..5).rev() {
+            let x = 20.0 * k as f64;
+            comb.extend([DVec2::new(x + 12.0, 60.0), DVec2::new(x + 10.0, 60.0), DVec2::new(x + 10.0, 20.0), DVec2::new(x + 8.0, 20.0)]);
+        }
+        comb.retain(|p| p.x <= 100.0);
+        let offset = offset_polygon(&comb, 10.0);
+        assert!(self_crossings(&offset) > 0, "the raw offset was expected to cross itself");
+        let cutting = without_self_crossings(offset);
+        assert_eq!(self_crossings(&cutting), 0, "{cutting:?}");
+        assert!(signed_area(&cutting).abs() > signed_area(&comb).abs());
+        // The outer edges' offsets are kept: 10 below the bottom, 10 above the teeth.
+        let (low, high) = cutting.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p.y), h.max(p.y)));
+        assert!((low + 10.0).abs() < 1e-9 && (high - 70.0).abs() < 1e-9, "{low} {high}");
     }
 
     #[test]

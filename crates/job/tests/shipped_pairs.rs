@@ -443,11 +443,9 @@ fn svg_is_xml_at_true_scale_with_panels_apart() {
     assert_none("SVG", failures);
 }
 
-/// The cutting line (sewing line offset by the seam allowance) must not cross itself.
-/// Ignored: the per-vertex offset crosses itself at corners and short edges on 35 of the
-/// pairs' panels; a union-based offset was tried and is not robust yet (see issue 5).
+/// The cutting line (sewing line offset by the seam allowance) must not cross itself (the
+/// per-vertex offset did at corners and short edges on 35 panels; its loops are now cut out).
 #[test]
-#[ignore = "the per-vertex cutting-line offset crosses itself at corners (35 failures); see issue 5"]
 fn cutting_lines_do_not_cross_themselves() {
     let mut failures = Vec::new();
     for pair in shipped_pairs() {
