@@ -83,10 +83,11 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
         let s = l2_stretch(&uv[v0..v0 + vn], &positions[v0..v0 + vn], &local);
         assert_eq!(s.flipped, 0, "{file}/{name}/{pname}: flipped pattern triangles");
         assert!(s.l2 <= 1.01 && s.l2_normalised <= 1.01, "{file}/{name}/{pname}: L2 stretch {} (normalised {})", s.l2, s.l2_normalised);
-        // True scale: the pattern's area is the panel's within 2 % (the seams are held at
+        // True scale: the pattern's area is the panel's within 3 % (the seams are held at
         // their 3D lengths, so a doubly curved panel such as a bodice over the bust gains or
-        // loses a little area inside).
-        assert!((s.area_ratio - 1.0).abs() < 0.02, "{file}/{name}/{pname}: pattern not at true scale ({})", s.area_ratio);
+        // loses a little area inside: 2.3 % on the flared overskirt's front since the seams
+        // are held as strongly as in the grading).
+        assert!((s.area_ratio - 1.0).abs() < 0.03, "{file}/{name}/{pname}: pattern not at true scale ({})", s.area_ratio);
         worst_area = worst_area.max((s.area_ratio - 1.0).abs());
         max_stretch = max_stretch.max(s.l2).max(s.l2_normalised);
         panel_names.push(pname);
@@ -196,13 +197,13 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
     let sewn = regrade_core::patterns::seams::seam_lengths(triangles, &panel_u32, &welded.welded_from, &uv);
     let worst_mismatch = sewn.iter().map(|s| s.mismatch).fold(0.0, f64::max);
     let longest = sewn.iter().map(|s| s.lengths.0.max(s.lengths.1)).fold(0.0, f64::max);
-    // A skirt is eased into its waistband by up to a few mm in real sewing: allow 2 % of
-    // the seam and at most 6 mm.
+    // Within 1 mm (issue 5: the graded patterns, which keep the source's seam lengths,
+    // must sew within 1 mm); the source patterns reach 0.3 mm.
     let worst_relative = sewn.iter().map(|s| s.mismatch / s.lengths.0.max(s.lengths.1).max(1e-9)).fold(0.0, f64::max);
     assert!(!sewn.is_empty(), "{file}/{name}: no sewn seams");
     let worst_seam = sewn.iter().max_by(|a, b| (a.mismatch / a.lengths.0.max(a.lengths.1)).total_cmp(&(b.mismatch / b.lengths.0.max(b.lengths.1))));
     let worst_panels = worst_seam.map(|s| (panel_names[s.panels.0 as usize].clone(), panel_names[s.panels.1 as usize].clone()));
-    assert!(worst_mismatch <= 0.006 && worst_relative <= 0.02, "{file}/{name}: seam sides differ by {worst_mismatch} m ({:.2} %, worst between {worst_panels:?})", worst_relative * 100.0);
+    assert!(worst_mismatch <= 0.001 && worst_relative <= 0.005, "{file}/{name}: seam sides differ by {worst_mismatch} m ({:.2} %, worst between {worst_panels:?})", worst_relative * 100.0);
 
     // Mirror symmetry x → −x within 1 mm (hash grid of 2 mm cells).
     let cell = 0.002;

@@ -7,7 +7,7 @@ use glam::{DVec2, DVec3, Vec2, Vec3};
 use regrade_core::patterns::arap::{refine_arap, ArapOptions};
 use regrade_core::patterns::lscm::flatten_lscm;
 use regrade_core::patterns::stretch::l2_stretch;
-use regrade_core::patterns::{grade_patterns, GradeOptions, PatternStart};
+use regrade_core::patterns::{grade_patterns, grade_patterns_from_source, GradeOptions, PatternRest, PatternStart};
 
 /// A grid of (rows+1)×(cols+1) vertices mapped by `f(u, v)`, u, v ∈ [0, 1].
 fn grid(rows: usize, cols: usize, f: impl Fn(f64, f64) -> DVec3) -> (Vec<DVec3>, Vec<[u32; 3]>) {
@@ -159,6 +159,33 @@ fn graded_tube_panels_have_matching_side_seams_and_keep_their_source_shape_under
     }
 }
 
+/// Source patterns that are not an isometry of their 3D garment (here 2 % of ease along
+/// the pattern's x) are graded relative to themselves: the identity gives them back, and a
+/// tube 20 % wider gets patterns that keep the 2 % of ease over its own 3D area; the seams
+/// still sew. Flattening the graded 3D garment alone (`PatternRest::Garment`) drops it.
+#[test]
+fn patterns_graded_relative_to_the_source_keep_its_ease() {
+    let (source, triangles, weld) = two_panel_tube(0.16, 0.11);
+    let flat = grade_patterns(&source, &triangles, &weld, None, &GradeOptions { start: PatternStart::Lscm, ..Default::default() }).unwrap();
+    let eased: Vec<Vec2> = flat.uv.iter().map(|p| Vec2::new(1.02 * p.x, p.y)).collect();
+    let identity = grade_patterns_from_source(&source, &triangles, &weld, Some(&eased), Some(&source), &GradeOptions::default()).unwrap();
+    let worst = identity.uv.iter().zip(&eased).map(|(a, b)| a.distance(*b)).fold(0.0f32, f32::max);
+    assert!(worst < 1e-5, "identity moved a pattern point by {worst} m");
+    let isometric = grade_patterns_from_source(&source, &triangles, &weld, Some(&eased), Some(&source), &GradeOptions { rest: PatternRest::Garment, ..Default::default() }).unwrap();
+    for panel in &isometric.panels {
+        assert!((panel.stretch.area_ratio - 1.0).abs() < 0.002, "the 3D garment alone: area ratio {}", panel.stretch.area_ratio);
+    }
+    let (wider, _, _) = two_panel_tube(0.192, 0.132);
+    let graded = grade_patterns_from_source(&wider, &triangles, &weld, Some(&eased), Some(&source), &GradeOptions::default()).unwrap();
+    for panel in &graded.panels {
+        assert!((panel.stretch.area_ratio - 1.02).abs() < 0.003, "ease not kept: area ratio {}", panel.stretch.area_ratio);
+        assert!(panel.area > panel.source_area.unwrap() * 1.15);
+    }
+    for seam in &graded.seams {
+        assert!(seam.mismatch < 1e-4, "{seam:?}");
+    }
+}
+
 #[test]
 fn seam_edges_keep_their_3d_length_so_a_curved_panel_still_matches_its_neighbour() {
     // The front panel bulges (doubly curved, not developable); the back is a plain cylinder.
@@ -168,7 +195,7 @@ fn seam_edges_keep_their_3d_length_so_a_curved_panel_still_matches_its_neighbour
         (r * angle.cos(), r * angle.sin())
     };
     let (positions, triangles, weld) = tube_with_radius(&bulge);
-    let free = GradeOptions { start: PatternStart::Lscm, arap: ArapOptions { held_edge_weight: 0.0, ..Default::default() } };
+    let free = GradeOptions { start: PatternStart::Lscm, arap: ArapOptions { held_edge_weight: 0.0, ..Default::default() }, ..Default::default() };
     let held = GradeOptions { start: PatternStart::Lscm, ..Default::default() };
     let worst = |options: &GradeOptions| {
         let graded = grade_patterns(&positions, &triangles, &weld, None, options).unwrap();

@@ -15,7 +15,7 @@ mod report;
 use std::ops::ControlFlow;
 
 use glam::Vec3;
-use regrade_core::patterns::{grade_patterns, GradedPatterns};
+use regrade_core::patterns::{grade_patterns_from_source, GradedPatterns};
 use regrade_core::transfer::{transfer, Progress, TransferResult};
 use regrade_core::mesh::weld;
 use regrade_core::Garment;
@@ -199,7 +199,14 @@ fn run_checked(
         }
         let graded = match (&garment.garment.uv, options.patterns) {
             (Some(source_uv), true) => Some(
-                grade_patterns(positions, &garment.garment.mesh.triangles, &result.layers[index].welded_from, Some(source_uv), &options.grade)
+                grade_patterns_from_source(
+                    positions,
+                    &garment.garment.mesh.triangles,
+                    &result.layers[index].welded_from,
+                    Some(source_uv),
+                    Some(&garment.garment.mesh.positions),
+                    &options.grade,
+                )
                     .map_err(|e| JobError::Patterns { garment: garment.garment.name.clone(), message: e.to_string() })?,
             ),
             _ => None,

@@ -1,6 +1,6 @@
 //! Job options, with defaults, readable from JSON (the wasm API and `regrade --options`).
 
-use regrade_core::patterns::{GradeOptions, PatternStart};
+use regrade_core::patterns::{GradeOptions, PatternRest, PatternStart};
 use regrade_core::skeleton::{HumanBone, HumanoidMap};
 use regrade_core::transfer::{CorrespondenceKind, ReferenceBlend, SolverKind, TightThreshold, TransferOptions};
 use serde_json::{json, Value};
@@ -160,6 +160,13 @@ impl JobOptions {
                         _ => return Err(JobError::BadOption("'pattern_start' must be \"best\", \"source\" or \"lscm\"".into())),
                     }
                 }
+                "pattern_rest" => {
+                    options.grade.rest = match v.as_str() {
+                        Some("source") => PatternRest::Source,
+                        Some("garment") => PatternRest::Garment,
+                        _ => return Err(JobError::BadOption("'pattern_rest' must be \"source\" or \"garment\"".into())),
+                    }
+                }
                 "baselines" => options.baselines = boolean(v, key)?,
                 "seam_allowance_mm" => options.seam_allowance_mm = number(v, key)?.max(0.0),
                 "svg_source_overlay" => options.svg_source_overlay = boolean(v, key)?,
@@ -202,6 +209,7 @@ impl JobOptions {
             "tie_ratio": t.references.tie_ratio,
             "patterns": self.patterns,
             "pattern_start": match self.grade.start { PatternStart::Source => "source", PatternStart::Lscm => "lscm", PatternStart::Best => "best" },
+            "pattern_rest": match self.grade.rest { PatternRest::Source => "source", PatternRest::Garment => "garment" },
             "baselines": self.baselines,
             "seam_allowance_mm": self.seam_allowance_mm,
             "svg_source_overlay": self.svg_source_overlay,

@@ -154,12 +154,12 @@ fn every_shipped_pair_runs_and_grades_its_patterns() {
 /// The issue's bound (the paper reports 1.0002–1.003). Ignored because it fails on the
 /// current solver: the transferred 3D garment is crumpled on some pairs (interior vertices
 /// with angle defects of tens of degrees where the source panel has under 6°: intrinsic
-/// curvature no flattening can remove), see issue 5's report. 19 panels fail (30 before the
+/// curvature no flattening can remove), see issue 5's report. 23 panels fail (30 before the
 /// score blend of the references and the collision fix of 2026-12-17): worst tunic →
-/// fat-man 1.49, flamenco tier 0 → fat-man 2.49, dress → fat-man 1.06. Run with
-/// `--ignored` to list them.
+/// heavy-man 1.76, dress → fat-man 1.08, tunic → fat-man 1.04, the rest below 1.03. Run
+/// with `--ignored` to list them.
 #[test]
-#[ignore = "19 panels above 1.003 (tunic/flamenco → fat-man 1.49/2.49, dress → fat-man 1.06): crumpled 3D garments; see issue 5"]
+#[ignore = "23 panels above 1.003 (tunic → heavy-man 1.76, dress → fat-man 1.08): crumpled 3D garments; see issue 5"]
 fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
     let mut failures = Vec::new();
     for pair in shipped_pairs() {
@@ -513,12 +513,10 @@ fn transferred_texture_coordinates_are_the_svg_patterns() {
 
 /// Transferring onto the source character itself gives back the source patterns: each
 /// graded vertex within 0.1 mm of its source pattern position (both in metres, graded
-/// panels aligned onto the source). Ignored: 10 of the 11 identity garments are 0.37–2.9 mm
-/// off (dress 2.87 mm, layered overskirt 2.90 mm); not yet known whether the identity
-/// transfer moves the 3D garment or the ARAP refinement moves off the source patterns
-/// (whose own L2 stretch is 1.0000–1.0005); see issue 5.
+/// panels aligned onto the source). Holds since the patterns are graded relative to the
+/// source (`PatternRest::Source`); flattening the graded 3D garment on its own was 0.37–2.9
+/// mm off, the source patterns' own distance from an isometry of their 3D garment.
 #[test]
-#[ignore = "identity patterns are 0.37-2.9 mm off the source patterns (cause not yet known); see issue 5"]
 fn identity_transfer_gives_back_the_source_patterns() {
     let mut failures = Vec::new();
     let identity: Vec<&Pair> = shipped_pairs().iter().filter(|p| p.is_identity()).collect();
@@ -552,8 +550,8 @@ fn flattening_methods_on_shipped_panels() {
     use regrade_core::patterns::arap::ArapOptions;
     use regrade_core::patterns::{grade_patterns, GradeOptions, PatternStart};
     let methods = [
-        ("LSCM", GradeOptions { start: PatternStart::Lscm, arap: ArapOptions { max_iterations: 0, ..Default::default() } }),
-        ("LSCM + ARAP", GradeOptions { start: PatternStart::Lscm, arap: ArapOptions::default() }),
+        ("LSCM", GradeOptions { start: PatternStart::Lscm, arap: ArapOptions { max_iterations: 0, ..Default::default() }, ..Default::default() }),
+        ("LSCM + ARAP", GradeOptions { start: PatternStart::Lscm, ..Default::default() }),
         ("default (best of source/LSCM + ARAP)", GradeOptions::default()),
     ];
     // Per method: every panel's L2 stretch, and each garment's worst seam mismatch (mm).

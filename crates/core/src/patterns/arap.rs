@@ -26,13 +26,16 @@ pub struct ArapOptions {
     pub max_iterations: usize,
     /// Stop when the energy decreases by less than this fraction in one iteration.
     pub relative_tolerance: f64,
-    /// Weight of the held edges' length term, relative to one triangle's stiffness.
+    /// Weight of the held edges' length term, relative to one triangle's stiffness. 1500:
+    /// on the shipped pairs 1000 left one seam at 1.05 mm (A-line skirt → pregnant woman),
+    /// 3000 and 10 000 sew everywhere but raised the panels above L2 1.003 from 23 to 30 and
+    /// 47 (crumpled panels up to 3.4); 1500 sews everywhere with 23.
     pub held_edge_weight: f64,
 }
 
 impl Default for ArapOptions {
     fn default() -> Self {
-        Self { max_iterations: 200, relative_tolerance: 1e-9, held_edge_weight: 1000.0 }
+        Self { max_iterations: 200, relative_tolerance: 1e-9, held_edge_weight: 1500.0 }
     }
 }
 
@@ -67,15 +70,54 @@ pub fn refine_arap(
     options: &ArapOptions,
     panel: usize,
 ) -> Result<ArapResult, PatternError> {
-    let n = positions.len();
+    let frames: Vec<Option<TriangleFrame>> = triangles.iter().map(|t| TriangleFrame::new(t.map(|v| positions[v as usize]))).collect();
+    let held: Vec<(usize, usize, f64)> = held_edges
+        .iter()
+        .filter(|e| (e[0] as usize) < positions.len() && (e[1] as usize) < positions.len() && e[0] != e[1])
+        .map(|e| (e[0] as usize, e[1] as usize, positions[e[0] as usize].distance(positions[e[1] as usize])))
+        .collect();
+    refine(positions.len(), &frames, triangles, start, &held, options, panel)
+}
+
+/// Refines `start` towards given 2D rest shapes of the triangles (`rest[t]`: the corners of
+/// triangle t, in any placement and either orientation) instead of the 3D panel's own: the
+/// pattern closest to those shapes. `held_edges` are held at the lengths given with them.
+pub fn refine_arap_to_shapes(
+    rest: &[[DVec2; 3]],
+    triangles: &[[u32; 3]],
+    start: &[DVec2],
+    held_edges: &[([u32; 2], f64)],
+    options: &ArapOptions,
+    panel: usize,
+) -> Result<ArapResult, PatternError> {
+    if rest.len() != triangles.len() {
+        return Err(PatternError::Flattening { panel, reason: "one rest shape per triangle is needed".into() });
+    }
+    let frames: Vec<Option<TriangleFrame>> = rest.iter().map(|&r| TriangleFrame::from_rest(r)).collect();
+    let held: Vec<(usize, usize, f64)> = held_edges
+        .iter()
+        .map(|&(e, length)| (e[0] as usize, e[1] as usize, length))
+        .filter(|&(i, j, length)| i != j && i < start.len() && j < start.len() && length.is_finite())
+        .collect();
+    refine(start.len(), &frames, triangles, start, &held, options, panel)
+}
+
+fn refine(
+    n: usize,
+    frames: &[Option<TriangleFrame>],
+    triangles: &[[u32; 3]],
+    start: &[DVec2],
+    held: &[(usize, usize, f64)],
+    options: &ArapOptions,
+    panel: usize,
+) -> Result<ArapResult, PatternError> {
     let fail = |reason: String| PatternError::Flattening { panel, reason };
     if start.len() != n {
         return Err(fail("start has the wrong number of points".into()));
     }
-    let frames: Vec<Option<TriangleFrame>> = triangles.iter().map(|t| TriangleFrame::new(t.map(|v| positions[v as usize]))).collect();
     let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(triangles.len() * 9 + 1);
     let mut diagonal_scale = 0.0;
-    for (t, frame) in triangles.iter().zip(&frames) {
+    for (t, frame) in triangles.iter().zip(frames) {
         let Some(frame) = frame else { continue };
         for j in 0..3 {
             for k in 0..3 {
@@ -91,12 +133,7 @@ pub fn refine_arap(
     entries.push((0, 0, anchor_weight));
     // Held edges: 3D length and weight; a triangle's stiffness is about diagonal/(3 · count).
     let edge_weight = options.held_edge_weight * diagonal_scale / (3.0 * triangles.len().max(1) as f64);
-    let held: Vec<(usize, usize, f64)> = held_edges
-        .iter()
-        .filter(|e| (e[0] as usize) < n && (e[1] as usize) < n && e[0] != e[1])
-        .map(|e| (e[0] as usize, e[1] as usize, positions[e[0] as usize].distance(positions[e[1] as usize])))
-        .collect();
-    for &(i, j, _) in &held {
+    for &(i, j, _) in held {
         entries.extend([(i, i, edge_weight), (j, j, edge_weight), (i, j, -edge_weight), (j, i, -edge_weight)]);
     }
     // Vertices only in degenerate triangles keep their start through a vanishing spring.
@@ -114,7 +151,7 @@ pub fn refine_arap(
         edge_energy(uv)
             + triangles
             .iter()
-            .zip(&frames)
+            .zip(frames)
             .zip(rotations)
             .filter_map(|((t, f), r)| f.as_ref().map(|f| (t, f, r)))
             .map(|(t, f, r)| {
@@ -126,7 +163,7 @@ pub fn refine_arap(
     let local_step = |uv: &[DVec2]| -> Vec<DMat2> {
         triangles
             .iter()
-            .zip(&frames)
+            .zip(frames)
             .map(|(t, f)| f.as_ref().map_or(DMat2::IDENTITY, |f| nearest_rotation(jacobian(f, t.map(|v| uv[v as usize])))))
             .collect()
     };
@@ -137,7 +174,7 @@ pub fn refine_arap(
     while iterations < options.max_iterations {
         iterations += 1;
         rhs.iter_mut().for_each(|x| *x = 0.0);
-        for ((t, frame), r) in triangles.iter().zip(&frames).zip(&rotations) {
+        for ((t, frame), r) in triangles.iter().zip(frames).zip(&rotations) {
             let Some(frame) = frame else { continue };
             for k in 0..3 {
                 // b_k = A_t R g_k, for the u (first n) and v (last n) right-hand sides.
@@ -146,7 +183,7 @@ pub fn refine_arap(
                 rhs[n + t[k] as usize] += b.y;
             }
         }
-        for &(i, j, length) in &held {
+        for &(i, j, length) in held {
             let d = (uv[i] - uv[j]).normalize_or(DVec2::X) * (edge_weight * length);
             rhs[i] += d.x;
             rhs[n + i] += d.y;

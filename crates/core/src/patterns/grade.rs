@@ -2,9 +2,9 @@
 //! flatten every panel (LSCM or the source pattern as the start, then ARAP), align it
 //! rigidly to its source panel and measure stretch, size change and seam agreement.
 
-use glam::{DVec2, DVec3, Vec2, Vec3};
+use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
 
-use super::arap::{refine_arap, ArapOptions};
+use super::arap::{nearest_rotation, refine_arap, refine_arap_to_shapes, ArapOptions};
 use super::charts::panels;
 use super::curvature::max_angle_defect;
 use super::lscm::flatten_lscm;
@@ -25,16 +25,57 @@ pub enum PatternStart {
     Best,
 }
 
+/// What shape each graded triangle tends to in the flattening.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PatternRest {
+    /// The source pattern's triangle, stretched by the garment's in-plane strain from the
+    /// source 3D garment to the graded one (needs the source patterns and 3D positions;
+    /// otherwise `Garment`). The identity transfer gives back the source patterns exactly,
+    /// and wherever the source pattern differs from an isometry of its 3D garment (ease,
+    /// the pattern maker's own flattening) the graded one differs the same way.
+    Source,
+    /// An isometry of the graded 3D garment (the paper's flattening of the result).
+    Garment,
+}
+
 #[derive(Clone, Copy, Debug)]
 pub struct GradeOptions {
     pub start: PatternStart,
+    pub rest: PatternRest,
     pub arap: ArapOptions,
 }
 
 impl Default for GradeOptions {
     fn default() -> Self {
-        Self { start: PatternStart::Best, arap: ArapOptions::default() }
+        Self { start: PatternStart::Best, rest: PatternRest::Source, arap: ArapOptions::default() }
     }
+}
+
+/// The rest shape of every triangle for [`PatternRest::Source`]: with S, G and U the
+/// source 3D, graded 3D and source pattern triangles as 2×2 edge matrices (S and G in their
+/// own planes), F = G S⁻¹ is the in-plane deformation and R its nearest rotation, A = S U⁻¹
+/// maps the pattern onto the source garment, and the rest triangle is V = (R A)⁻¹ G: the
+/// source pattern triangle under the strain R⁻¹F = P, seen from the pattern (V = A⁻¹ P S).
+/// A degenerate source triangle or pattern falls back to G itself, a degenerate G to U.
+fn source_relative_shapes(graded: &[DVec3], source: &[DVec3], source_uv: &[DVec2], triangles: &[[u32; 3]]) -> Vec<[DVec2; 3]> {
+    let edges = |q: [DVec2; 3]| DMat2::from_cols(q[1] - q[0], q[2] - q[0]);
+    let plane = |p: &[DVec3], t: &[u32; 3]| super::triangle_frame::TriangleFrame::new(t.map(|v| p[v as usize])).map(|f| f.local);
+    triangles
+        .iter()
+        .map(|t| {
+            let u = t.map(|v| source_uv[v as usize]);
+            let Some(g) = plane(graded, t) else { return u };
+            let Some(s) = plane(source, t) else { return g };
+            let (ge, se, ue) = (edges(g), edges(s), edges(u));
+            if se.determinant().abs() < 1e-24 || ue.determinant().abs() < 1e-24 {
+                return g;
+            }
+            let rotation = nearest_rotation(ge * se.inverse());
+            let to_pattern = (rotation * se * ue.inverse()).inverse();
+            let v = to_pattern * ge;
+            [DVec2::ZERO, v.x_axis, v.y_axis]
+        })
+        .collect()
 }
 
 /// One graded panel.
@@ -82,7 +123,23 @@ pub fn grade_patterns(
     source_uv: Option<&[Vec2]>,
     options: &GradeOptions,
 ) -> Result<GradedPatterns, PatternError> {
-    if weld.len() != positions.len() || source_uv.is_some_and(|uv| uv.len() != positions.len()) {
+    grade_patterns_from_source(positions, triangles, weld, source_uv, None, options)
+}
+
+/// [`grade_patterns`] with the source garment's 3D positions (split, like `positions`),
+/// which [`PatternRest::Source`] needs.
+pub fn grade_patterns_from_source(
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+    weld: &[u32],
+    source_uv: Option<&[Vec2]>,
+    source_positions: Option<&[Vec3]>,
+    options: &GradeOptions,
+) -> Result<GradedPatterns, PatternError> {
+    if weld.len() != positions.len()
+        || source_uv.is_some_and(|uv| uv.len() != positions.len())
+        || source_positions.is_some_and(|p| p.len() != positions.len())
+    {
         return Err(PatternError::BadInput("weld map or source patterns do not match the vertex count".into()));
     }
     if let Some(&bad) = triangles.iter().flatten().find(|&&v| v as usize >= positions.len()) {
@@ -97,7 +154,29 @@ pub fn grade_patterns(
         // Every boundary edge keeps its 3D length: seams then match across panels, and hems
         // keep their length.
         let held = super::seams::boundary_edges(&panel.triangles);
-        let refine = |start: &[DVec2]| refine_arap(&p3, &panel.triangles, start, &held, &options.arap, index);
+        // Relative to the source: each triangle's rest shape is its source pattern triangle
+        // under the garment's strain, and each boundary edge keeps the ratio of its source
+        // pattern length to its source 3D length (1 within 0.03 % on sewable source
+        // patterns, so the two sides of a seam still get the same length).
+        let rest: Option<(Vec<[DVec2; 3]>, Vec<([u32; 2], f64)>)> = match (options.rest, &source, source_positions) {
+            (PatternRest::Source, Some(uv), Some(s3)) => {
+                let s3: Vec<DVec3> = panel.vertices.iter().map(|&v| s3[v as usize].as_dvec3()).collect();
+                let lengths = held
+                    .iter()
+                    .map(|&[i, j]| {
+                        let (i, j) = (i as usize, j as usize);
+                        let ratio = uv[i].distance(uv[j]) / s3[i].distance(s3[j]).max(1e-12);
+                        ([i as u32, j as u32], p3[i].distance(p3[j]) * ratio)
+                    })
+                    .collect();
+                Some((source_relative_shapes(&p3, &s3, uv, &panel.triangles), lengths))
+            }
+            _ => None,
+        };
+        let refine = |start: &[DVec2]| match &rest {
+            Some((shapes, lengths)) => refine_arap_to_shapes(shapes, &panel.triangles, start, lengths, &options.arap, index),
+            None => refine_arap(&p3, &panel.triangles, start, &held, &options.arap, index),
+        };
         let refined = match (options.start, &source) {
             (PatternStart::Source, Some(s)) => refine(s)?,
             (PatternStart::Best, Some(s)) => {

@@ -21,7 +21,7 @@ pub mod seams;
 pub mod stretch;
 mod triangle_frame;
 
-pub use grade::{grade_patterns, GradeOptions, GradedPanel, GradedPatterns, PatternStart};
+pub use grade::{grade_patterns, grade_patterns_from_source, GradeOptions, GradedPanel, GradedPatterns, PatternRest, PatternStart};
 
 use thiserror::Error;
 

@@ -33,6 +33,17 @@ impl TriangleFrame {
     }
 }
 
+impl TriangleFrame {
+    /// The frame of a 2D rest triangle (either orientation), or `None` when it is degenerate.
+    pub fn from_rest(local: [DVec2; 3]) -> Option<Self> {
+        let double_area = (local[1] - local[0]).perp_dot(local[2] - local[0]);
+        if !(double_area.abs() > 1e-18) {
+            return None;
+        }
+        Some(Self { area: 0.5 * double_area.abs(), gradients: gradients(local)?, local })
+    }
+}
+
 /// Gradient vectors of the three linear hat functions of a 2D triangle (see module docs).
 pub(crate) fn gradients(q: [DVec2; 3]) -> Option<[DVec2; 3]> {
     let double_area = (q[1] - q[0]).perp_dot(q[2] - q[0]);

@@ -13,9 +13,13 @@ use regrade_core::patterns::stretch::{l2_stretch, Stretch};
 use crate::error::WardrobeError;
 use crate::panels::SplitMesh;
 
-/// Weight of the held boundary edges relative to one triangle's ARAP stiffness: a balance
-/// between sewable seams (equal lengths on both sides) and a pattern area at true scale.
-const HELD_EDGE_WEIGHT: f64 = 30.0;
+/// Weight of the held boundary edges relative to one triangle's ARAP stiffness (the grading
+/// uses 1500, `ArapOptions::default`): the two sides of every seam then sew together
+/// within 0.3 mm (30, the earlier balance towards true-scale area, left up to 4.3 mm on the
+/// A-line skirt's side seams and 9 mm on the trousers, which graded patterns relative to the
+/// source would keep); the cost is area: a doubly curved panel whose boundary keeps its 3D
+/// length gains or loses area inside (up to 2.3 %, the flared overskirt's front).
+const HELD_EDGE_WEIGHT: f64 = 1000.0;
 
 pub struct Flattened {
     pub uv: Vec<DVec2>,
