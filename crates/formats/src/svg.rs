@@ -142,15 +142,23 @@ fn crossing(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> Option<f64> {
 /// i and j the polygon splits into [X, p_{i+1} … p_j] and the rest; the part kept is the one
 /// with the larger area in the polygon's own orientation (an outward offset's spurious loops
 /// at reflex corners and narrow gaps are small or turned the other way). Repeats until no
-/// edges cross (each split removes at least one vertex, so it ends).
+/// edges cross. Each split removes at least one vertex, and the scan resumes at edge i when
+/// the rest is kept (the edges before it are unchanged and were checked), so the work stays
+/// near one O(n²) pass; past a budget of segment tests the polygon is returned as it is.
 fn without_self_crossings(mut points: Vec<DVec2>) -> Vec<DVec2> {
     let orientation = signed_area(&points).signum();
+    let mut budget: u64 = 400_000_000;
+    let mut from = 0;
     'split: while points.len() > 3 {
         let n = points.len();
-        for i in 0..n {
+        for i in from..n {
             for j in i + 2..n {
                 if (j + 1) % n == i {
                     continue;
+                }
+                budget = budget.saturating_sub(1);
+                if budget == 0 {
+                    return points;
                 }
                 let (a, b) = (points[i], points[(i + 1) % n]);
                 let Some(t) = crossing(a, b, points[j], points[(j + 1) % n]) else { continue };
@@ -161,7 +169,14 @@ fn without_self_crossings(mut points: Vec<DVec2>) -> Vec<DVec2> {
                 outer.push(x);
                 outer.extend_from_slice(&points[j + 1..]);
                 let kept = |l: &[DVec2]| if l.len() >= 3 { signed_area(l) * orientation } else { f64::NEG_INFINITY };
-                points = if kept(&inner) > kept(&outer) { inner } else { outer };
+                if kept(&inner) > kept(&outer) {
+                    points = inner;
+                    from = 0;
+                } else {
+                    points = outer;
+                    // Edges before i are as they were; i (now ending at X) is checked again.
+                    from = i;
+                }
                 continue 'split;
             }
         }
@@ -376,6 +391,24 @@ mod tests {
         // The outer edges' offsets are kept: 10 below the bottom, 10 above the teeth.
         let (low, high) = cutting.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p.y), h.max(p.y)));
         assert!((low + 10.0).abs() < 1e-9 && (high - 70.0).abs() < 1e-9, "{low} {high}");
+    }
+
+    /// A thousand teeth (4002 outline points, a loop at every slot): one pass, no crossing.
+    #[test]
+    fn a_long_comb_is_cleaned_in_one_pass() {
+        let teeth = 1000;
+        let width = 20.0 * teeth as f64;
+        let mut comb = vec![DVec2::new(0.0, 0.0), DVec2::new(width, 0.0)];
+        for k in (0..teeth).rev() {
+            let x = 20.0 * k as f64;
+            comb.extend([DVec2::new(x + 12.0, 60.0), DVec2::new(x + 10.0, 60.0), DVec2::new(x + 10.0, 20.0), DVec2::new(x + 8.0, 20.0)]);
+        }
+        comb.retain(|p| p.x <= width);
+        let started = std::time::Instant::now();
+        let cutting = without_self_crossings(offset_polygon(&comb, 10.0));
+        let seconds = started.elapsed().as_secs_f64();
+        assert_eq!(self_crossings(&cutting), 0);
+        assert!(seconds < 20.0, "{seconds} s for {} points", comb.len());
     }
 
     #[test]
