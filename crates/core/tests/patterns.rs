@@ -184,6 +184,15 @@ fn patterns_graded_relative_to_the_source_keep_its_ease() {
     for seam in &graded.seams {
         assert!(seam.mismatch < 1e-4, "{seam:?}");
     }
+    assert!(graded.panels.iter().all(|p| p.relative_to_source));
+    // Texture coordinates that are no sewing pattern (an atlas at 0.3 of true scale, as
+    // other tools write them) do not set the scale: those panels are flattened from the 3D.
+    let atlas: Vec<Vec2> = eased.iter().map(|p| 0.3 * *p).collect();
+    let from_atlas = grade_patterns_from_source(&wider, &triangles, &weld, Some(&atlas), Some(&source), &GradeOptions::default()).unwrap();
+    for panel in &from_atlas.panels {
+        assert!(!panel.relative_to_source);
+        assert!((panel.stretch.area_ratio - 1.0).abs() < 0.002, "area ratio {}", panel.stretch.area_ratio);
+    }
 }
 
 #[test]

@@ -94,6 +94,9 @@ pub struct GradedPanel {
     pub source_area: Option<f64>,
     pub source_perimeter: Option<f64>,
     pub arap_iterations: usize,
+    /// Whether the panel was graded relative to its source pattern ([`PatternRest::Source`]
+    /// and the source is a true-scale pattern of its panel), else flattened from the 3D alone.
+    pub relative_to_source: bool,
     /// The largest angle defect of the 3D panel, radians, and its split vertex
     /// ([`max_angle_defect`]): curvature the flattening cannot remove.
     pub angle_defect_max: Option<(f64, u32)>,
@@ -158,8 +161,17 @@ pub fn grade_patterns_from_source(
         // under the garment's strain, and each boundary edge keeps the ratio of its source
         // pattern length to its source 3D length (1 within 0.03 % on sewable source
         // patterns, so the two sides of a seam still get the same length).
+        // Only where the source texture coordinates are a sewing pattern of the source panel
+        // (true scale within 10 %, normalised L2 ≤ 1.05, none flipped): a texture atlas in
+        // [0, 1] from another tool would otherwise set the scale of the graded pattern.
+        let source_is_pattern = |uv: &[DVec2], s3: &[DVec3]| {
+            let s = l2_stretch(uv, s3, &panel.triangles);
+            (s.area_ratio - 1.0).abs() <= 0.1 && s.l2_normalised <= 1.05 && s.flipped == 0
+        };
         let rest: Option<(Vec<[DVec2; 3]>, Vec<([u32; 2], f64)>)> = match (options.rest, &source, source_positions) {
-            (PatternRest::Source, Some(uv), Some(s3)) => {
+            (PatternRest::Source, Some(uv), Some(s3))
+                if source_is_pattern(uv, &panel.vertices.iter().map(|&v| s3[v as usize].as_dvec3()).collect::<Vec<_>>()) =>
+            {
                 let s3: Vec<DVec3> = panel.vertices.iter().map(|&v| s3[v as usize].as_dvec3()).collect();
                 let lengths = held
                     .iter()
@@ -212,6 +224,7 @@ pub fn grade_patterns_from_source(
             source_area,
             source_perimeter,
             arap_iterations: refined.iterations,
+            relative_to_source: rest.is_some(),
         });
     }
     let uv64: Vec<DVec2> = uv_all.iter().map(|p| p.as_dvec2()).collect();
