@@ -7,8 +7,10 @@
 //! appears once in each panel it borders.
 //!
 //! Pipeline: [`charts::panels`] → [`lscm::flatten_lscm`] (or the source pattern as the start)
-//! → [`arap::refine_arap`] (stretch-minimising refinement) → [`align::align_rigid`] onto the
-//! source panel → [`stretch::l2_stretch`], [`curvature::max_angle_defect`] (what no
+//! → [`arap::refine_arap`] (stretch-minimising refinement towards an isometry of the graded
+//! 3D panel) or, by default where the source pattern is a true-scale pattern of its panel,
+//! [`arap::refine_arap_to_shapes`] (towards the source pattern under the garment's in-plane
+//! strain, [`grade::PatternRest::Source`]) → [`align::align_rigid`] onto the source panel → [`stretch::l2_stretch`], [`curvature::max_angle_defect`] (what no
 //! flattening can remove) and [`seams::seam_lengths`].
 
 pub mod align;
