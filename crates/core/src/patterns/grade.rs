@@ -168,11 +168,9 @@ pub fn grade_patterns_from_source(
             let s = l2_stretch(uv, s3, &panel.triangles);
             (s.area_ratio - 1.0).abs() <= 0.1 && s.l2_normalised <= 1.05 && s.flipped == 0
         };
-        let rest: Option<(Vec<[DVec2; 3]>, Vec<([u32; 2], f64)>)> = match (options.rest, &source, source_positions) {
-            (PatternRest::Source, Some(uv), Some(s3))
-                if source_is_pattern(uv, &panel.vertices.iter().map(|&v| s3[v as usize].as_dvec3()).collect::<Vec<_>>()) =>
-            {
-                let s3: Vec<DVec3> = panel.vertices.iter().map(|&v| s3[v as usize].as_dvec3()).collect();
+        let source_3d: Option<Vec<DVec3>> = source_positions.map(|s3| panel.vertices.iter().map(|&v| s3[v as usize].as_dvec3()).collect());
+        let rest: Option<(Vec<[DVec2; 3]>, Vec<([u32; 2], f64)>)> = match (options.rest, &source, &source_3d) {
+            (PatternRest::Source, Some(uv), Some(s3)) if source_is_pattern(uv, s3) => {
                 let lengths = held
                     .iter()
                     .map(|&[i, j]| {
@@ -181,7 +179,7 @@ pub fn grade_patterns_from_source(
                         ([i as u32, j as u32], p3[i].distance(p3[j]) * ratio)
                     })
                     .collect();
-                Some((source_relative_shapes(&p3, &s3, uv, &panel.triangles), lengths))
+                Some((source_relative_shapes(&p3, s3, uv, &panel.triangles), lengths))
             }
             _ => None,
         };

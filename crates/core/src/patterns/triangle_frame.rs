@@ -31,9 +31,7 @@ impl TriangleFrame {
         let local = [DVec2::ZERO, DVec2::new(length, 0.0), DVec2::new(e2.dot(x), e2.dot(y))];
         Some(Self { area: 0.5 * double_area, gradients: gradients(local)?, local })
     }
-}
 
-impl TriangleFrame {
     /// The frame of a 2D rest triangle (either orientation), or `None` when it is degenerate.
     pub fn from_rest(local: [DVec2; 3]) -> Option<Self> {
         let double_area = (local[1] - local[0]).perp_dot(local[2] - local[0]);
