@@ -11,11 +11,14 @@
 // The transfers run with the native command (target/release/regrade, built first) into a
 // temporary directory. `--only characters,wardrobe,dress,patterns` renders a subset;
 // `--keep` keeps the temporary directory and prints its path.
+// For looking at any files while developing: `--look a.glb,b.glb --out x.png [--scale 400]`
+// renders those files together from the front, three-quarter, side and back into x.png
+// (pixels per metre `--scale`), and nothing else.
 
 import { spawn } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
 import { availableParallelism, tmpdir } from 'node:os';
-import { basename, join } from 'node:path';
+import { basename, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { root, run, SetupError } from './setup.mjs';
 
@@ -28,14 +31,25 @@ const docs = join(root, 'docs');
 const regrade = join(root, 'target', 'release', 'regrade');
 
 function parseArguments(argv) {
-  const options = { only: new Set(pictureGroups), keep: false };
+  const options = { only: new Set(pictureGroups), keep: false, look: null, out: null, scale: 400 };
   for (let i = 0; i < argv.length; i++) {
     if (argv[i] === '--keep') options.keep = true;
+    else if (argv[i] === '--look' && argv[i + 1]) options.look = argv[++i].split(',');
+    else if (argv[i] === '--out' && argv[i + 1]) options.out = argv[++i];
+    else if (argv[i] === '--scale' && Number(argv[i + 1]) > 0) options.scale = Number(argv[++i]);
     else if (argv[i] === '--only' && argv[i + 1]) {
       options.only = new Set(argv[++i].split(','));
       const unknown = [...options.only].filter((group) => !pictureGroups.includes(group));
       if (unknown.length) throw new SetupError(`--only: unknown picture group ${unknown.join(', ')} (known: ${pictureGroups.join(', ')})`);
-    } else throw new SetupError(`unknown argument ${argv[i]}: usage: npm run pictures -- [--only ${pictureGroups.join(',')}] [--keep]`);
+    } else
+      throw new SetupError(
+        `unknown argument ${argv[i]}: usage: npm run pictures -- [--only ${pictureGroups.join(',')}] [--keep] | --look a.glb,b.glb --out x.png [--scale 400]`,
+      );
+  }
+  if (options.look && !options.out) throw new SetupError('--look needs --out x.png');
+  if (options.look) {
+    const missing = options.look.filter((file) => !existsSync(file));
+    if (missing.length) throw new SetupError(`--look: no such file ${missing.join(', ')}`);
   }
   return options;
 }
@@ -252,6 +266,17 @@ const chromiumFlags = [
   '--disable-sync',
 ];
 
+/** `--look`: the given files together from four sides (they are served from `out`). */
+function lookSheet(files, scale) {
+  const models = files.map((file, i) => `/out/${i}-${basename(file)}`);
+  return {
+    kind: 'scene',
+    title: files.join(' + '),
+    pixelsPerMetre: scale,
+    rows: [[{ models, views: ['front', 'three-quarter', 'side', 'back'] }]],
+  };
+}
+
 async function render(url, pictures) {
   const { chromium } = await import('playwright-core');
   const profile = mkdtempSync(join(tmpdir(), 'regrade-pictures-chromium-'));
@@ -272,8 +297,9 @@ async function render(url, pictures) {
       const started = Date.now();
       const dataUrl = await page.evaluate((s) => window.pictures.render(s), sheet);
       if (errors.length) throw new SetupError(`the picture page reported: ${errors.join('; ')}`);
-      writeFileSync(join(docs, file), Buffer.from(dataUrl.slice(dataUrl.indexOf(',') + 1), 'base64'));
-      log(`docs/${file} (${((Date.now() - started) / 1000).toFixed(1)} s)`);
+      const path = file.startsWith('/') ? file : join(docs, file);
+      writeFileSync(path, Buffer.from(dataUrl.slice(dataUrl.indexOf(',') + 1), 'base64'));
+      log(`${path} (${((Date.now() - started) / 1000).toFixed(1)} s)`);
     }
   } finally {
     await context.close();
@@ -282,7 +308,7 @@ async function render(url, pictures) {
 }
 
 async function main() {
-  const { only, keep } = parseArguments(process.argv.slice(2));
+  const { only, keep, look, out: lookOut, scale } = parseArguments(process.argv.slice(2));
   if (!existsSync(join(root, 'node_modules', 'vite')) || !existsSync(join(root, 'node_modules', 'playwright-core'))) {
     throw new SetupError('node_modules is missing: run `npm ci` (or `node scripts/setup.mjs`) first');
   }
@@ -291,6 +317,16 @@ async function main() {
   const characters = characterList();
   const out = mkdtempSync(join(tmpdir(), 'regrade-pictures-'));
   try {
+    if (look) {
+      look.forEach((file, i) => writeFileSync(join(out, `${i}-${basename(file)}`), readFileSync(file)));
+      const server = await serve(out);
+      try {
+        await render(server.url, [[resolve(lookOut), lookSheet(look, scale)]]);
+      } finally {
+        await server.close();
+      }
+      return;
+    }
     if (only.has('dress') || only.has('patterns')) {
       log('building the regrade command (cargo build --release -p regrade-cli)');
       run('cargo', ['build', '--release', '-p', 'regrade-cli'], { what: 'cargo build' });
