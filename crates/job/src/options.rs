@@ -107,7 +107,7 @@ impl JobOptions {
     /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
     /// "auto"), alpha_loose, alpha_strong, beta, max_iterations, relative_tolerance,
-    /// collision_batch, max_collision_steps, low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
+    /// collision_batch, collision_batch_fraction, max_collision_steps, low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
     /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags,
     /// bone_map (`{ joint name: humanoid bone }` for rigs no built-in convention names),
     /// correspondence ("auto" | "same_topology" | "skeleton_driven"), match_rest_pose
@@ -140,6 +140,7 @@ impl JobOptions {
                 "max_iterations" => t.max_iterations = number(v, key)?.max(0.0) as usize,
                 "relative_tolerance" => t.relative_tolerance = number(v, key)?,
                 "collision_batch" => t.collisions.batch_size = number(v, key)?.max(1.0) as usize,
+                "collision_batch_fraction" => t.collisions.batch_fraction = number(v, key)?.clamp(0.0, 1.0),
                 "max_collision_steps" => t.collisions.max_steps = number(v, key)?.max(0.0) as usize,
                 "low_rank_max_dofs" => t.low_rank_max_dofs = Some(number(v, key)?.max(0.0) as usize),
                 "level_hem" => t.hem.enabled = boolean(v, key)?,
@@ -202,6 +203,7 @@ impl JobOptions {
             "max_iterations": t.max_iterations,
             "relative_tolerance": t.relative_tolerance,
             "collision_batch": t.collisions.batch_size,
+            "collision_batch_fraction": t.collisions.batch_fraction,
             "max_collision_steps": t.collisions.max_steps,
             "low_rank_max_dofs": t.low_rank_max_dofs.map_or(json!("auto"), |d| json!(d)),
             "level_hem": t.hem.enabled,

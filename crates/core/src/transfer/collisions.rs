@@ -92,7 +92,7 @@ pub struct CollisionOptions {
 
 impl Default for CollisionOptions {
     fn default() -> Self {
-        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 400, stall_steps: 40, escalate_on_stall: true }
+        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 1000, stall_steps: 40, escalate_on_stall: true }
     }
 }
 
