@@ -242,21 +242,46 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
     let clearance = offset.iter().cloned().fold(f64::INFINITY, f64::min);
     assert_eq!(inside, 0, "{file}/{name}: vertices inside the body");
     assert!(clearance >= 0.002, "{file}/{name}: clearance {clearance} m");
+    // No triangle dips into the skin between its vertices (a long triangle over a bulge):
+    // its centroid and edge midpoints are outside and ≥ 0.5 mm from the skin.
+    let mut dipping = Vec::new();
+    for t in triangles {
+        let p = t.map(|v| positions[v as usize]);
+        for q in [(p[0] + p[1] + p[2]) / 3.0, 0.5 * (p[0] + p[1]), 0.5 * (p[1] + p[2]), 0.5 * (p[2] + p[0])] {
+            let d = body.bvh.closest_point(q).map(|c| c.distance_squared.sqrt()).unwrap_or(f64::INFINITY);
+            if d < 0.0005 || body.bvh.winding_number(q, 2.0) > 0.5 {
+                dipping.push((panel_names[panel_of_vertex[t[0] as usize]].clone(), (q * 1e3).round() / 1e3, (d * 1e4).round() / 10.0));
+                break;
+            }
+        }
+    }
+    assert!(dipping.is_empty(), "{file}/{name}: {} triangles dip into the skin (panel, point): {dipping:?}", dipping.len());
     // Orientation: consistent (every welded directed edge used once, checked above), and
     // outward: where the skin is near (≤ 10 cm) every normal points away from the closest
     // skin point, farther out away from the layer's vertical axis (a hem around the ankles
-    // is nearest to the feet).
+    // is nearest to the feet). In a crease (a sleeve's underside in the armpit) the nearest
+    // skin can be the other body part, on the normal's side: such a triangle still faces
+    // out if the skin it wraps is right behind it (the segment back along the normal meets
+    // the skin within three times the nearest distance plus 1 cm). A triangle turned inside out
+    // has no skin behind it.
     let axis_z = positions.iter().map(|p| p.z).sum::<f64>() / positions.len() as f64;
     let mut inward = 0;
     let mut inward_at = Vec::new();
+    let mut creases = 0;
     for t in triangles {
         let p = t.map(|v| positions[v as usize]);
         let n = (p[1] - p[0]).cross(p[2] - p[0]);
         let centroid = (p[0] + p[1] + p[2]) / 3.0;
         let skin = body.bvh.closest_point(centroid).map(|c| c.point).unwrap_or(DVec3::ZERO);
         let radial = DVec3::new(centroid.x, 0.0, centroid.z - axis_z);
-        let away = if skin.distance(centroid) <= 0.10 { n.dot(centroid - skin) } else { n.dot(radial) };
+        let near = skin.distance(centroid);
+        let away = if near <= 0.10 { n.dot(centroid - skin) } else { n.dot(radial) };
         if away <= 0.0 {
+            let behind = centroid - n.normalize() * (3.0 * near + 0.01);
+            if near <= 0.10 && !body.bvh.segment_hits(centroid, behind, 1e-9).is_empty() {
+                creases += 1;
+                continue;
+            }
             inward += 1;
             inward_at.push((panel_names[panel_of_vertex[t[0] as usize]].clone(), (centroid * 1e3).round() / 1e3));
         }
@@ -317,7 +342,7 @@ fn check_layer(file: &str, mesh_json: &Value, mesh: &regrade_formats::GltfMesh, 
     assert!(hem_loose > 0.01, "{file}/{name}: the hem hangs on the skin ({hem_loose} m)");
 
     format!(
-        "{file}/{name}: {} tri, clearance {:.1} mm,{tight_report}, hem {:.4} m (knee {:.4}) spread {:.1} mm, hem offset ≥ {:.1} mm, max L2 {:.5} (area within {:.2} %), min angle {:.1}°, mirror {:.2} mm, {} sewn seams (longest {:.3} m, worst length mismatch {:.2} mm, {:.2} %), seams {:?}",
+        "{file}/{name}: {} tri ({creases} in creases), clearance {:.1} mm,{tight_report}, hem {:.4} m (knee {:.4}) spread {:.1} mm, hem offset ≥ {:.1} mm, max L2 {:.5} (area within {:.2} %), min angle {:.1}°, mirror {:.2} mm, {} sewn seams (longest {:.3} m, worst length mismatch {:.2} mm, {:.2} %), seams {:?}",
         triangles.len(), clearance * 1e3, hem_mean, body.knee, (hi - lo) * 1e3, hem_loose * 1e3, max_stretch, worst_area * 100.0, worst_angle, worst_mirror * 1e3, sewn.len(), longest, worst_mismatch * 1e3, worst_relative * 100.0, seam_names
     )
 }

@@ -9,11 +9,6 @@
 //! cargo run --release -p regrade-assets --bin wardrobe -- --body public/characters/woman.glb --out public/garments
 //! ```
 //!
-//! `--experimental-t-shirt` also writes the unfinished t-shirt (armholes at the arm root,
-//! two-piece short sleeves, one front panel over the shoulders, back yokes; not shipped:
-//! 26 of its 14240 triangles, in the sleeves' first row under the arm and at the front of
-//! the cap, still face the nearest skin).
-//!
 //! Pipeline per layer: horizontal convex body sections read as radial functions around a
 //! vertical axis (`section`) → the design's ease and flare profile (`profile`) on a
 //! rows × angles grid (`tube`), pushed out to a clearance with exact closest points and
@@ -27,6 +22,8 @@
 
 #[path = "wardrobe/body.rs"]
 mod body;
+#[path = "wardrobe/develop.rs"]
+mod develop;
 #[path = "wardrobe/error.rs"]
 mod error;
 #[path = "wardrobe/flatten.rs"]
@@ -66,27 +63,22 @@ use error::WardrobeError;
 struct Arguments {
     body: PathBuf,
     out: PathBuf,
-    /// Also build the unfinished t-shirt (26 triangles at its armholes face the skin: not shipped).
-    experimental: bool,
 }
 
 fn arguments() -> Result<Arguments, WardrobeError> {
     let mut body = None;
     let mut out = None;
-    let mut experimental = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--body" => body = args.next().map(PathBuf::from),
             "--out" => out = args.next().map(PathBuf::from),
-            "--experimental-t-shirt" => experimental = true,
-            other => return Err(WardrobeError::Arguments(format!("unknown argument {other}; usage: wardrobe --body woman.glb --out dir [--experimental-t-shirt]"))),
+            other => return Err(WardrobeError::Arguments(format!("unknown argument {other}; usage: wardrobe --body woman.glb --out dir"))),
         }
     }
     Ok(Arguments {
         body: body.ok_or_else(|| WardrobeError::Arguments("--body is required".into()))?,
         out: out.ok_or_else(|| WardrobeError::Arguments("--out is required".into()))?,
-        experimental,
     })
 }
 
@@ -96,13 +88,17 @@ fn run() -> Result<(), WardrobeError> {
     let bytes = std::fs::read(&args.body).map_err(io(&args.body))?;
     let body = body::Body::from_glb(&bytes)?;
     std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
-    let builders: [fn(&body::Body) -> Result<garments::Garment, WardrobeError>; 7] =
-        [garments::a_line_skirt, garments::dress, tunic::tunic, trousers::trousers, trousers::overall, garments::layered_skirts, garments::flamenco];
+    let builders: [fn(&body::Body) -> Result<garments::Garment, WardrobeError>; 8] = [
+        garments::a_line_skirt,
+        garments::dress,
+        tunic::tunic,
+        tunic::t_shirt,
+        trousers::trousers,
+        trousers::overall,
+        garments::layered_skirts,
+        garments::flamenco,
+    ];
     let mut index = Vec::new();
-    let mut builders = builders.to_vec();
-    if args.experimental {
-        builders.push(tunic::t_shirt);
-    }
     for build in builders {
         let garment = build(&body)?;
         let mut meshes = Vec::new();

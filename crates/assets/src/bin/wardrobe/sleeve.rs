@@ -7,7 +7,9 @@
 //! (60 % of the upper arm), with angles blending to even spacing and radii blending from
 //! the armhole's to the arm's convex section (arm triangles only) plus ease, pushed out to
 //! the clearance. The underarm sleeve seam is the loop's first/last column (the side seam's
-//! top): one panel, cut there.
+//! top): one panel, cut there. Then the panel is kept off the skin (`keep_clear`: a long
+//! quad of the cap over the front of the shoulder dipped 3.5 mm into it between clear
+//! vertices) and relaxed towards a developable surface (`develop`), the armhole fixed.
 
 use glam::{DVec2, DVec3};
 
@@ -16,14 +18,19 @@ use crate::error::WardrobeError;
 use crate::panels::GridPanel;
 use crate::section::{convex_hull, direction, radial};
 
-const ROWS: usize = 16;
-const CONVERGE_ROWS: usize = 7;
+const ROWS: usize = 24;
+const CONVERGE_ROWS: usize = 11;
 const SLEEVE_KEY: usize = 5_000_000;
 const EASE: f64 = 0.012;
 const HEM_FRACTION: f64 = 0.6;
-const BLEND_ROWS: f64 = 3.0;
+const BLEND_ROWS: f64 = 4.5;
 const ARMHOLE_EASE: f64 = 0.003;
 const EASE_LENGTH: f64 = 0.04;
+/// Distance every vertex keeps from the skin, and every quad centre and edge midpoint.
+const CLEARANCE: f64 = 0.004;
+const SAMPLE_CLEARANCE: f64 = 0.0025;
+/// Towards a developable sleeve (`develop`): its first row is the armhole, sewn to the body.
+const RELAXATION: crate::develop::Relaxation = crate::develop::Relaxation { rounds: 8, iterations: 4, anchor: 0.02, fixed_rows: 1 };
 
 fn smoothstep(x: f64) -> f64 {
     let x = x.clamp(0.0, 1.0);
@@ -111,6 +118,10 @@ pub fn sleeve(
         convex_hull(points)
     };
     let mut grid: Vec<Vec<DVec3>> = vec![armhole.iter().map(|(p, _)| *p).collect()];
+    let at = |tau: f64, psi: f64, rad: f64| {
+        let d = direction(psi);
+        shoulder + a * tau + (e2 * d.x + e1 * d.y) * rad
+    };
     for r in 1..=ROWS {
         let common = tau_near + (tau_hem - tau_near) * r as f64 / ROWS as f64;
         // Quadratic levelling: the first rows leave the armhole quickly (no slivers there).
@@ -137,23 +148,21 @@ pub fn sleeve(
             let ease = ARMHOLE_EASE + (EASE - ARMHOLE_EASE) * smoothstep((tau - tau_near) / EASE_LENGTH);
             let target = radial(&hull, DVec2::ZERO, psi).map_or(r0, |s| s + ease);
             let mut rad = r0 + (target - r0) * w;
-            let at = |rad: f64| {
-                let d = direction(psi);
-                shoulder + a * tau + (e2 * d.x + e1 * d.y) * rad
-            };
             for _ in 0..12 {
-                let (dist, inside) = body.clearance(at(rad));
+                let (dist, inside) = body.clearance(at(tau, psi, rad));
                 let signed = if inside { -dist } else { dist };
-                if signed >= 0.004 {
+                if signed >= CLEARANCE {
                     break;
                 }
-                rad += 0.004 - signed + 0.0005;
+                rad += CLEARANCE - signed + 0.0005;
             }
-            row.push(at(rad));
+            row.push(at(tau, psi, rad));
         }
         row[last] = row[0];
         grid.push(row);
     }
+    keep_clear(body, &mut grid);
+    crate::develop::relax(&mut grid, &RELAXATION, &mut |grid| keep_clear(body, grid))?;
     let keys: Vec<Vec<(usize, usize)>> = (0..=ROWS)
         .map(|r| {
             (0..columns)
@@ -172,4 +181,75 @@ pub fn sleeve(
     let d = p0 - shoulder;
     let flip = normal.dot(d - a * d.dot(a)) < 0.0;
     Ok(GridPanel { name: name.into(), points: grid, keys, flip })
+}
+
+/// Keeps the rows below the armhole off the skin: every vertex at least `CLEARANCE` away,
+/// and wherever a quad's centre or an edge midpoint comes nearer than `SAMPLE_CLEARANCE` (a
+/// long quad over a bulge, such as the front of the shoulder under the cap, dips into it
+/// between clear vertices), its vertices move by the shortfall, away from the skin's
+/// nearest point (in the armpit crease, "away from the bone" would be into the torso); a
+/// few passes. The last column stays on the first.
+fn keep_clear(body: &Body, grid: &mut [Vec<DVec3>]) {
+    let (rows, columns) = (grid.len(), grid[0].len());
+    let last = columns - 1;
+    // Signed distance to the skin and the direction that increases it.
+    let away = |q: DVec3| -> (f64, DVec3) {
+        let Some(closest) = body.bvh.closest_point(q) else { return (f64::INFINITY, DVec3::ZERO) };
+        let (dist, inside) = (closest.distance_squared.sqrt(), body.bvh.contains(q));
+        let out = (q - closest.point).normalize_or_zero();
+        if inside { (-dist, -out) } else { (dist, out) }
+    };
+    for _ in 0..12 {
+        let mut push = vec![vec![DVec3::ZERO; columns]; rows];
+        let mut add = |push: &mut Vec<Vec<DVec3>>, r: usize, c: usize, v: DVec3| {
+            let p = &mut push[r][c];
+            if v.length_squared() > p.length_squared() {
+                *p = v;
+            }
+        };
+        for r in 1..rows {
+            for c in 0..last {
+                let (d, out) = away(grid[r][c]);
+                if d < CLEARANCE {
+                    add(&mut push, r, c, out * (CLEARANCE - d + 0.0005));
+                }
+            }
+        }
+        for r in 0..rows - 1 {
+            for c in 0..last {
+                let corners = [grid[r][c], grid[r][c + 1], grid[r + 1][c], grid[r + 1][c + 1]];
+                let samples = [
+                    0.25 * (corners[0] + corners[1] + corners[2] + corners[3]),
+                    0.5 * (corners[0] + corners[2]),
+                    0.5 * (corners[1] + corners[3]),
+                    0.5 * (corners[2] + corners[3]),
+                    0.5 * (corners[0] + corners[3]),
+                ];
+                let (d, out) = samples.iter().map(|&q| away(q)).min_by(|x, y| x.0.total_cmp(&y.0)).unwrap_or((f64::INFINITY, DVec3::ZERO));
+                if d < SAMPLE_CLEARANCE {
+                    for (rr, cc) in [(r, c), (r, c + 1), (r + 1, c), (r + 1, c + 1)] {
+                        if rr > 0 {
+                            add(&mut push, rr, cc, out * (SAMPLE_CLEARANCE - d + 0.0005));
+                        }
+                    }
+                }
+            }
+        }
+        let mut moved = false;
+        for r in 1..rows {
+            if push[r][last].length_squared() > push[r][0].length_squared() {
+                push[r][0] = push[r][last];
+            }
+            for c in 0..last {
+                if push[r][c] != DVec3::ZERO {
+                    grid[r][c] += push[r][c];
+                    moved = true;
+                }
+            }
+            grid[r][last] = grid[r][0];
+        }
+        if !moved {
+            break;
+        }
+    }
 }
