@@ -11,9 +11,9 @@
 // The transfers run with the native command (target/release/regrade, built first) into a
 // temporary directory. `--only characters,wardrobe,dress,patterns` renders a subset;
 // `--keep` keeps the temporary directory and prints its path.
-// For looking at any files while developing: `--look a.glb,b.glb --out x.png [--scale 400]`
-// renders those files together from the front, three-quarter, side and back into x.png
-// (pixels per metre `--scale`), and nothing else.
+// For looking at any files while developing: `--look a.glb,b.glb --out x.png [--scale 400]
+// [--views back,side]` renders those files together from the front, three-quarter, side and
+// back (or the views given) into x.png (pixels per metre `--scale`), and nothing else.
 
 import { spawn } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
@@ -31,22 +31,26 @@ const docs = join(root, 'docs');
 const regrade = join(root, 'target', 'release', 'regrade');
 
 function parseArguments(argv) {
-  const options = { only: new Set(pictureGroups), keep: false, look: null, out: null, scale: 400 };
+  const options = { only: new Set(pictureGroups), keep: false, look: null, out: null, scale: 400, views: ['front', 'three-quarter', 'side', 'back'] };
   for (let i = 0; i < argv.length; i++) {
     if (argv[i] === '--keep') options.keep = true;
     else if (argv[i] === '--look' && argv[i + 1]) options.look = argv[++i].split(',');
     else if (argv[i] === '--out' && argv[i + 1]) options.out = argv[++i];
     else if (argv[i] === '--scale' && Number(argv[i + 1]) > 0) options.scale = Number(argv[++i]);
+    else if (argv[i] === '--views' && argv[i + 1]) options.views = argv[++i].split(',');
     else if (argv[i] === '--only' && argv[i + 1]) {
       options.only = new Set(argv[++i].split(','));
       const unknown = [...options.only].filter((group) => !pictureGroups.includes(group));
       if (unknown.length) throw new SetupError(`--only: unknown picture group ${unknown.join(', ')} (known: ${pictureGroups.join(', ')})`);
     } else
       throw new SetupError(
-        `unknown argument ${argv[i]}: usage: npm run pictures -- [--only ${pictureGroups.join(',')}] [--keep] | --look a.glb,b.glb --out x.png [--scale 400]`,
+        `unknown argument ${argv[i]}: usage: npm run pictures -- [--only ${pictureGroups.join(',')}] [--keep] | --look a.glb,b.glb --out x.png [--scale 400] [--views front,three-quarter,side,back]`,
       );
   }
   if (options.look && !options.out) throw new SetupError('--look needs --out x.png');
+  const knownViews = ['front', 'three-quarter', 'side', 'back'];
+  const badViews = options.views.filter((view) => !knownViews.includes(view));
+  if (badViews.length) throw new SetupError(`--views: unknown view ${badViews.join(', ')} (known: ${knownViews.join(', ')})`);
   if (options.look) {
     const missing = options.look.filter((file) => !existsSync(file));
     if (missing.length) throw new SetupError(`--look: no such file ${missing.join(', ')}`);
@@ -267,13 +271,13 @@ const chromiumFlags = [
 ];
 
 /** `--look`: the given files together from four sides (they are served from `out`). */
-function lookSheet(files, scale) {
+function lookSheet(files, scale, views) {
   const models = files.map((file, i) => `/out/${i}-${basename(file)}`);
   return {
     kind: 'scene',
     title: files.join(' + '),
     pixelsPerMetre: scale,
-    rows: [[{ models, views: ['front', 'three-quarter', 'side', 'back'] }]],
+    rows: [[{ models, views }]],
   };
 }
 
@@ -308,7 +312,7 @@ async function render(url, pictures) {
 }
 
 async function main() {
-  const { only, keep, look, out: lookOut, scale } = parseArguments(process.argv.slice(2));
+  const { only, keep, look, out: lookOut, scale, views } = parseArguments(process.argv.slice(2));
   if (!existsSync(join(root, 'node_modules', 'vite')) || !existsSync(join(root, 'node_modules', 'playwright-core'))) {
     throw new SetupError('node_modules is missing: run `npm ci` (or `node scripts/setup.mjs`) first');
   }
@@ -321,7 +325,7 @@ async function main() {
       look.forEach((file, i) => writeFileSync(join(out, `${i}-${basename(file)}`), readFileSync(file)));
       const server = await serve(out);
       try {
-        await render(server.url, [[resolve(lookOut), lookSheet(look, scale)]]);
+        await render(server.url, [[resolve(lookOut), lookSheet(look, scale, views)]]);
       } finally {
         await server.close();
       }
