@@ -129,6 +129,7 @@ function cell(text: string, numeric = false): HTMLTableCellElement {
 
 function renderSource(): void {
   if (!source) return;
+  running?.abort();
   const garments = sourceGarmentMeshes();
   const body = bodyOf(source);
   viewer.showCharacter('source', body ? view(body) : null, garments.map(view));
@@ -152,6 +153,8 @@ function renderSource(): void {
 
 function renderTarget(): void {
   if (!target) return;
+  // A transfer still running is for the previous target: its garment would be drawn on this one.
+  running?.abort();
   const body = bodyOf(target) ?? target.inspection.meshes[0];
   viewer.showCharacter('target', body ? view(body) : null);
   const entry = manifest.characters.find((c) => c.file.split('/').pop() === target!.name);
@@ -200,8 +203,27 @@ async function checkBones(): Promise<void> {
   updateButtons();
 }
 
+/**
+ * Loads in flight (a picked target or garment, opened or dropped files). Transfer waits for
+ * them: pressed while the fat man was still loading, it ran on the previous target (the
+ * man), and the man's dress was then drawn inside the fat man.
+ */
+let loading = 0;
+async function whileLoading(work: () => Promise<void>): Promise<void> {
+  loading++;
+  updateButtons();
+  try {
+    await work();
+  } catch (error) {
+    showError((error as Error).message);
+  } finally {
+    loading--;
+    updateButtons();
+  }
+}
+
 function updateButtons(): void {
-  const ready = !!source && !!target && !!bodyOf(source) && sourceGarmentMeshes().length > 0 && bonesMatch;
+  const ready = !!source && !!target && !!bodyOf(source) && sourceGarmentMeshes().length > 0 && bonesMatch && loading === 0;
   transferButton.disabled = !ready || !!running;
   cancelButton.disabled = !running;
   const hasResult = !!result && !running;
@@ -443,7 +465,7 @@ async function runComparison(signal: AbortSignal): Promise<void> {
 }
 
 async function runTransfer(): Promise<void> {
-  if (!source || !target || running) return;
+  if (!source || !target || running || loading > 0) return;
   showError(null);
   let options: Record<string, unknown>;
   try {
@@ -548,13 +570,13 @@ async function openFiles(files: File[], side: 'source' | 'target'): Promise<void
 function wireInputs(): void {
   transferButton.addEventListener('click', () => void runTransfer());
   cancelButton.addEventListener('click', () => running?.abort());
-  targetSelect.addEventListener('change', () => void selectTarget(targetSelect.value).catch((e: Error) => showError(e.message)));
-  garmentSelect.addEventListener('change', () => void selectGarment(garmentSelect.value).catch((e: Error) => showError(e.message)));
+  targetSelect.addEventListener('change', () => void whileLoading(() => selectTarget(targetSelect.value)));
+  garmentSelect.addEventListener('change', () => void whileLoading(() => selectGarment(garmentSelect.value)));
   for (const role of ['source', 'target'] as const) {
     const input = $<HTMLInputElement>(`${role}-input`);
     input.addEventListener('change', () => {
       const files = [...(input.files ?? [])];
-      if (files.length > 0) void openFiles(files, role);
+      if (files.length > 0) void whileLoading(() => openFiles(files, role));
       input.value = '';
     });
   }
@@ -581,7 +603,7 @@ function wireInputs(): void {
     const files = [...(event.dataTransfer?.files ?? [])];
     // Left half of the view is the source's stage, right half the target's.
     const rect = zone.getBoundingClientRect();
-    if (files.length > 0) void openFiles(files, event.clientX < rect.left + rect.width / 2 ? 'source' : 'target');
+    if (files.length > 0) void whileLoading(() => openFiles(files, event.clientX < rect.left + rect.width / 2 ? 'source' : 'target'));
   });
 }
 

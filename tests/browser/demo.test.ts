@@ -147,6 +147,33 @@ describe('the app in Chromium', () => {
     expect(rows[1]).toContain(String(skirt.triangles));
   });
 
+  it('waits for a picked target to load before it transfers, so the job runs on that target', async () => {
+    const { page } = browser;
+    // Pick the target and press Transfer in one task, before its file has loaded: the
+    // button is already disabled, so nothing runs on the previous target (the girl).
+    const ranAtOnce = await page.evaluate(() => {
+      const select = document.querySelector<HTMLSelectElement>('[data-testid="target-select"]')!;
+      select.value = 'tall-thin-woman';
+      select.dispatchEvent(new Event('change'));
+      const button = document.querySelector<HTMLButtonElement>('[data-testid="transfer-button"]')!;
+      button.click();
+      return { disabled: button.disabled, state: document.body.dataset.state ?? '' };
+    });
+    expect(ranAtOnce.disabled).toBe(true);
+    expect(ranAtOnce.state).not.toBe('running');
+    await page.waitForFunction(() => !(document.querySelector('[data-testid="transfer-button"]') as HTMLButtonElement).disabled);
+    await page.click('[data-testid="transfer-button"]');
+    await page.waitForSelector('body[data-state="done"]', { timeout: 120_000 });
+    const bytes = await page.evaluate(async () => {
+      const href = document.querySelector<HTMLAnchorElement>('[data-testid="download-glb"]')!.getAttribute('href')!;
+      return [...new Uint8Array(await (await fetch(href)).arrayBuffer())];
+    });
+    const { json } = parseGlb(new Uint8Array(bytes));
+    const top = Math.max(...(json.meshes ?? []).flatMap((m) => m.primitives.map((p) => json.accessors[p.attributes.POSITION].max![1])));
+    // The A-line skirt's waistband is at the tall woman's waist (1.16 m), far above the girl's (0.75 m).
+    expect(top).toBeGreaterThan(1.05);
+  });
+
   it('cancels a running transfer and runs the next one', async () => {
     const { page } = browser;
     await page.selectOption('[data-testid="target-select"]', 'fat-man');
