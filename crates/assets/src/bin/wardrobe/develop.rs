@@ -19,9 +19,9 @@
 use glam::{DMat2, DVec2, DVec3};
 use regrade_core::linalg::SparseSpd;
 use regrade_core::patterns::arap::{refine_arap, ArapOptions};
-use regrade_core::patterns::lscm::flatten_lscm;
 
 use crate::error::WardrobeError;
+use crate::flatten::lscm_start;
 
 pub struct Relaxation {
     pub rounds: usize,
@@ -49,14 +49,7 @@ fn grid_triangles(rows: usize, columns: usize) -> Vec<[u32; 3]> {
 
 /// The free boundary flattening of the open grid.
 fn flatten(points: &[DVec3], triangles: &[[u32; 3]]) -> Result<Vec<DVec2>, WardrobeError> {
-    let mut start = flatten_lscm(points, triangles, 0)?;
-    let signed: f64 = triangles
-        .iter()
-        .map(|t| (start[t[1] as usize] - start[t[0] as usize]).perp_dot(start[t[2] as usize] - start[t[0] as usize]))
-        .sum();
-    if signed < 0.0 {
-        start.iter_mut().for_each(|p| p.x = -p.x);
-    }
+    let start = lscm_start(points, triangles, 0)?;
     let options = ArapOptions { max_iterations: 100, relative_tolerance: 1e-9, held_edge_weight: 0.0 };
     Ok(refine_arap(points, triangles, &start, &[], &options, 0)?.uv)
 }

@@ -26,6 +26,20 @@ pub struct Flattened {
     pub stretch: Vec<Stretch>,
 }
 
+/// The LSCM flattening of one panel, mirrored if needed so its triangles keep their 3D
+/// winding (counter-clockwise in the plane).
+pub fn lscm_start(positions: &[DVec3], triangles: &[[u32; 3]], panel: usize) -> Result<Vec<DVec2>, WardrobeError> {
+    let mut start = flatten_lscm(positions, triangles, panel)?;
+    let signed: f64 = triangles
+        .iter()
+        .map(|t| (start[t[1] as usize] - start[t[0] as usize]).perp_dot(start[t[2] as usize] - start[t[0] as usize]))
+        .sum();
+    if signed < 0.0 {
+        start.iter_mut().for_each(|p| p.x = -p.x);
+    }
+    Ok(start)
+}
+
 pub fn flatten(mesh: &SplitMesh) -> Result<Flattened, WardrobeError> {
     let mut uv = vec![DVec2::ZERO; mesh.positions.len()];
     let mut stretch = Vec::new();
@@ -33,14 +47,7 @@ pub fn flatten(mesh: &SplitMesh) -> Result<Flattened, WardrobeError> {
         let p3: Vec<DVec3> = mesh.positions[vertices.clone()].to_vec();
         let local: Vec<[u32; 3]> =
             mesh.triangles[triangles.clone()].iter().map(|t| t.map(|v| v - vertices.start as u32)).collect();
-        let mut start = flatten_lscm(&p3, &local, index)?;
-        let signed: f64 = local
-            .iter()
-            .map(|t| (start[t[1] as usize] - start[t[0] as usize]).perp_dot(start[t[2] as usize] - start[t[0] as usize]))
-            .sum();
-        if signed < 0.0 {
-            start.iter_mut().for_each(|p| p.x = -p.x);
-        }
+        let start = lscm_start(&p3, &local, index)?;
         let options = ArapOptions { max_iterations: 300, relative_tolerance: 1e-10, held_edge_weight: HELD_EDGE_WEIGHT };
         let mut flat = refine_arap(&p3, &local, &start, &boundary_edges(&local), &options, index)?.uv;
         // Grain: the mean of the bottom row minus the mean of the top row (the panel's

@@ -201,7 +201,7 @@ fn keep_clear(body: &Body, grid: &mut [Vec<DVec3>]) {
     };
     for _ in 0..12 {
         let mut push = vec![vec![DVec3::ZERO; columns]; rows];
-        let mut add = |push: &mut Vec<Vec<DVec3>>, r: usize, c: usize, v: DVec3| {
+        let add = |push: &mut Vec<Vec<DVec3>>, r: usize, c: usize, v: DVec3| {
             let p = &mut push[r][c];
             if v.length_squared() > p.length_squared() {
                 *p = v;
