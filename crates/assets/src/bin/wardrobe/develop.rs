@@ -106,13 +106,15 @@ pub fn relax(grid: &mut [Vec<DVec3>], options: &Relaxation, keep_clear: &mut dyn
     let wrap = columns - 1;
     let merged = |r: usize, c: usize| r * wrap + c % wrap;
     let triangles = grid_triangles(rows, columns);
-    let designed: Vec<DVec3> = (0..rows * wrap).map(|i| grid[i / wrap][i % wrap]).collect();
+    // The merged vertices' positions (the last column is the first).
+    let merged_points = |grid: &[Vec<DVec3>]| -> Vec<DVec3> { (0..rows * wrap).map(|i| grid[i / wrap][i % wrap]).collect() };
+    let designed = merged_points(grid);
     let free_from = options.fixed_rows * wrap;
     let n = rows * wrap - free_from;
     for _ in 0..options.rounds {
         let open: Vec<DVec3> = grid.iter().flatten().copied().collect();
         let uv = flatten(&open, &triangles)?;
-        let mut p: Vec<DVec3> = (0..rows * wrap).map(|i| grid[i / wrap][i % wrap]).collect();
+        let mut p = merged_points(grid);
         // The open vertex r·C + c as a merged unknown.
         let unknown = |v: u32| merged(v as usize / columns, v as usize % columns);
         let weights: Vec<[f64; 3]> = triangles.iter().map(|t| cotangent_weights(t.map(|v| uv[v as usize]))).collect();
@@ -179,10 +181,9 @@ pub fn relax(grid: &mut [Vec<DVec3>], options: &Relaxation, keep_clear: &mut dyn
         // Only the motion across the surface is kept: sliding along it would shear the grid
         // (the cap's columns, 3 mm apart over rows 25 mm apart, collapsed into slivers).
         let normals = vertex_normals(&open, &triangles, rows * wrap, &unknown);
-        let before: Vec<DVec3> = grid.iter().flatten().copied().collect();
         for (r, row) in grid.iter_mut().enumerate().skip(options.fixed_rows) {
             for (c, point) in row.iter_mut().enumerate() {
-                let (old, normal) = (before[r * columns + c], normals[merged(r, c)]);
+                let (old, normal) = (open[r * columns + c], normals[merged(r, c)]);
                 *point = old + normal * normal.dot(p[merged(r, c)] - old);
             }
         }
