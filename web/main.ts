@@ -129,7 +129,6 @@ function cell(text: string, numeric = false): HTMLTableCellElement {
 
 function renderSource(): void {
   if (!source) return;
-  running?.abort();
   const garments = sourceGarmentMeshes();
   const body = bodyOf(source);
   viewer.showCharacter('source', body ? view(body) : null, garments.map(view));
@@ -153,8 +152,6 @@ function renderSource(): void {
 
 function renderTarget(): void {
   if (!target) return;
-  // A transfer still running is for the previous target: its garment would be drawn on this one.
-  running?.abort();
   const body = bodyOf(target) ?? target.inspection.meshes[0];
   viewer.showCharacter('target', body ? view(body) : null);
   const entry = manifest.characters.find((c) => c.file.split('/').pop() === target!.name);
@@ -232,8 +229,11 @@ function updateButtons(): void {
   for (const toggle of Object.values(viewToggles)) toggle.disabled = !hasResult;
 }
 
-/** Forgets the last result (a new source, target or transfer): views, comparison, tabs. */
+/** Forgets the last result (a new source, target or transfer): views, comparison, tabs, and
+ * a transfer still running (it was for the previous characters: its garment would be drawn
+ * on the new ones). */
 function clearResult(): void {
+  running?.abort();
   comparing?.abort();
   comparing = null;
   result = null;
