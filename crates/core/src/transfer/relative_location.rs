@@ -18,7 +18,25 @@
 //! 1.89 → 1.95°; centre front between the legs on the man 16.8 → 10.5°; 0 vertices inside in
 //! all cases.
 //!
-//! Notation: `Frame { d_b, d_q, d_t, weight ≙ w_r }`.
+//! The free direction (beyond the printed form). Eq. 2 presumes d_q ⟂ d_b; it is not at a
+//! bone end, nor in a blended frame of bones that point different ways. There
+//! α(d_b d_bᵀ + d_t d_tᵀ) fixes most of the distance (d_q lies mostly along d_b) and frees the
+//! normalised remainder of d_q off d_b, an ill-defined direction. On the t-shirt's back hem
+//! the frame blends the thigh (pointing down) with the root (pointing back), ⟨d_q, d_b⟩ =
+//! 0.85–0.98: the hem rolled under the man's buttocks with teeth 2 cm deep. So the form is
+//! α(I − f fᵀ) with f = unit(d_q − (1 − c²) c d_b), c = ⟨d_q, d_b⟩: the printed form where
+//! d_q ⟂ d_b (c = 0), the distance to the bone point itself where d_q runs along the bone
+//! (|c| → 1), continuous in between (|f|² ≥ 0.61 before normalising). Measured over the 64
+//! shipped pairs (loose normal deviation, mean of the 77 layer-pairs 5.15 → 5.05°):
+//! t-shirt → man 8.19 → 7.39°, tunic → fat man 9.51 → 7.99°, 29 → 32 of 66 non-pregnant
+//! layer-pairs below half of proportional scaling, 48 → 44 panels above L² 1.003; worse:
+//! dress → heavy man's bodice top edge under the arm (L² 1.0002 → 1.30, one fold), flamenco
+//! tier 1 on the fat man (6.93 → 7.11°). f = d_q alone (the distance to the bone point
+//! everywhere) was better on the tunic (7.30° on the fat man) but left a notch up the
+//! dress's centre front on the man, where the blended bone point jumps 7 cm between
+//! neighbouring vertices.
+//!
+//! Notation: `Frame { d_b, d_q, d_t, weight ≙ w_r }`; f ≙ [`Frame::free_direction`].
 
 use glam::{DMat3, DVec3};
 
@@ -50,13 +68,62 @@ impl Frame {
     }
 }
 
-/// α Σ_r w_r (d_b d_bᵀ + d_t d_tᵀ).
+impl Frame {
+    /// The direction E_rl leaves free: d_q without its part along d_b where the two are
+    /// near-perpendicular, d_q itself where they are near-parallel (see the module header).
+    pub fn free_direction(&self) -> DVec3 {
+        let c = self.d_q.dot(self.d_b);
+        (self.d_q - (1.0 - c * c) * c * self.d_b).normalize_or(self.d_q)
+    }
+}
+
+/// α Σ_r w_r (I − f_r f_rᵀ), f_r the frame's free direction (= α Σ_r w_r (d_b d_bᵀ + d_t d_tᵀ)
+/// when d_q ⟂ d_b).
 pub fn relative_location_form(frames: &[Frame], alpha: f64) -> DMat3 {
-    frames.iter().fold(DMat3::ZERO, |acc, f| acc + (outer(f.d_b, f.d_b) + outer(f.d_t, f.d_t)) * (alpha * f.weight))
+    frames.iter().fold(DMat3::ZERO, |acc, f| {
+        let free = f.free_direction();
+        acc + (DMat3::IDENTITY - outer(free, free)) * (alpha * f.weight)
+    })
 }
 
 /// Quadratic form value dᵀ Q d.
 #[inline]
 pub fn form_energy(q: &DMat3, d: DVec3) -> f64 {
     d.dot(*q * d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame(d_q: DVec3) -> Frame {
+        let bone_point = DVec3::new(0.0, 90.0, 0.0);
+        Frame::new(bone_point + 12.0 * d_q, bone_point, DVec3::NEG_Y, 1.0)
+    }
+
+    /// Where d_q ⟂ d_b the form is the printed α(d_b d_bᵀ + d_t d_tᵀ); in every frame it has
+    /// exactly one null direction, the free direction, and that direction turns continuously
+    /// from d_q's part off the bone to d_q as d_q swings onto the bone.
+    #[test]
+    fn the_form_frees_one_direction_continuously() {
+        let side = frame(DVec3::X);
+        let printed = (outer(side.d_b, side.d_b) + outer(side.d_t, side.d_t)) * 1000.0;
+        let form = relative_location_form(&[side], 1000.0);
+        assert!((form - printed).to_cols_array().iter().all(|v| v.abs() < 1e-9), "{form:?} vs {printed:?}");
+        let mut previous = side.free_direction();
+        for step in 1..=89 {
+            let angle = (step as f64).to_radians();
+            let f = frame(DVec3::new(angle.cos(), -angle.sin(), 0.0));
+            let free = f.free_direction();
+            let form = relative_location_form(&[f], 1000.0);
+            assert!((form * free).length() < 1e-9, "f is free at {step}°");
+            for other in [f.d_t, free.cross(f.d_t)] {
+                assert!(form_energy(&form, other) > 999.0, "only f is free at {step}°");
+            }
+            assert!(free.angle_between(previous) < 2f64.to_radians(), "f jumps at {step}°");
+            previous = free;
+        }
+        let along = frame(DVec3::new(0.02, -1.0, 0.0).normalize());
+        assert!(along.free_direction().angle_between(along.d_q) < 0.01, "d_q along the bone is free");
+    }
 }
