@@ -126,6 +126,31 @@ fn offset_polygon(points: &[DVec2], distance: f64) -> Vec<DVec2> {
         .collect()
 }
 
+/// The cutting line: the sewing line offset by the allowance, without self-crossings as
+/// printed (twice: the crossing points the first pass adds are rounded by the second).
+fn cutting_line(sewing: &[DVec2], allowance: f64) -> Vec<DVec2> {
+    let once = without_self_crossings(as_printed(offset_polygon(sewing, allowance)));
+    without_self_crossings(as_printed(once))
+}
+
+/// The points as the path data prints them (0.01 mm), without consecutive repeats, so the
+/// crossings removed are the crossings of the printed line: a reflex corner's offset can put
+/// two points 0.01 mm apart, and rounding them made a crossing that the unrounded polygon did
+/// not have (the t-shirt's front on the pregnant woman).
+fn as_printed(points: Vec<DVec2>) -> Vec<DVec2> {
+    let mut out: Vec<DVec2> = Vec::with_capacity(points.len());
+    for p in points {
+        let p = (p * 100.0).round() / 100.0;
+        if out.last().is_none_or(|&q| q.distance(p) > 0.015) {
+            out.push(p);
+        }
+    }
+    while out.len() > 1 && out[0].distance(out[out.len() - 1]) <= 0.015 {
+        out.pop();
+    }
+    out
+}
+
 /// Where segments [a, b] and [c, d] cross (not at their ends), as the parameter on [a, b].
 fn crossing(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> Option<f64> {
     let (r, s) = (b - a, d - c);
@@ -217,7 +242,7 @@ pub fn layout_patterns_svg(panels: &[SvgPanel], seams: &[SvgSeam], options: &Svg
         .map(|panel| {
             let loops = boundary_loops(&panel.triangles);
             let sewing: Vec<Vec<DVec2>> = loops.iter().map(|l| l.iter().map(|&v| to_mm(panel.uv[v as usize])).collect()).collect();
-            let cutting: Vec<Vec<DVec2>> = if allowance > 0.0 { sewing.iter().take(1).map(|s| without_self_crossings(offset_polygon(s, allowance))).collect() } else { Vec::new() };
+            let cutting: Vec<Vec<DVec2>> = if allowance > 0.0 { sewing.iter().take(1).map(|s| cutting_line(s, allowance)).collect() } else { Vec::new() };
             let source: Vec<Vec<DVec2>> = match (&panel.source_uv, options.source_overlay) {
                 (Some(uv), true) => loops.iter().map(|l| l.iter().map(|&v| to_mm(uv[v as usize])).collect()).collect(),
                 _ => Vec::new(),
@@ -391,6 +416,23 @@ mod tests {
         // The outer edges' offsets are kept: 10 below the bottom, 10 above the teeth.
         let (low, high) = cutting.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| (l.min(p.y), h.max(p.y)));
         assert!((low + 10.0).abs() < 1e-9 && (high - 70.0).abs() < 1e-9, "{low} {high}");
+    }
+
+    /// Two offset points 0.0003 mm apart at a reflex corner (the t-shirt's front on the
+    /// pregnant woman): the unrounded line is simple, but printed at 0.01 mm the two points
+    /// split apart onto the neighbouring edge and the line crosses itself. The cutting line
+    /// is cleaned as printed.
+    #[test]
+    fn the_printed_cutting_line_does_not_cross_itself() {
+        let line = [(300.0, 250.0), (300.0, 303.32), (239.52, 303.32), (234.2349, 303.3901), (234.2351, 303.3899), (232.24, 295.15), (232.24, 250.0)]
+            .map(|(x, y)| DVec2::new(x, y))
+            .to_vec();
+        let printed = |p: &[DVec2]| p.iter().map(|q| (*q * 100.0).round() / 100.0).collect::<Vec<_>>();
+        assert_eq!(self_crossings(&line), 0);
+        assert_eq!(self_crossings(&printed(&without_self_crossings(line.clone()))), 1, "the case the cleaning must handle");
+        let cleaned = without_self_crossings(as_printed(line.clone()));
+        assert_eq!(self_crossings(&printed(&cleaned)), 0, "{cleaned:?}");
+        assert_eq!(cleaned.len(), line.len() - 1, "only the repeated point goes");
     }
 
     /// A thousand teeth (4002 outline points, a loop at every slot): one pass, no crossing.

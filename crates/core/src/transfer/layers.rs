@@ -22,7 +22,7 @@ use super::hem::HemTerm;
 use super::problem::{refresh_frames, EnergyTerms, Problem, Weights};
 use super::proportional_scaling::proportional_scaling;
 use super::reference_points::{reference_points, ReferenceSurface};
-use super::relative_location::Frame;
+use super::relative_location::{smooth_frames, Frame};
 use super::shape::ShapeTerm;
 use super::{
     to_metres, EnergyRecord, LayerResult, Phase, Progress, Timings, TransferError, TransferOptions, TransferResult,
@@ -368,6 +368,10 @@ fn transfer_layer(
                 .collect()
         })
         .collect();
+    let mut frames = frames;
+    if options.frame_smoothing_cm > 0.0 {
+        smooth_frames(&mut frames, &p_hat, &source, &topo.edges, options.frame_smoothing_cm);
+    }
     if report(Phase::ProportionalScaling, 0, 0, &p_hat, EnergyTerms::default(), 0).is_break() {
         return Err(TransferError::Cancelled);
     }

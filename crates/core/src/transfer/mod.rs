@@ -90,6 +90,9 @@ pub struct TransferOptions {
     /// With two references, use one frame built from the weighted bone point and direction
     /// instead of summing the two frames' forms (default; see `relative_location`).
     pub blend_frames: bool,
+    /// Radius (cm) over which the one-frame vertices' bone points and directions are
+    /// averaged with their neighbours' before §5 (`relative_location::smooth_frames`); 0 = off.
+    pub frame_smoothing_cm: f64,
     /// Level-hem remedy (beyond the paper, off by default; see `hem`).
     pub hem: HemOptions,
     /// Run §5 at all; `false` returns the proportional scaling of §4 (a baseline).
@@ -126,6 +129,7 @@ impl Default for TransferOptions {
             optimise: true,
             hem: HemOptions::default(),
             blend_frames: true,
+            frame_smoothing_cm: 4.0,
             regularisation: 1e-6,
             weld_tolerance: 1e-5,
             rigid_alignment: true,

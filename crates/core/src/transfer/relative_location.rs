@@ -92,6 +92,56 @@ pub fn form_energy(q: &DMat3, d: DVec3) -> f64 {
     d.dot(*q * d)
 }
 
+/// Smooths the frame field (beyond the paper). Neighbouring vertices can hang from bone
+/// points far apart: at the dress's centre front the blended bone point jumps 7 cm between
+/// vertices 1 cm apart, between the tunic's armhole and side seam from the arm to the spine,
+/// so their free directions (and the collision rays from the bone points) jump with it and
+/// the surface creases there. Each one-frame vertex's bone point and bone direction become
+/// the average over its 1-ring, repeated k = (radius / mean edge length)² times (a diffusion
+/// over about `radius`), then the frame is rebuilt from p̂. Vertices with several frames
+/// (`blend_frames` off) keep theirs. Measured (radius 4 cm, k ≈ 10 on the shipped garments;
+/// all 64 shipped pairs): loose normal deviation mean 5.05 → 4.90°; tunic → heavy man 5.97
+/// → 4.65° and its worst panel's L² 1.70 → 1.01, dress → man 8.11 → 7.84°; 10 and 30
+/// iterations gave the same within 0.06° on four pairs.
+pub fn smooth_frames(frames: &mut [Vec<Frame>], p_hat: &[DVec3], positions: &[DVec3], edges: &[([u32; 2], u32)], radius: f64) {
+    let n = frames.len();
+    if edges.is_empty() || n == 0 {
+        return;
+    }
+    let mean_edge = edges.iter().map(|(e, _)| positions[e[0] as usize].distance(positions[e[1] as usize])).sum::<f64>() / edges.len() as f64;
+    let iterations = if mean_edge > 0.0 { ((radius / mean_edge).powi(2).round() as usize).clamp(1, 400) } else { 0 };
+    let single: Vec<bool> = frames.iter().map(|fs| fs.len() == 1).collect();
+    let mut bone_point: Vec<DVec3> = frames.iter().map(|fs| fs.first().map_or(DVec3::ZERO, |f| f.bone_point)).collect();
+    let mut direction: Vec<DVec3> = frames.iter().map(|fs| fs.first().map_or(DVec3::ZERO, |f| f.d_b)).collect();
+    for _ in 0..iterations {
+        let mut point_sum = bone_point.clone();
+        let mut direction_sum = direction.clone();
+        let mut count = vec![1.0f64; n];
+        for (e, _) in edges {
+            let (a, b) = (e[0] as usize, e[1] as usize);
+            if single[a] && single[b] {
+                point_sum[a] += bone_point[b];
+                point_sum[b] += bone_point[a];
+                // Bone directions are lines: align the signs before summing.
+                let sign = if direction[a].dot(direction[b]) < 0.0 { -1.0 } else { 1.0 };
+                direction_sum[a] += sign * direction[b];
+                direction_sum[b] += sign * direction[a];
+                count[a] += 1.0;
+                count[b] += 1.0;
+            }
+        }
+        for v in 0..n {
+            bone_point[v] = point_sum[v] / count[v];
+            direction[v] = direction_sum[v].normalize_or(direction[v]);
+        }
+    }
+    for v in 0..n {
+        if single[v] {
+            frames[v] = vec![Frame::new(p_hat[v], bone_point[v], direction[v], frames[v][0].weight)];
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -99,6 +149,32 @@ mod tests {
     fn frame(d_q: DVec3) -> Frame {
         let bone_point = DVec3::new(0.0, 90.0, 0.0);
         Frame::new(bone_point + 12.0 * d_q, bone_point, DVec3::NEG_Y, 1.0)
+    }
+
+    /// A row of vertices 1 cm apart, 12 cm off a bone along the row: smoothing keeps the
+    /// frames away from the row's ends (their bone points stay on the axis at their own place); a jump of the
+    /// bone point halfway along the row is spread, so neighbouring free directions turn by
+    /// less than before.
+    #[test]
+    fn smoothing_keeps_a_straight_bone_and_spreads_a_jump() {
+        let n = 61;
+        let p_hat: Vec<DVec3> = (0..n).map(|i| DVec3::new(i as f64, 12.0, 0.0)).collect();
+        let edges: Vec<([u32; 2], u32)> = (0..n as u32 - 1).map(|i| ([i, i + 1], 1)).collect();
+        let along = |jump: f64| -> Vec<Vec<Frame>> {
+            (0..n).map(|i| vec![Frame::new(p_hat[i], DVec3::new(i as f64, 0.0, if i >= n / 2 { jump } else { 0.0 }), DVec3::X, 1.0)]).collect()
+        };
+        let mut straight = along(0.0);
+        smooth_frames(&mut straight, &p_hat, &p_hat, &edges, 4.0);
+        // 16 iterations: the rows' ends pull in the 16 vertices next to them.
+        for f in &straight[17..n - 17] {
+            assert!(f[0].free_direction().angle_between(DVec3::Y) < 1e-9);
+        }
+        let largest_turn = |frames: &[Vec<Frame>]| frames.windows(2).map(|w| w[0][0].free_direction().angle_between(w[1][0].free_direction())).fold(0.0, f64::max);
+        let jumped = along(8.0);
+        let mut smoothed = jumped.clone();
+        smooth_frames(&mut smoothed, &p_hat, &p_hat, &edges, 4.0);
+        let (before, after) = (largest_turn(&jumped), largest_turn(&smoothed));
+        assert!(after < 0.3 * before, "largest turn {before} → {after} rad");
     }
 
     /// Where d_q ⟂ d_b the form is the printed α(d_b d_bᵀ + d_t d_tᵀ); in every frame it has
