@@ -99,7 +99,8 @@ pub fn form_energy(q: &DMat3, d: DVec3) -> f64 {
 /// the surface creases there. Each one-frame vertex's bone point and bone direction become
 /// the average over its 1-ring, repeated k = (radius / mean edge length)² times (a diffusion
 /// over about `radius`), then the frame is rebuilt from p̂. Vertices with several frames
-/// (`blend_frames` off) keep theirs. Measured (radius 4 cm, k ≈ 10 on the shipped garments;
+/// (`blend_frames` off) keep theirs. Off by default (`frame_smoothing_cm` 0): it breaks
+/// the rigid-motion test by 0.2 mm. Measured (radius 4 cm, k ≈ 10 on the shipped garments;
 /// all 64 shipped pairs): loose normal deviation mean 5.05 → 4.90°; tunic → heavy man 5.97
 /// → 4.65° and its worst panel's L² 1.70 → 1.01, dress → man 8.11 → 7.84°; 10 and 30
 /// iterations gave the same within 0.06° on four pairs.
