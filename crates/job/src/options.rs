@@ -106,7 +106,7 @@ fn boolean(value: &Value, key: &str) -> Result<bool, JobError> {
 impl JobOptions {
     /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
-    /// "auto"), alpha_loose, alpha_strong, beta, max_iterations, relative_tolerance,
+    /// "auto"), alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
     /// collision_batch, collision_batch_fraction, max_collision_steps, low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
     /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags,
     /// bone_map (`{ joint name: humanoid bone }` for rigs no built-in convention names),
@@ -135,6 +135,7 @@ impl JobOptions {
                     }
                 }
                 "alpha_loose" => t.alpha_loose = number(v, key)?,
+                "frame_smoothing_cm" => t.frame_smoothing_cm = number(v, key)?.max(0.0),
                 "alpha_strong" => t.alpha_strong = number(v, key)?,
                 "beta" => t.beta = number(v, key)?,
                 "max_iterations" => t.max_iterations = number(v, key)?.max(0.0) as usize,
@@ -198,6 +199,7 @@ impl JobOptions {
             "solver": match t.solver { SolverKind::Cholesky => "cholesky", SolverKind::ConjugateGradient { .. } => "cg" },
             "tight_threshold_cm": match t.tight_threshold { TightThreshold::Fixed { cm } => json!(cm), TightThreshold::Auto { .. } => json!("auto") },
             "alpha_loose": t.alpha_loose,
+            "frame_smoothing_cm": t.frame_smoothing_cm,
             "alpha_strong": t.alpha_strong,
             "beta": t.beta,
             "max_iterations": t.max_iterations,
@@ -227,5 +229,22 @@ impl JobOptions {
             "limits": self.limits.to_json(),
             "length_unit_internal": "cm",
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `frame_smoothing_cm` reaches the transfer options, is echoed in the report's options,
+    /// clamps below at 0 (off) and rejects a non-number.
+    #[test]
+    fn frame_smoothing_is_an_option() {
+        assert_eq!(JobOptions::default().transfer.frame_smoothing_cm, 4.0);
+        let off = JobOptions::from_json(&json!({ "frame_smoothing_cm": 0 })).unwrap();
+        assert_eq!(off.transfer.frame_smoothing_cm, 0.0);
+        assert_eq!(off.to_json()["frame_smoothing_cm"], json!(0.0));
+        assert_eq!(JobOptions::from_json(&json!({ "frame_smoothing_cm": -2 })).unwrap().transfer.frame_smoothing_cm, 0.0);
+        assert!(JobOptions::from_json(&json!({ "frame_smoothing_cm": "wide" })).is_err());
     }
 }

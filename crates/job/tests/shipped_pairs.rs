@@ -154,13 +154,13 @@ fn every_shipped_pair_runs_and_grades_its_patterns() {
 /// The issue's bound (the paper reports 1.0002–1.003). Ignored because it fails on the
 /// current solver: the transferred 3D garment is crumpled on some pairs (interior vertices
 /// with angle defects of tens of degrees where the source panel has under 6°: intrinsic
-/// curvature no flattening can remove), see issue 5's report. 44 panels fail (48 before the
-/// free direction of the relative-location form, `transfer/relative_location.rs`): 24 of the
-/// t-shirt (its front on the fat man 1.39, front and back on the girl 1.13), 10 of the tunic
-/// (on the heavy man 1.70, on the fat man 1.17), 4 of the dress (its bodice under the arm on
-/// the heavy man 1.30), the rest below 1.03. Run with `--ignored` to list them.
+/// curvature no flattening can remove), see issue 5's report. 47 panels fail (48 before the
+/// free direction and the smoothing of the relative-location frames of 2026-12-17, whose
+/// worst were 1.76, 1.31 and 1.08): 27 of the t-shirt (its front and back on the girl 1.59
+/// and 1.56, crumpled where the sleeve caps meet the shoulders; 1.13 before), 7 of the tunic,
+/// 4 of the dress, and every other panel at most 1.026. Run with `--ignored` to list them.
 #[test]
-#[ignore = "44 panels above 1.003 (tunic → heavy-man 1.70, t-shirt → fat-man 1.39, dress → heavy-man 1.30): crumpled 3D garments; see issue 5"]
+#[ignore = "47 panels above 1.003 (t-shirt → girl 1.59, every other panel at most 1.026): see issue 5"]
 fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
     let mut failures = Vec::new();
     for pair in shipped_pairs() {
@@ -682,12 +682,13 @@ fn normal_deviation_is_below_the_baselines() {
 }
 
 /// Issue 4's bound: below half of proportional scaling on every pair. Ignored because it is
-/// not met: 33 of the 66 layer-pairs off the pregnant woman meet it (29 before the free
-/// direction of the relative-location form), the method reaching 0.24–0.85 of proportional
-/// scaling (and 0.89–1.18 on the pregnant woman, whose garments proportional scaling already
-/// keeps within 1–6°); the table of `normal_deviation_is_below_the_baselines` lists every pair.
+/// not met: 35 of the 66 layer-pairs off the pregnant woman meet it (29 before the free
+/// direction and the smoothing of the relative-location frames), the method reaching
+/// 0.23–0.85 of proportional scaling (and 0.73–1.17 on the pregnant woman, whose garments
+/// proportional scaling already keeps within 1–6°); the table of
+/// `normal_deviation_is_below_the_baselines` lists every pair.
 #[test]
-#[ignore = "not met: 0.24–0.85 of proportional scaling (33 of 66 layer-pairs < 0.5), 0.89–1.18 on the pregnant woman; see issue 4"]
+#[ignore = "not met: 0.23–0.85 of proportional scaling (35 of 66 layer-pairs < 0.5), 0.73–1.17 on the pregnant woman; see issue 4"]
 fn normal_deviation_is_below_half_of_proportional_scaling() {
     let mut failures = Vec::new();
     for pair in shipped_pairs().iter().filter(|p| !p.is_identity()) {

@@ -91,8 +91,7 @@ pub struct TransferOptions {
     /// instead of summing the two frames' forms (default; see `relative_location`).
     pub blend_frames: bool,
     /// Radius (cm) over which the one-frame vertices' bone points and directions are
-    /// averaged with their neighbours' before §5 (`relative_location::smooth_frames`); 0 = off
-    /// (default: 4 cm measured better on the shipped pairs but broke the rigid-motion test).
+    /// averaged with their neighbours' before §5 (`relative_location::smooth_frames`); 0 = off.
     pub frame_smoothing_cm: f64,
     /// Level-hem remedy (beyond the paper, off by default; see `hem`).
     pub hem: HemOptions,
@@ -130,7 +129,7 @@ impl Default for TransferOptions {
             optimise: true,
             hem: HemOptions::default(),
             blend_frames: true,
-            frame_smoothing_cm: 0.0,
+            frame_smoothing_cm: 4.0,
             regularisation: 1e-6,
             weld_tolerance: 1e-5,
             rigid_alignment: true,

@@ -99,10 +99,13 @@ pub fn form_energy(q: &DMat3, d: DVec3) -> f64 {
 /// the surface creases there. Each one-frame vertex's bone point and bone direction become
 /// the average over its 1-ring, repeated k = (radius / mean edge length)² times (a diffusion
 /// over about `radius`), then the frame is rebuilt from p̂. Vertices with several frames
-/// (`blend_frames` off) keep theirs. Off by default (`frame_smoothing_cm` 0): it breaks
-/// the rigid-motion test by 0.2 mm. Measured (radius 4 cm, k ≈ 10 on the shipped garments;
+/// (`blend_frames` off) keep theirs. The directions are lines, averaged as Σ d dᵀ: aligning
+/// the signs of neighbours first (flip when ⟨d_a, d_b⟩ < 0) made a discrete choice between
+/// near-perpendicular bones, and the rigid-motion test moved by 0.2 mm instead of 2e-7 m.
+/// Measured (radius 4 cm, k ≈ 10 on the shipped garments;
 /// all 64 shipped pairs): loose normal deviation mean 5.05 → 4.90°; tunic → heavy man 5.97
-/// → 4.65° and its worst panel's L² 1.70 → 1.01, dress → man 8.11 → 7.84°; 10 and 30
+/// → 4.64° and its worst panel's L² 1.70 → 1.01, dress → man 8.11 → 7.84°; worse: the
+/// t-shirt's front on the girl, L² 1.13 → 1.59 (crumpled at the sleeve caps); 10 and 30
 /// iterations gave the same within 0.06° on four pairs.
 pub fn smooth_frames(frames: &mut [Vec<Frame>], p_hat: &[DVec3], positions: &[DVec3], edges: &[([u32; 2], u32)], radius: f64) {
     let n = frames.len();
@@ -116,24 +119,30 @@ pub fn smooth_frames(frames: &mut [Vec<Frame>], p_hat: &[DVec3], positions: &[DV
     let mut direction: Vec<DVec3> = frames.iter().map(|fs| fs.first().map_or(DVec3::ZERO, |f| f.d_b)).collect();
     for _ in 0..iterations {
         let mut point_sum = bone_point.clone();
-        let mut direction_sum = direction.clone();
+        let mut direction_sum: Vec<DMat3> = direction.iter().map(|&d| outer(d, d)).collect();
         let mut count = vec![1.0f64; n];
         for (e, _) in edges {
             let (a, b) = (e[0] as usize, e[1] as usize);
             if single[a] && single[b] {
                 point_sum[a] += bone_point[b];
                 point_sum[b] += bone_point[a];
-                // Bone directions are lines: align the signs before summing.
-                let sign = if direction[a].dot(direction[b]) < 0.0 { -1.0 } else { 1.0 };
-                direction_sum[a] += sign * direction[b];
-                direction_sum[b] += sign * direction[a];
+                direction_sum[a] += outer(direction[b], direction[b]);
+                direction_sum[b] += outer(direction[a], direction[a]);
                 count[a] += 1.0;
                 count[b] += 1.0;
             }
         }
         for v in 0..n {
             bone_point[v] = point_sum[v] / count[v];
-            direction[v] = direction_sum[v].normalize_or(direction[v]);
+            // Bone directions are lines (±d alike): the principal axis of Σ d dᵀ over the
+            // ring, by power iteration from the vertex's own direction (continuous in the
+            // inputs; a sign test between near-perpendicular neighbours was not).
+            let m = direction_sum[v];
+            let mut d = direction[v];
+            for _ in 0..4 {
+                d = (m * d).normalize_or(d);
+            }
+            direction[v] = d;
         }
     }
     for v in 0..n {
