@@ -350,7 +350,7 @@ fn transfer_layer(
     if p_hat.iter().any(|p| !p.is_finite()) {
         return Err(TransferError::BadInput(format!("garment {:?}: proportional scaling is not finite", garment.name)));
     }
-    let frames: Vec<Vec<Frame>> = references
+    let mut frames: Vec<Vec<Frame>> = references
         .iter()
         .zip(&scaled)
         .map(|(vr, s)| {
@@ -368,7 +368,6 @@ fn transfer_layer(
                 .collect()
         })
         .collect();
-    let mut frames = frames;
     if options.frame_smoothing_cm > 0.0 {
         smooth_frames(&mut frames, &p_hat, &source, &topo.edges, options.frame_smoothing_cm);
     }

@@ -28,7 +28,7 @@
 //! d_q ⟂ d_b (c = 0), the distance to the bone point itself where d_q runs along the bone
 //! (|c| → 1), continuous in between (|f|² ≥ 0.61 before normalising). Measured over the 64
 //! shipped pairs (loose normal deviation, mean of the 77 layer-pairs 5.15 → 5.05°):
-//! t-shirt → man 8.19 → 7.39°, tunic → fat man 9.51 → 7.99°, 29 → 32 of 66 non-pregnant
+//! t-shirt → man 8.19 → 7.39°, tunic → fat man 9.51 → 7.99°, 29 → 33 of 66 non-pregnant
 //! layer-pairs below half of proportional scaling, 48 → 44 panels above L² 1.003; worse:
 //! dress → heavy man's bodice top edge under the arm (L² 1.0002 → 1.30, one fold), flamenco
 //! tier 1 on the fat man (6.93 → 7.11°). f = d_q alone (the distance to the bone point
@@ -66,9 +66,7 @@ impl Frame {
         };
         Frame { d_b, d_q, d_t, weight, bone_point }
     }
-}
 
-impl Frame {
     /// The direction E_rl leaves free: d_q without its part along d_b where the two are
     /// near-perpendicular, d_q itself where they are near-parallel (see the module header).
     pub fn free_direction(&self) -> DVec3 {
@@ -102,8 +100,7 @@ pub fn form_energy(q: &DMat3, d: DVec3) -> f64 {
 /// (`blend_frames` off) keep theirs. The directions are lines, averaged as Σ d dᵀ: aligning
 /// the signs of neighbours first (flip when ⟨d_a, d_b⟩ < 0) made a discrete choice between
 /// near-perpendicular bones, and the rigid-motion test moved by 0.2 mm instead of 2e-7 m.
-/// Measured (radius 4 cm, k ≈ 10 on the shipped garments;
-/// all 64 shipped pairs): loose normal deviation mean 5.05 → 4.90°; tunic → heavy man 5.97
+/// Measured (radius 4 cm, k ≈ 10 on the shipped garments; all 64 shipped pairs): loose normal deviation mean 5.05 → 4.90°; tunic → heavy man 5.97
 /// → 4.64° and its worst panel's L² 1.70 → 1.01, dress → man 8.11 → 7.84°; worse: the
 /// t-shirt's front on the girl, L² 1.13 → 1.59 (crumpled at the sleeve caps); 10 and 30
 /// iterations gave the same within 0.06° on four pairs.
