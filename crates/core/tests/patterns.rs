@@ -5,6 +5,7 @@ use std::f64::consts::PI;
 
 use glam::{DVec2, DVec3, Vec2, Vec3};
 use regrade_core::patterns::arap::{refine_arap, ArapOptions};
+use regrade_core::patterns::least_stretch::{refine_least_stretch, LeastStretchOptions};
 use regrade_core::patterns::lscm::flatten_lscm;
 use regrade_core::patterns::stretch::l2_stretch;
 use regrade_core::patterns::{grade_patterns, grade_patterns_from_source, GradeOptions, PatternRest, PatternStart};
@@ -195,15 +196,18 @@ fn patterns_graded_relative_to_the_source_keep_its_ease() {
     }
 }
 
+/// The cross-section of a tube whose front (around angle π/2) bulges out by up to 35 %
+/// halfway down: doubly curved there, a plain cylinder at the back.
+fn bulging_front(angle: f64, y: f64) -> (f64, f64) {
+    let front = (-(angle - PI / 2.0).powi(2) / 0.3).exp() * (PI * -y / 0.5).sin();
+    let r = 0.15 * (1.0 + 0.35 * front);
+    (r * angle.cos(), r * angle.sin())
+}
+
 #[test]
 fn seam_edges_keep_their_3d_length_so_a_curved_panel_still_matches_its_neighbour() {
     // The front panel bulges (doubly curved, not developable); the back is a plain cylinder.
-    let bulge = |angle: f64, y: f64| {
-        let front = (-(angle - PI / 2.0).powi(2) / 0.3).exp() * (PI * -y / 0.5).sin();
-        let r = 0.15 * (1.0 + 0.35 * front);
-        (r * angle.cos(), r * angle.sin())
-    };
-    let (positions, triangles, weld) = tube_with_radius(&bulge);
+    let (positions, triangles, weld) = tube_with_radius(&bulging_front);
     let free = GradeOptions { start: PatternStart::Lscm, arap: ArapOptions { held_edge_weight: 0.0, ..Default::default() }, ..Default::default() };
     let held = GradeOptions { start: PatternStart::Lscm, ..Default::default() };
     let worst = |options: &GradeOptions| {
@@ -219,4 +223,82 @@ fn seam_edges_keep_their_3d_length_so_a_curved_panel_still_matches_its_neighbour
     assert!(held_mismatch < 2e-4, "held edges mismatch {held_mismatch} m");
     // …at a small cost in stretch (measured: 1.0018 against 1.0013 free, mismatch 18 mm → 0.09 mm).
     assert!(held_stretch < free_stretch + 0.002, "{held_stretch} vs {free_stretch}");
+}
+
+/// The boundary edges of a panel with their 3D lengths (what a seam holds).
+fn boundary_lengths(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<([u32; 2], f64)> {
+    let mut count = std::collections::BTreeMap::new();
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            *count.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+        }
+    }
+    count.into_iter().filter(|&(_, c)| c == 1).map(|((a, b), _)| ([a, b], positions[a as usize].distance(positions[b as usize]))).collect()
+}
+
+#[test]
+fn least_stretch_straightens_a_distorted_developable_panel() {
+    // The cylinder skirt panel of the first test, its exact flattening sheared and bent by
+    // up to 6 % (no triangle flipped): the refinement finds the isometry again.
+    let (radius, height, arc) = (0.15, 0.6, 300f64.to_radians());
+    let (p, t) = grid(24, 60, |u, v| DVec3::new(radius * (u * arc).cos(), v * height, radius * (u * arc).sin()));
+    let exact = flatten(&p, &t);
+    let distorted: Vec<DVec2> = exact.iter().map(|q| DVec2::new(q.x * (1.0 + 0.06 * (q.y / height * PI).sin()) + 0.03 * q.y, q.y)).collect();
+    let before = l2_stretch(&distorted, &p, &t);
+    assert!(before.l2_normalised > 1.001 && before.flipped == 0, "the start must be visibly distorted: {before:?}");
+    let held = boundary_lengths(&p, &t);
+    let result = refine_least_stretch(&p, &t, &distorted, &held, &LeastStretchOptions::default(), 0).unwrap().expect("unflipped start");
+    let after = l2_stretch(&result.uv, &p, &t);
+    assert!(after.l2_normalised <= 1.0001, "{after:?}");
+    assert_eq!(after.flipped, 0);
+    assert!(result.energy_history.windows(2).all(|w| w[1] <= w[0]), "the objective rose");
+    let worst_edge = held.iter().map(|&([i, j], l)| (result.uv[i as usize].distance(result.uv[j as usize]) - l).abs()).fold(0.0, f64::max);
+    assert!(worst_edge < 1e-4, "a boundary edge is off its length by {worst_edge} m");
+}
+
+#[test]
+fn least_stretch_lowers_what_arap_leaves_on_a_doubly_curved_panel() {
+    // A 40° sphere cap of radius 0.3 m (a bust or a belly): not developable, so some stretch
+    // stays, but less than ARAP's, with no triangle flipped, the rim kept at its length and
+    // the pattern's area kept at ARAP's (L² alone is scale-free and would shrink it).
+    let (p, t) = grid(16, 32, |u, v| {
+        let (theta, phi) = (v * 0.7, u * 2.0 * PI);
+        DVec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin()) * 0.3
+    });
+    let (p, t) = weld_pole(p, t, 33);
+    let held = boundary_lengths(&p, &t);
+    let start = flatten_lscm(&p, &t, 0).unwrap();
+    let arap = refine_arap(&p, &t, &start, &held.iter().map(|h| h.0).collect::<Vec<_>>(), &ArapOptions::default(), 0).unwrap().uv;
+    let arap_stretch = l2_stretch(&arap, &p, &t);
+    let result = refine_least_stretch(&p, &t, &arap, &held, &LeastStretchOptions::default(), 0).unwrap().expect("unflipped start");
+    let least = l2_stretch(&result.uv, &p, &t);
+    // Measured: ARAP 1.000491 (converged on this smooth grid), least stretch 1.000400.
+    assert!(least.l2_normalised < arap_stretch.l2_normalised - 0.00005, "{least:?} vs ARAP {arap_stretch:?}");
+    assert!((least.area_ratio - arap_stretch.area_ratio).abs() < 0.001, "{least:?} vs ARAP {arap_stretch:?}");
+    assert_eq!(least.flipped, 0);
+    let rim: f64 = held.iter().map(|h| h.1).sum();
+    let flat_rim: f64 = held.iter().map(|&([i, j], _)| result.uv[i as usize].distance(result.uv[j as usize])).sum();
+    assert!((flat_rim - rim).abs() < 2e-4, "rim {flat_rim} m against {rim} m");
+}
+
+#[test]
+fn only_panels_above_the_stretch_limit_are_refined_for_least_stretch() {
+    // The bulging front of the two-panel tube (L² about 1.0018 after ARAP with held seams).
+    let (positions, triangles, weld) = tube_with_radius(&bulging_front);
+    let with_limit = |limit: f64| {
+        let options = GradeOptions { start: PatternStart::Lscm, stretch_limit: limit, ..Default::default() };
+        grade_patterns(&positions, &triangles, &weld, None, &options).unwrap()
+    };
+    let (never, default, always) = (with_limit(f64::INFINITY), with_limit(GradeOptions::default().stretch_limit), with_limit(1.0));
+    let worst = |g: &regrade_core::patterns::GradedPatterns| g.panels.iter().map(|p| p.stretch.l2_normalised).fold(1.0, f64::max);
+    assert!(worst(&never) > 1.001 && worst(&never) < 1.003, "the test panel moved: {}", worst(&never));
+    // Below the limit nothing changes…
+    assert_eq!(default.uv, never.uv);
+    assert!(default.panels.iter().all(|p| p.least_stretch_iterations.is_none()));
+    // …above it the refinement runs, stretches less and still sews (0.2 mm).
+    assert!(always.panels.iter().any(|p| p.least_stretch_iterations.is_some()));
+    // Measured: 1.00175 → 1.00157.
+    assert!(worst(&always) < worst(&never) - 0.0001, "{} vs {}", worst(&always), worst(&never));
+    assert!(always.seams.iter().all(|s| s.mismatch < 2e-4), "{:?}", always.seams);
 }

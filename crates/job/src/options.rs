@@ -108,6 +108,7 @@ impl JobOptions {
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
     /// "auto"), alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
     /// collision_batch, collision_batch_fraction, max_collision_steps, low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
+    /// pattern_rest ("source" | "garment"), pattern_stretch_limit (null = off),
     /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags,
     /// bone_map (`{ joint name: humanoid bone }` for rigs no built-in convention names),
     /// correspondence ("auto" | "same_topology" | "skeleton_driven"), match_rest_pose
@@ -169,6 +170,10 @@ impl JobOptions {
                         _ => return Err(JobError::BadOption("'pattern_rest' must be \"source\" or \"garment\"".into())),
                     }
                 }
+                "pattern_stretch_limit" => {
+                    // null: never refine for least stretch; a number ≥ 1 (1 = every panel).
+                    options.grade.stretch_limit = if v.is_null() { f64::INFINITY } else { number(v, key)?.max(1.0) };
+                }
                 "baselines" => options.baselines = boolean(v, key)?,
                 "seam_allowance_mm" => options.seam_allowance_mm = number(v, key)?.max(0.0),
                 "svg_source_overlay" => options.svg_source_overlay = boolean(v, key)?,
@@ -214,6 +219,7 @@ impl JobOptions {
             "patterns": self.patterns,
             "pattern_start": match self.grade.start { PatternStart::Source => "source", PatternStart::Lscm => "lscm", PatternStart::Best => "best" },
             "pattern_rest": match self.grade.rest { PatternRest::Source => "source", PatternRest::Garment => "garment" },
+            "pattern_stretch_limit": if self.grade.stretch_limit.is_finite() { json!(self.grade.stretch_limit) } else { Value::Null },
             "baselines": self.baselines,
             "seam_allowance_mm": self.seam_allowance_mm,
             "svg_source_overlay": self.svg_source_overlay,
@@ -246,5 +252,16 @@ mod tests {
         assert_eq!(off.to_json()["frame_smoothing_cm"], json!(0.0));
         assert_eq!(JobOptions::from_json(&json!({ "frame_smoothing_cm": -2 })).unwrap().transfer.frame_smoothing_cm, 0.0);
         assert!(JobOptions::from_json(&json!({ "frame_smoothing_cm": "wide" })).is_err());
+    }
+
+    #[test]
+    fn the_pattern_stretch_limit_is_an_option() {
+        assert_eq!(JobOptions::default().grade.stretch_limit, 1.003);
+        assert_eq!(JobOptions::default().to_json()["pattern_stretch_limit"], json!(1.003));
+        let off = JobOptions::from_json(&json!({ "pattern_stretch_limit": null })).unwrap();
+        assert_eq!(off.grade.stretch_limit, f64::INFINITY);
+        assert_eq!(off.to_json()["pattern_stretch_limit"], Value::Null);
+        assert_eq!(JobOptions::from_json(&json!({ "pattern_stretch_limit": 0.5 })).unwrap().grade.stretch_limit, 1.0);
+        assert!(JobOptions::from_json(&json!({ "pattern_stretch_limit": "low" })).is_err());
     }
 }

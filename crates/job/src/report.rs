@@ -98,6 +98,7 @@ fn patterns_json(graded: &GradedPatterns) -> Value {
                 "area_change": p.source_area.map(|a| p.area / a - 1.0),
                 "perimeter_change": p.source_perimeter.map(|s| p.perimeter / s - 1.0),
                 "arap_iterations": p.arap_iterations,
+                "least_stretch_iterations": p.least_stretch_iterations,
                 "relative_to_source": p.relative_to_source,
                 // Intrinsic curvature of the graded 3D panel: no flattening removes it.
                 "angle_defect_max_deg": p.angle_defect_max.map(|(d, _)| d.to_degrees()),

@@ -151,16 +151,17 @@ fn every_shipped_pair_runs_and_grades_its_patterns() {
     assert_none("jobs", failures);
 }
 
-/// The issue's bound (the paper reports 1.0002–1.003). Ignored because it fails on the
-/// current solver: the transferred 3D garment is crumpled on some pairs (interior vertices
-/// with angle defects of tens of degrees where the source panel has under 6°: intrinsic
-/// curvature no flattening can remove), see issue 5's report. 47 panels fail (48 before the
-/// free direction and the smoothing of the relative-location frames of 2026-12-17, whose
-/// worst were 1.76, 1.31 and 1.08): 27 of the t-shirt (its front and back on the girl 1.59
-/// and 1.56, crumpled where the sleeve caps meet the shoulders; 1.13 before), 7 of the tunic,
-/// 4 of the dress, and every other panel at most 1.026. Run with `--ignored` to list them.
+/// The issue's bound (the paper reports 1.0002–1.003). Ignored because it fails where the
+/// transferred 3D garment is crumpled (interior vertices with angle defects of 69–127° where
+/// the source panel has under 6°: intrinsic curvature no flattening can remove), see issue
+/// 5's report. 8 panels fail, all at most 1.0049 and none folded: the dress's bodice sides on
+/// the girl (1.0033, 1.0031), the t-shirt's sleeves on the girl (1.0046 ×2) and its front on
+/// the pregnant woman (1.0049), the tunic's underarms on the man (1.0042, 1.0043), the
+/// layered overskirt on the pregnant woman (1.0035). Before the least-stretch refinement
+/// (`patterns/least_stretch.rs`, 2026-12-17 session 6): 47 panels, the worst 1.59 (t-shirt →
+/// girl), 11 of them with folded triangles. Run with `--ignored` to list them.
 #[test]
-#[ignore = "47 panels above 1.003 (t-shirt → girl 1.59, every other panel at most 1.026): see issue 5"]
+#[ignore = "8 panels above 1.003, all at most 1.0049 (crumpled 3D garment): see issue 5"]
 fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
     let mut failures = Vec::new();
     for pair in shipped_pairs() {
@@ -541,8 +542,9 @@ fn identity_transfer_gives_back_the_source_patterns() {
 }
 
 /// BENCHMARKS.md, "Patterns: flattening methods": every panel of every non-identity pair's
-/// transferred garment flattened again with LSCM alone, LSCM + ARAP and the job's default
-/// (the better of source + ARAP and LSCM + ARAP), with the same alignment and measures.
+/// transferred garment flattened again with LSCM alone, LSCM + ARAP, either followed by the
+/// least-stretch refinement on every panel, and the job's default (the better of source +
+/// ARAP and LSCM + ARAP, least stretch above 1.003), with the same alignment and measures.
 /// A measurement, not a check: `cargo test -p regrade-job --test shipped_pairs --
 /// --ignored --nocapture flattening_methods`.
 #[test]
@@ -550,10 +552,14 @@ fn identity_transfer_gives_back_the_source_patterns() {
 fn flattening_methods_on_shipped_panels() {
     use regrade_core::patterns::arap::ArapOptions;
     use regrade_core::patterns::{grade_patterns, GradeOptions, PatternStart};
+    let no_arap = ArapOptions { max_iterations: 0, ..Default::default() };
+    let lscm = GradeOptions { start: PatternStart::Lscm, ..Default::default() };
     let methods = [
-        ("LSCM", GradeOptions { start: PatternStart::Lscm, arap: ArapOptions { max_iterations: 0, ..Default::default() }, ..Default::default() }),
-        ("LSCM + ARAP", GradeOptions { start: PatternStart::Lscm, ..Default::default() }),
-        ("default (best of source/LSCM + ARAP)", GradeOptions::default()),
+        ("LSCM", GradeOptions { arap: no_arap, stretch_limit: f64::INFINITY, ..lscm }),
+        ("LSCM + ARAP", GradeOptions { stretch_limit: f64::INFINITY, ..lscm }),
+        ("LSCM + least stretch", GradeOptions { arap: no_arap, stretch_limit: 1.0, ..lscm }),
+        ("LSCM + ARAP + least stretch", GradeOptions { stretch_limit: 1.0, ..lscm }),
+        ("default (best of source/LSCM + ARAP, least stretch above 1.003)", GradeOptions::default()),
     ];
     // Per method: every panel's L2 stretch, and each garment's worst seam mismatch (mm).
     let mut stretch: Vec<Vec<f64>> = vec![Vec::new(); methods.len()];

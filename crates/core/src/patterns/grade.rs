@@ -1,5 +1,6 @@
 //! Graded patterns of a transferred garment (paper §5.5): cut along the source seams,
-//! flatten every panel (LSCM or the source pattern as the start, then ARAP), align it
+//! flatten every panel (LSCM or the source pattern as the start, then ARAP; then, where the
+//! panel's L² stretch is above `stretch_limit`, the least-stretch refinement), align it
 //! rigidly to its source panel and measure stretch, size change and seam agreement.
 
 use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
@@ -7,6 +8,7 @@ use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
 use super::arap::{nearest_rotation, refine_arap, refine_arap_to_shapes, ArapOptions};
 use super::charts::panels;
 use super::curvature::max_angle_defect;
+use super::least_stretch::{refine_least_stretch, LeastStretchOptions};
 use super::lscm::flatten_lscm;
 use super::seams::{seam_lengths, Seam};
 use super::stretch::{l2_stretch, Stretch};
@@ -43,11 +45,26 @@ pub struct GradeOptions {
     pub start: PatternStart,
     pub rest: PatternRest,
     pub arap: ArapOptions,
+    /// A panel whose ARAP pattern has a normalised L² stretch above this, or a folded
+    /// (flipped) triangle, is refined for the least stretch ([`refine_least_stretch`],
+    /// boundary edges held at the same lengths, area kept) and the refinement kept when it
+    /// folds less or stretches less. The default is the paper's 1.003: below it
+    /// the pattern keeps the source pattern's own shape (its ease: the identity transfer
+    /// gives the source patterns back), above it stretch wins. `f64::INFINITY` turns the
+    /// refinement off, `1.0` runs it on every panel.
+    pub stretch_limit: f64,
+    pub least_stretch: LeastStretchOptions,
 }
 
 impl Default for GradeOptions {
     fn default() -> Self {
-        Self { start: PatternStart::Best, rest: PatternRest::Source, arap: ArapOptions::default() }
+        Self {
+            start: PatternStart::Best,
+            rest: PatternRest::Source,
+            arap: ArapOptions::default(),
+            stretch_limit: 1.003,
+            least_stretch: LeastStretchOptions::default(),
+        }
     }
 }
 
@@ -94,6 +111,8 @@ pub struct GradedPanel {
     pub source_area: Option<f64>,
     pub source_perimeter: Option<f64>,
     pub arap_iterations: usize,
+    /// Iterations of the least-stretch refinement when it ran and was kept.
+    pub least_stretch_iterations: Option<usize>,
     /// Whether the panel was graded relative to its source pattern ([`PatternRest::Source`]
     /// and the source is a true-scale pattern of its panel), else flattened from the 3D alone.
     pub relative_to_source: bool,
@@ -183,8 +202,12 @@ pub fn grade_patterns_from_source(
             }
             _ => None,
         };
+        let held_lengths: Vec<([u32; 2], f64)> = match &rest {
+            Some((_, lengths)) => lengths.clone(),
+            None => held.iter().map(|&[i, j]| ([i, j], p3[i as usize].distance(p3[j as usize]))).collect(),
+        };
         let refine = |start: &[DVec2]| match &rest {
-            Some((shapes, lengths)) => refine_arap_to_shapes(shapes, &panel.triangles, start, lengths, &options.arap, index),
+            Some((shapes, _)) => refine_arap_to_shapes(shapes, &panel.triangles, start, &held_lengths, &options.arap, index),
             None => refine_arap(&p3, &panel.triangles, start, &held, &options.arap, index),
         };
         let refined = match (options.start, &source) {
@@ -197,6 +220,19 @@ pub fn grade_patterns_from_source(
             _ => refine(&flatten_lscm(&p3, &panel.triangles, index)?)?,
         };
         let mut uv = refined.uv;
+        let mut least_stretch_iterations = None;
+        let arap_stretch = l2_stretch(&uv, &p3, &panel.triangles);
+        if options.stretch_limit.is_finite() && (!(arap_stretch.l2_normalised <= options.stretch_limit) || arap_stretch.flipped > 0) {
+            // Kept when it stretches less, or unfolds what ARAP left folded (a flipped
+            // triangle is left out of the L² sum, so it is compared first).
+            if let Some(least) = refine_least_stretch(&p3, &panel.triangles, &uv, &held_lengths, &options.least_stretch, index)? {
+                let stretch = l2_stretch(&least.uv, &p3, &panel.triangles);
+                if (stretch.flipped, stretch.l2_normalised) < (arap_stretch.flipped, arap_stretch.l2_normalised) {
+                    uv = least.uv;
+                    least_stretch_iterations = Some(least.iterations);
+                }
+            }
+        }
         let (mut source_area, mut source_perimeter) = (None, None);
         if let Some(source) = &source {
             let motion = align_rigid(&uv, source, None);
@@ -222,6 +258,7 @@ pub fn grade_patterns_from_source(
             source_area,
             source_perimeter,
             arap_iterations: refined.iterations,
+            least_stretch_iterations,
             relative_to_source: rest.is_some(),
         });
     }

@@ -10,14 +10,18 @@
 //! → [`arap::refine_arap`] (stretch-minimising refinement towards an isometry of the graded
 //! 3D panel) or, by default where the source pattern is a true-scale pattern of its panel,
 //! [`arap::refine_arap_to_shapes`] (towards the source pattern under the garment's in-plane
-//! strain, [`grade::PatternRest::Source`]) → [`align::align_rigid`] onto the source panel → [`stretch::l2_stretch`], [`curvature::max_angle_defect`] (what no
-//! flattening can remove) and [`seams::seam_lengths`].
+//! strain, [`grade::PatternRest::Source`]) → where that pattern stretches above
+//! `GradeOptions::stretch_limit` or folds, [`least_stretch::refine_least_stretch`] (Sander's
+//! L² stretch itself, seams and area kept) → [`align::align_rigid`] onto the source panel →
+//! [`stretch::l2_stretch`], [`curvature::max_angle_defect`] (what no flattening can remove)
+//! and [`seams::seam_lengths`].
 
 pub mod align;
 pub mod arap;
 pub mod charts;
 pub mod curvature;
 pub mod grade;
+pub mod least_stretch;
 pub mod lscm;
 pub mod seams;
 pub mod stretch;
