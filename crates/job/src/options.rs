@@ -136,9 +136,9 @@ impl JobOptions {
                     }
                 }
                 "alpha_loose" => t.alpha_loose = number(v, key)?,
-                "frame_smoothing_cm" => t.frame_smoothing_cm = number(v, key)?.max(0.0),
                 "alpha_strong" => t.alpha_strong = number(v, key)?,
                 "beta" => t.beta = number(v, key)?,
+                "frame_smoothing_cm" => t.frame_smoothing_cm = number(v, key)?.max(0.0),
                 "max_iterations" => t.max_iterations = number(v, key)?.max(0.0) as usize,
                 "relative_tolerance" => t.relative_tolerance = number(v, key)?,
                 "collision_batch" => t.collisions.batch_size = number(v, key)?.max(1.0) as usize,
@@ -204,9 +204,9 @@ impl JobOptions {
             "solver": match t.solver { SolverKind::Cholesky => "cholesky", SolverKind::ConjugateGradient { .. } => "cg" },
             "tight_threshold_cm": match t.tight_threshold { TightThreshold::Fixed { cm } => json!(cm), TightThreshold::Auto { .. } => json!("auto") },
             "alpha_loose": t.alpha_loose,
-            "frame_smoothing_cm": t.frame_smoothing_cm,
             "alpha_strong": t.alpha_strong,
             "beta": t.beta,
+            "frame_smoothing_cm": t.frame_smoothing_cm,
             "max_iterations": t.max_iterations,
             "relative_tolerance": t.relative_tolerance,
             "collision_batch": t.collisions.batch_size,

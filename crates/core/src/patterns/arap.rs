@@ -16,7 +16,7 @@
 
 use glam::{DMat2, DVec2, DVec3};
 
-use super::triangle_frame::TriangleFrame;
+use super::triangle_frame::{dirichlet_entries, TriangleFrame};
 use super::PatternError;
 use crate::linalg::SparseSpd;
 
@@ -115,20 +115,7 @@ fn refine(
     if start.len() != n {
         return Err(fail("start has the wrong number of points".into()));
     }
-    let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(triangles.len() * 9 + 1);
-    let mut diagonal_scale = 0.0;
-    for (t, frame) in triangles.iter().zip(frames) {
-        let Some(frame) = frame else { continue };
-        for j in 0..3 {
-            for k in 0..3 {
-                let value = frame.area * frame.gradients[j].dot(frame.gradients[k]);
-                if j == k {
-                    diagonal_scale += value;
-                }
-                entries.push((t[j] as usize, t[k] as usize, value));
-            }
-        }
-    }
+    let (mut entries, diagonal_scale) = dirichlet_entries(triangles, frames);
     let anchor_weight = 1e-6 * diagonal_scale / n as f64;
     entries.push((0, 0, anchor_weight));
     // Held edges: 3D length and weight; a triangle's stiffness is about diagonal/(3 · count).

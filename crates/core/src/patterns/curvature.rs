@@ -9,18 +9,23 @@ use glam::DVec3;
 
 use super::seams::boundary_edges;
 
-/// The largest |K_v| over the interior vertices of a panel (radians) and its vertex, or
-/// `None` when every vertex is on the boundary.
-pub fn max_angle_defect(positions: &[DVec3], triangles: &[[u32; 3]]) -> Option<(f64, u32)> {
+/// Σ θ_v,t at every vertex: the corner angles of its triangles, radians.
+pub fn corner_angle_sums(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<f64> {
     let mut angle_sum = vec![0.0; positions.len()];
     for t in triangles {
         for k in 0..3 {
             let (a, b, c) = (positions[t[k] as usize], positions[t[(k + 1) % 3] as usize], positions[t[(k + 2) % 3] as usize]);
             let (u, v) = (b - a, c - a);
-            let angle = u.cross(v).length().atan2(u.dot(v));
-            angle_sum[t[k] as usize] += angle;
+            angle_sum[t[k] as usize] += u.cross(v).length().atan2(u.dot(v));
         }
     }
+    angle_sum
+}
+
+/// The largest |K_v| over the interior vertices of a panel (radians) and its vertex, or
+/// `None` when every vertex is on the boundary.
+pub fn max_angle_defect(positions: &[DVec3], triangles: &[[u32; 3]]) -> Option<(f64, u32)> {
+    let angle_sum = corner_angle_sums(positions, triangles);
     let mut on_boundary = vec![false; positions.len()];
     boundary_edges(triangles).iter().flatten().for_each(|&v| on_boundary[v as usize] = true);
     let mut used = vec![false; positions.len()];

@@ -188,26 +188,22 @@ pub fn grade_patterns_from_source(
             (s.area_ratio - 1.0).abs() <= 0.1 && s.l2_normalised <= 1.05 && s.flipped == 0
         };
         let source_3d: Option<Vec<DVec3>> = source_positions.map(|s3| panel.vertices.iter().map(|&v| s3[v as usize].as_dvec3()).collect());
-        let rest: Option<(Vec<[DVec2; 3]>, Vec<([u32; 2], f64)>)> = match (options.rest, &source, &source_3d) {
-            (PatternRest::Source, Some(uv), Some(s3)) if source_is_pattern(uv, s3) => {
-                let lengths = held
-                    .iter()
-                    .map(|&[i, j]| {
-                        let (i, j) = (i as usize, j as usize);
-                        let ratio = uv[i].distance(uv[j]) / s3[i].distance(s3[j]).max(1e-12);
-                        ([i as u32, j as u32], p3[i].distance(p3[j]) * ratio)
-                    })
-                    .collect();
-                Some((source_relative_shapes(&p3, s3, uv, &panel.triangles), lengths))
-            }
+        let relative = match (options.rest, &source, &source_3d) {
+            (PatternRest::Source, Some(uv), Some(s3)) if source_is_pattern(uv, s3) => Some((uv, s3)),
             _ => None,
         };
-        let held_lengths: Vec<([u32; 2], f64)> = match &rest {
-            Some((_, lengths)) => lengths.clone(),
-            None => held.iter().map(|&[i, j]| ([i, j], p3[i as usize].distance(p3[j as usize]))).collect(),
-        };
+        let rest: Option<Vec<[DVec2; 3]>> = relative.map(|(uv, s3)| source_relative_shapes(&p3, s3, uv, &panel.triangles));
+        // The held boundary edges' lengths: the 3D length, times the source pattern's ratio.
+        let held_lengths: Vec<([u32; 2], f64)> = held
+            .iter()
+            .map(|&[i, j]| {
+                let (i, j) = (i as usize, j as usize);
+                let ratio = relative.map_or(1.0, |(uv, s3)| uv[i].distance(uv[j]) / s3[i].distance(s3[j]).max(1e-12));
+                ([i as u32, j as u32], p3[i].distance(p3[j]) * ratio)
+            })
+            .collect();
         let refine = |start: &[DVec2]| match &rest {
-            Some((shapes, _)) => refine_arap_to_shapes(shapes, &panel.triangles, start, &held_lengths, &options.arap, index),
+            Some(shapes) => refine_arap_to_shapes(shapes, &panel.triangles, start, &held_lengths, &options.arap, index),
             None => refine_arap(&p3, &panel.triangles, start, &held, &options.arap, index),
         };
         let refined = match (options.start, &source) {

@@ -3,7 +3,7 @@
 //! (arap.rs) minimises a neighbouring energy and stops short of the metric's own minimum:
 //! on the shipped t-shirt's sleeves on the man ARAP leaves 1.0033 where this reaches 1.0018.
 //!
-//! Minimises, over the 2D points u of a panel whose triangles all start unflipped,
+//! Minimises, over the 2D points u of a panel (a folded start is [`untangle`]d first),
 //!
 //!   F(u) = L²_n(u)² + (w / |H|) Σ_{e ∈ H} ((|u_i − u_j| − ℓ_e) / ℓ_e)² + κ (A₂/A₃ − r₀)²,
 //!
@@ -12,7 +12,9 @@
 //! the scale and keep the seams sewable; and, left alone, it trades stretch for area: with
 //! its rim held, the dress's 288-triangle side panel on the girl grew 2.8 % in area to reach
 //! 1.00302. The last term keeps the pattern's area ratio r₀ of the start (the source's ease,
-//! carried by the ARAP pattern): that panel then stays within 0.05 % of its area at 1.0032. Per triangle, with D = 2A₂ the signed double pattern area and
+//! carried by the ARAP pattern): that panel then stays within 0.05 % of its area at 1.0032.
+//!
+//! Per triangle, with D = 2A₂ the signed double pattern area and
 //! a = Σ_k t_k (p_{k+2} − p_{k+1}), c = Σ_k s_k (p_{k+1} − p_{k+2}) (so S_s = a/D, S_t = c/D),
 //! the stretch sum is Σ_T A₃ (|a|² + |c|²) / (2 D²), which grows without bound as D → 0:
 //! a line search that rejects D ≤ 0 keeps every triangle unflipped.
@@ -26,7 +28,7 @@
 
 use glam::{DVec2, DVec3};
 
-use super::triangle_frame::TriangleFrame;
+use super::triangle_frame::{dirichlet_entries, TriangleFrame};
 use super::PatternError;
 use crate::linalg::SparseSpd;
 
@@ -178,18 +180,8 @@ pub fn refine_least_stretch(
         area_weight: options.area_weight,
     };
 
-    // K (the preconditioner), as in arap.rs, with a vanishing diagonal for definiteness.
-    let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(triangles.len() * 9 + n);
-    let mut trace = 0.0;
-    for (t, frame) in triangles.iter().zip(frames.iter().flatten()) {
-        for j in 0..3 {
-            for k in 0..3 {
-                let value = frame.area * frame.gradients[j].dot(frame.gradients[k]);
-                trace += if j == k { value } else { 0.0 };
-                entries.push((t[j] as usize, t[k] as usize, value));
-            }
-        }
-    }
+    // K (the preconditioner), the ARAP matrix, with a vanishing diagonal for definiteness.
+    let (mut entries, trace) = dirichlet_entries(triangles, &frames);
     entries.extend((0..n).map(|i| (i, i, 1e-8 * trace / n as f64)));
     let system = SparseSpd::new(n, &entries).map_err(|e| fail(e.to_string()))?;
     let precondition = |g: &[DVec2]| -> Vec<DVec2> {
@@ -312,14 +304,7 @@ pub fn untangle(positions: &[DVec3], uv: &[DVec2], triangles: &[[u32; 3]]) -> Op
         boundary_neighbours[a as usize].push(b);
         boundary_neighbours[b as usize].push(a);
     }
-    let mut angle_sum = vec![0.0; n];
-    for t in triangles {
-        for k in 0..3 {
-            let p = |j: usize| positions[t[(k + j) % 3] as usize];
-            let (u, v) = (p(1) - p(0), p(2) - p(0));
-            angle_sum[t[k] as usize] += u.cross(v).length().atan2(u.dot(v));
-        }
-    }
+    let angle_sum = super::curvature::corner_angle_sums(positions, triangles);
     let movable = |v: usize| match boundary_neighbours[v].len() {
         0 => true,
         2 => angle_sum[v] > 135f64.to_radians(),
@@ -377,6 +362,11 @@ mod tests {
         (p, t)
     }
 
+    /// The square's own flattening (its points in the plane).
+    fn flat(p: &[DVec3]) -> Vec<DVec2> {
+        p.iter().map(|q| q.truncate()).collect()
+    }
+
     #[test]
     fn the_gradient_is_the_derivative_of_the_objective() {
         let (p, t) = square();
@@ -402,7 +392,7 @@ mod tests {
     fn a_folded_start_is_untangled_and_then_refined() {
         // The centre vertex of the square thrown outside it folds its four triangles over.
         let (p, t) = square();
-        let mut uv: Vec<DVec2> = p.iter().map(|q| q.truncate()).collect();
+        let mut uv = flat(&p);
         uv[4] = DVec2::new(0.3, 0.3);
         assert!(t.iter().any(|t| !(double_area(&uv, t) > 0.0)));
         let repaired = untangle(&p, &uv, &t).expect("one interior vertex is always repairable");
@@ -415,14 +405,14 @@ mod tests {
     fn a_fold_of_the_outline_is_straightened_but_a_folded_corner_is_declined() {
         // An edge midpoint of the outline pulled across the square: back onto its edge.
         let (p, t) = square();
-        let mut uv: Vec<DVec2> = p.iter().map(|q| q.truncate()).collect();
+        let mut uv = flat(&p);
         uv[1] = DVec2::new(0.1, 0.25);
         assert!(t.iter().any(|t| !(double_area(&uv, t) > 0.0)));
         let repaired = untangle(&p, &uv, &t).expect("an outline fold between two held corners");
         assert!(t.iter().all(|t| double_area(&repaired, t) > 0.0));
         assert!(repaired[1].y.abs() < 1e-9, "{:?}", repaired[1]);
         // A corner (90° in 3D) stays held.
-        let mut uv: Vec<DVec2> = p.iter().map(|q| q.truncate()).collect();
+        let mut uv = flat(&p);
         uv[0] = DVec2::new(0.25, 0.25);
         assert!(untangle(&p, &uv, &t).is_none());
         assert!(refine_least_stretch(&p, &t, &uv, &[], &LeastStretchOptions::default(), 0).unwrap().is_none());

@@ -42,6 +42,26 @@ impl TriangleFrame {
     }
 }
 
+/// The Dirichlet matrix K_jk = Σ_t A_t g_j·g_k of the non-degenerate triangles as
+/// (row, column, value) triplets, and its trace.
+pub(crate) fn dirichlet_entries(triangles: &[[u32; 3]], frames: &[Option<TriangleFrame>]) -> (Vec<(usize, usize, f64)>, f64) {
+    let mut entries = Vec::with_capacity(triangles.len() * 9);
+    let mut trace = 0.0;
+    for (t, frame) in triangles.iter().zip(frames) {
+        let Some(frame) = frame else { continue };
+        for j in 0..3 {
+            for k in 0..3 {
+                let value = frame.area * frame.gradients[j].dot(frame.gradients[k]);
+                if j == k {
+                    trace += value;
+                }
+                entries.push((t[j] as usize, t[k] as usize, value));
+            }
+        }
+    }
+    (entries, trace)
+}
+
 /// Gradient vectors of the three linear hat functions of a 2D triangle (see module docs).
 pub(crate) fn gradients(q: [DVec2; 3]) -> Option<[DVec2; 3]> {
     let double_area = (q[1] - q[0]).perp_dot(q[2] - q[0]);
