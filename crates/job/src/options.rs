@@ -107,7 +107,7 @@ impl JobOptions {
     /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
     /// "auto"), alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
-    /// collision_batch, collision_batch_fraction, max_collision_steps, low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
+    /// collision_batch, collision_batch_fraction, max_collision_steps, collision_step_iterations (0 = to the tolerance), low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
     /// pattern_rest ("source" | "garment"), pattern_stretch_limit (null = off),
     /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags,
     /// bone_map (`{ joint name: humanoid bone }` for rigs no built-in convention names),
@@ -144,6 +144,7 @@ impl JobOptions {
                 "collision_batch" => t.collisions.batch_size = number(v, key)?.max(1.0) as usize,
                 "collision_batch_fraction" => t.collisions.batch_fraction = number(v, key)?.clamp(0.0, 1.0),
                 "max_collision_steps" => t.collisions.max_steps = number(v, key)?.max(0.0) as usize,
+                "collision_step_iterations" => t.collisions.iterations_per_step = number(v, key)?.max(0.0) as usize,
                 "low_rank_max_dofs" => t.low_rank_max_dofs = Some(number(v, key)?.max(0.0) as usize),
                 "level_hem" => t.hem.enabled = boolean(v, key)?,
                 "reference_blend" => {
@@ -212,6 +213,7 @@ impl JobOptions {
             "collision_batch": t.collisions.batch_size,
             "collision_batch_fraction": t.collisions.batch_fraction,
             "max_collision_steps": t.collisions.max_steps,
+            "collision_step_iterations": t.collisions.iterations_per_step,
             "low_rank_max_dofs": t.low_rank_max_dofs.map_or(json!("auto"), |d| json!(d)),
             "level_hem": t.hem.enabled,
             "reference_blend": match t.references.blend { ReferenceBlend::Scores => "scores", ReferenceBlend::Pair => "pair" },
@@ -252,6 +254,16 @@ mod tests {
         assert_eq!(off.to_json()["frame_smoothing_cm"], json!(0.0));
         assert_eq!(JobOptions::from_json(&json!({ "frame_smoothing_cm": -2 })).unwrap().transfer.frame_smoothing_cm, 0.0);
         assert!(JobOptions::from_json(&json!({ "frame_smoothing_cm": "wide" })).is_err());
+    }
+
+    #[test]
+    fn collision_step_iterations_is_an_option() {
+        assert_eq!(JobOptions::default().transfer.collisions.iterations_per_step, 0);
+        let one = JobOptions::from_json(&json!({ "collision_step_iterations": 1 })).unwrap();
+        assert_eq!(one.transfer.collisions.iterations_per_step, 1);
+        assert_eq!(one.to_json()["collision_step_iterations"], json!(1));
+        assert_eq!(JobOptions::from_json(&json!({ "collision_step_iterations": -3 })).unwrap().transfer.collisions.iterations_per_step, 0);
+        assert!(JobOptions::from_json(&json!({ "collision_step_iterations": "few" })).is_err());
     }
 
     #[test]

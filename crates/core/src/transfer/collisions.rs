@@ -31,6 +31,13 @@
 //! vertices deep, and two at a time never shrank that front (stopped with 3543 left); the
 //! escalation resolves it to 0 inside.
 //!
+//! Speed option `iterations_per_step` (0 = off, the default): after each step only that many
+//! local/global iterations run before the next detection; once detection finds nothing, the
+//! optimisation runs on to the tolerance and detection looks again, so the result is
+//! converged and outside. Measured on the 64 shipped pairs with 1: the mean loose normal
+//! deviation over the 77 layer-pairs 4.90° → 4.88° (worst change +0.06°, tunic → man −0.34°),
+//! the same 0 inside, 1.2× faster (BENCHMARKS.md, session 7).
+//!
 //! Margin ε: automatic by default, 0.4 × the garment's own 5 % garment–body distance (its
 //! skin-tight offset, the same statistic as the tight threshold), clamped to [0.5, 3] mm.
 //! ε must stay below the offset of the tight regions, or the fit term's targets count as
@@ -88,11 +95,15 @@ pub struct CollisionOptions {
     /// On a stall, multiply the batch by 4 (while it is smaller than the collision front)
     /// instead of stopping.
     pub escalate_on_stall: bool,
+    /// Speed option: local/global iterations after each step before detecting again; the
+    /// last step's optimisation then runs to the tolerance before the final detection.
+    /// 0 = until the tolerance after every step (the paper; default).
+    pub iterations_per_step: usize,
 }
 
 impl Default for CollisionOptions {
     fn default() -> Self {
-        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 1000, stall_steps: 40, escalate_on_stall: true }
+        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 1000, stall_steps: 40, escalate_on_stall: true, iterations_per_step: 0 }
     }
 }
 

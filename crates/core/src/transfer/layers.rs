@@ -411,7 +411,7 @@ fn transfer_layer(
     let mut iterations = 0;
     if options.optimise {
         let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Optimisation, it, 0, x, e, 0);
-        iterations += optimise(&mut problem, options, 0, &mut history, &mut cb).map_err(|e| e.into_error(k))?;
+        iterations += optimise(&mut problem, options, usize::MAX, 0, &mut history, &mut cb).map_err(|e| e.into_error(k))?.0;
     }
     let t4 = clock.now();
     timings.optimisation = t4 - t3;
@@ -459,6 +459,8 @@ fn transfer_layer(
         let mut since_best = 0;
         // Escalation factor of the batch when the loop stalls (see `collisions`).
         let mut escalation = 1usize;
+        // Whether the last optimisation ran to its tolerance (see `iterations_per_step`).
+        let mut converged = true;
         loop {
             let bone_points: Vec<DVec3> = problem
                 .frames
@@ -470,6 +472,13 @@ fn transfer_layer(
             let energy_now = problem.energy();
             if report(Phase::Collisions, 0, steps, &problem.x, energy_now, left).is_break() {
                 return Err(TransferError::Cancelled);
+            }
+            if found.is_empty() && !converged && steps < options.collisions.max_steps {
+                // The last step's optimisation was cut short: finish it, then look again.
+                let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
+                iterations += optimise(&mut problem, options, usize::MAX, steps, &mut history, &mut cb).map_err(|e| e.into_error(k))?.0;
+                converged = true;
+                continue;
             }
             if found.is_empty() || steps >= options.collisions.max_steps {
                 break;
@@ -522,7 +531,10 @@ fn transfer_layer(
             problem.invalidate();
             steps += 1;
             let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
-            iterations += optimise(&mut problem, options, steps, &mut history, &mut cb).map_err(|e| e.into_error(k))?;
+            let cap = match options.collisions.iterations_per_step { 0 => usize::MAX, c => c };
+            let (done, finished) = optimise(&mut problem, options, cap, steps, &mut history, &mut cb).map_err(|e| e.into_error(k))?;
+            iterations += done;
+            converged = finished;
         }
     }
     let t5 = clock.now();
@@ -571,17 +583,20 @@ impl OptimiseStop {
     }
 }
 
-/// Local/global iterations until the relative energy decrease is below the tolerance.
+/// Local/global iterations until the relative energy decrease is below the tolerance, at
+/// most `cap` (and `max_iterations`); the iterations done and whether the tolerance was met.
 fn optimise(
     problem: &mut Problem,
     options: &TransferOptions,
+    cap: usize,
     collision_step: usize,
     history: &mut Vec<EnergyRecord>,
     report: &mut dyn FnMut(usize, EnergyTerms, &[DVec3]) -> ControlFlow<()>,
-) -> Result<usize, OptimiseStop> {
+) -> Result<(usize, bool), OptimiseStop> {
     let mut previous = f64::INFINITY;
     let mut done = 0;
-    for it in 0..options.max_iterations.max(1) {
+    let limit = options.max_iterations.max(1);
+    for it in 0..limit.min(cap.max(1)) {
         let e = problem.iterate().map_err(|_| OptimiseStop::Solver)?;
         history.push(EnergyRecord { collision_step, iteration: it, energy: e });
         done = it + 1;
@@ -590,9 +605,9 @@ fn optimise(
         }
         let decrease = previous - e.total;
         if e.total <= 1e-18 || (previous.is_finite() && decrease <= options.relative_tolerance * previous.abs()) {
-            break;
+            return Ok((done, true));
         }
         previous = e.total;
     }
-    Ok(done)
+    Ok((done, done >= limit))
 }

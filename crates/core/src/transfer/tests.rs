@@ -300,6 +300,36 @@ fn bad_inputs_are_typed_errors_not_panics() {
     assert_eq!(e.code(), "non_manifold");
 }
 
+/// `iterations_per_step` (a speed option): one iteration after each collision step, the last
+/// step's optimisation run to the tolerance. Fewer iterations; still nothing inside, the
+/// energy still never rises within a constraint set, and about the same design.
+#[test]
+fn one_iteration_per_collision_step_ends_converged_and_outside_the_body() {
+    let g = skirt();
+    let target = pregnant_params().character();
+    let full = run(&target, &[g.clone()], &TransferOptions::default());
+    let mut o = TransferOptions::default();
+    o.collisions.iterations_per_step = 1;
+    let cut = run(&target, &[g.clone()], &o);
+    let (f, c) = (&full.layers[0], &cut.layers[0]);
+    assert!(f.collision_steps > 2, "the test needs collisions ({} steps)", f.collision_steps);
+    assert!(c.iterations < f.iterations, "iterations {} vs {}", c.iterations, f.iterations);
+    assert!(penetrating_vertices(&target.body.positions, &target.body.triangles, &c.positions).is_empty());
+    assert_eq!(c.collisions_left, 0);
+    assert_monotone(&c.energy_history);
+    // Steps ran one iteration (a step whose detection then found nothing also ran on to the
+    // tolerance), and the last one ended converged.
+    let last = c.energy_history.last().expect("iterations").collision_step;
+    let single = (1..last).filter(|&step| c.energy_history.iter().filter(|r| r.collision_step == step).count() == 1).count();
+    assert!(single * 5 >= (last - 1) * 4, "{single} of {} steps ran one iteration", last - 1);
+    let tail: Vec<f64> = c.energy_history.iter().filter(|r| r.collision_step == last).map(|r| r.energy.total).collect();
+    let (a, b) = (tail[tail.len() - 2], tail[tail.len() - 1]);
+    assert!(a - b <= o.relative_tolerance * a, "last step not converged: {a} → {b}");
+    let (nf, nc) = (deviation_report(&target, &g, f).method_loose, deviation_report(&target, &g, c).method_loose);
+    eprintln!("loose normal deviation: to the tolerance {nf:.3}°, one iteration per step {nc:.3}°; iterations {} → {}", f.iterations, c.iterations);
+    assert!((nc - nf).abs() < 0.25, "{nf} vs {nc}");
+}
+
 #[test]
 #[ignore = "exploration: prints variants"]
 fn explore_collision_variants() {
