@@ -474,9 +474,14 @@ fn transfer_layer(
                 return Err(TransferError::Cancelled);
             }
             if found.is_empty() && !converged && steps < options.collisions.max_steps {
-                // The last step's optimisation was cut short: finish it, then look again.
-                let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
-                iterations += optimise(&mut problem, options, usize::MAX, steps, &mut history, &mut cb).map_err(|e| e.into_error(k))?.0;
+                // The last step's optimisation was cut short: finish it (its iterations
+                // numbered on from the step's), then look again.
+                let first = history.iter().rev().take_while(|r| r.collision_step == steps).count();
+                let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, first + it, steps, x, e, left);
+                let (done, _) = optimise(&mut problem, options, usize::MAX, steps, &mut history, &mut cb).map_err(|e| e.into_error(k))?;
+                let len = history.len();
+                history[len - done..].iter_mut().for_each(|r| r.iteration += first);
+                iterations += done;
                 converged = true;
                 continue;
             }

@@ -322,6 +322,11 @@ fn one_iteration_per_collision_step_ends_converged_and_outside_the_body() {
     let last = c.energy_history.last().expect("iterations").collision_step;
     let single = (1..last).filter(|&step| c.energy_history.iter().filter(|r| r.collision_step == step).count() == 1).count();
     assert!(single * 5 >= (last - 1) * 4, "{single} of {} steps ran one iteration", last - 1);
+    // Within a step the iterations are numbered 0, 1, 2, … (the finishing ones go on).
+    for step in 0..=last {
+        let numbers: Vec<usize> = c.energy_history.iter().filter(|r| r.collision_step == step).map(|r| r.iteration).collect();
+        assert_eq!(numbers, (0..numbers.len()).collect::<Vec<_>>(), "step {step}");
+    }
     let tail: Vec<f64> = c.energy_history.iter().filter(|r| r.collision_step == last).map(|r| r.energy.total).collect();
     let (a, b) = (tail[tail.len() - 2], tail[tail.len() - 1]);
     assert!(a - b <= o.relative_tolerance * a, "last step not converged: {a} → {b}");
