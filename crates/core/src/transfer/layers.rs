@@ -411,7 +411,7 @@ fn transfer_layer(
     let mut iterations = 0;
     if options.optimise {
         let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Optimisation, it, 0, x, e, 0);
-        iterations += optimise(&mut problem, options, usize::MAX, 0, &mut history, &mut cb).map_err(|e| e.into_error(k))?.0;
+        iterations += optimise(&mut problem, options, usize::MAX, 0, 0, &mut history, &mut cb).map_err(|e| e.into_error(k))?.0;
     }
     let t4 = clock.now();
     timings.optimisation = t4 - t3;
@@ -477,11 +477,8 @@ fn transfer_layer(
                 // The last step's optimisation was cut short: finish it (its iterations
                 // numbered on from the step's), then look again.
                 let first = history.iter().rev().take_while(|r| r.collision_step == steps).count();
-                let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, first + it, steps, x, e, left);
-                let (done, _) = optimise(&mut problem, options, usize::MAX, steps, &mut history, &mut cb).map_err(|e| e.into_error(k))?;
-                let len = history.len();
-                history[len - done..].iter_mut().for_each(|r| r.iteration += first);
-                iterations += done;
+                let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
+                iterations += optimise(&mut problem, options, usize::MAX, steps, first, &mut history, &mut cb).map_err(|e| e.into_error(k))?.0;
                 converged = true;
                 continue;
             }
@@ -537,7 +534,7 @@ fn transfer_layer(
             steps += 1;
             let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
             let cap = match options.collisions.iterations_per_step { 0 => usize::MAX, c => c };
-            let (done, finished) = optimise(&mut problem, options, cap, steps, &mut history, &mut cb).map_err(|e| e.into_error(k))?;
+            let (done, finished) = optimise(&mut problem, options, cap, steps, 0, &mut history, &mut cb).map_err(|e| e.into_error(k))?;
             iterations += done;
             converged = finished;
         }
@@ -589,12 +586,15 @@ impl OptimiseStop {
 }
 
 /// Local/global iterations until the relative energy decrease is below the tolerance, at
-/// most `cap` (and `max_iterations`); the iterations done and whether the tolerance was met.
+/// most `cap` (and `max_iterations`), numbered from `first`; the iterations done and whether
+/// the tolerance was met.
+#[allow(clippy::too_many_arguments)]
 fn optimise(
     problem: &mut Problem,
     options: &TransferOptions,
     cap: usize,
     collision_step: usize,
+    first: usize,
     history: &mut Vec<EnergyRecord>,
     report: &mut dyn FnMut(usize, EnergyTerms, &[DVec3]) -> ControlFlow<()>,
 ) -> Result<(usize, bool), OptimiseStop> {
@@ -603,9 +603,9 @@ fn optimise(
     let limit = options.max_iterations.max(1);
     for it in 0..limit.min(cap.max(1)) {
         let e = problem.iterate().map_err(|_| OptimiseStop::Solver)?;
-        history.push(EnergyRecord { collision_step, iteration: it, energy: e });
+        history.push(EnergyRecord { collision_step, iteration: first + it, energy: e });
         done = it + 1;
-        if report(it, e, &problem.x).is_break() {
+        if report(first + it, e, &problem.x).is_break() {
             return Err(OptimiseStop::Cancelled);
         }
         let decrease = previous - e.total;
