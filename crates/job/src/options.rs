@@ -107,7 +107,7 @@ impl JobOptions {
     /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
     /// "auto"), alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
-    /// collision_batch, collision_batch_fraction, max_collision_steps, collision_step_iterations (0 = to the tolerance), low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
+    /// collision_batch, collision_batch_fraction, collision_batch_band_cm (0 = off), max_collision_steps, collision_step_iterations (0 = to the tolerance), low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
     /// pattern_rest ("source" | "garment"), pattern_stretch_limit (null = off),
     /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags,
     /// bone_map (`{ joint name: humanoid bone }` for rigs no built-in convention names),
@@ -143,6 +143,7 @@ impl JobOptions {
                 "relative_tolerance" => t.relative_tolerance = number(v, key)?,
                 "collision_batch" => t.collisions.batch_size = number(v, key)?.max(1.0) as usize,
                 "collision_batch_fraction" => t.collisions.batch_fraction = number(v, key)?.clamp(0.0, 1.0),
+                "collision_batch_band_cm" => t.collisions.batch_band_cm = number(v, key)?.max(0.0),
                 "max_collision_steps" => t.collisions.max_steps = number(v, key)?.max(0.0) as usize,
                 "collision_step_iterations" => t.collisions.iterations_per_step = number(v, key)?.max(0.0) as usize,
                 "low_rank_max_dofs" => t.low_rank_max_dofs = Some(number(v, key)?.max(0.0) as usize),
@@ -212,6 +213,7 @@ impl JobOptions {
             "relative_tolerance": t.relative_tolerance,
             "collision_batch": t.collisions.batch_size,
             "collision_batch_fraction": t.collisions.batch_fraction,
+            "collision_batch_band_cm": t.collisions.batch_band_cm,
             "max_collision_steps": t.collisions.max_steps,
             "collision_step_iterations": t.collisions.iterations_per_step,
             "low_rank_max_dofs": t.low_rank_max_dofs.map_or(json!("auto"), |d| json!(d)),
@@ -254,6 +256,16 @@ mod tests {
         assert_eq!(off.to_json()["frame_smoothing_cm"], json!(0.0));
         assert_eq!(JobOptions::from_json(&json!({ "frame_smoothing_cm": -2 })).unwrap().transfer.frame_smoothing_cm, 0.0);
         assert!(JobOptions::from_json(&json!({ "frame_smoothing_cm": "wide" })).is_err());
+    }
+
+    #[test]
+    fn collision_batch_band_is_an_option() {
+        assert_eq!(JobOptions::default().transfer.collisions.batch_band_cm, 0.0);
+        let half = JobOptions::from_json(&json!({ "collision_batch_band_cm": 0.5 })).unwrap();
+        assert_eq!(half.transfer.collisions.batch_band_cm, 0.5);
+        assert_eq!(half.to_json()["collision_batch_band_cm"], json!(0.5));
+        assert_eq!(JobOptions::from_json(&json!({ "collision_batch_band_cm": -1 })).unwrap().transfer.collisions.batch_band_cm, 0.0);
+        assert!(JobOptions::from_json(&json!({ "collision_batch_band_cm": "wide" })).is_err());
     }
 
     #[test]

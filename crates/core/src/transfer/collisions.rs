@@ -38,6 +38,16 @@
 //! deviation over the 77 layer-pairs 4.90° → 4.88° (worst change +0.06°, tunic → man −0.34°),
 //! the same 0 inside, 1.2× faster (BENCHMARKS.md, session 7).
 //!
+//! Speed option `batch_band_cm` (0 = off, the default): each step also takes every
+//! colliding vertex within that many centimetres below the highest one, so the front is
+//! resolved band by band, still top to bottom. `batch_fraction` takes a share of all colliding
+//! vertices instead, which on a wide front reaches far down the garment in one step: on the
+//! 64 shipped pairs with 0.2 (and one iteration per step) the overall and the trousers lost
+//! 1.0–1.7° on the men. With a 0.5 cm band and one iteration per step: mean loose normal
+//! deviation over the 77 layer-pairs 4.90° → 4.88°, the largest rise +0.30° (trousers → heavy
+//! man), the same 0 inside and 8 panels above L² 1.003; the dress onto the man 8.1 → 3.8 s,
+//! the t-shirt onto the fat man 25.5 → 5.9 s (BENCHMARKS.md, session 8).
+//!
 //! Margin ε: automatic by default, 0.4 × the garment's own 5 % garment–body distance (its
 //! skin-tight offset, the same statistic as the tight threshold), clamped to [0.5, 3] mm.
 //! ε must stay below the offset of the tight regions, or the fit term's targets count as
@@ -86,6 +96,9 @@ pub struct CollisionOptions {
     /// large initial collision front takes fewer re-factorisations. 0 = the paper's fixed
     /// batch (default).
     pub batch_fraction: f64,
+    /// Speed option: also add every colliding vertex within this many centimetres below
+    /// the highest one (the order stays top to bottom, band by band). 0 = off (default).
+    pub batch_band_cm: f64,
     /// ε in centimetres when `auto_margin` is off.
     pub margin_cm: f64,
     /// ε from the garment itself: 0.4 × its 5 % garment–body distance, within [0.05, 0.3] cm.
@@ -103,7 +116,7 @@ pub struct CollisionOptions {
 
 impl Default for CollisionOptions {
     fn default() -> Self {
-        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 1000, stall_steps: 40, escalate_on_stall: true, iterations_per_step: 0 }
+        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, batch_band_cm: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 1000, stall_steps: 40, escalate_on_stall: true, iterations_per_step: 0 }
     }
 }
 

@@ -504,7 +504,11 @@ fn transfer_layer(
                 }
             }
             let batch = (options.collisions.batch_size.max(1) * escalation)
-                .max((options.collisions.batch_fraction * found.len() as f64).ceil() as usize);
+                .max((options.collisions.batch_fraction * found.len() as f64).ceil() as usize)
+                .max(match options.collisions.batch_band_cm {
+                    band if band > 0.0 => found.iter().take_while(|c| c.height >= found[0].height - band).count(),
+                    _ => 0,
+                });
             for c in found.iter().take(batch) {
                 problem.p_hat[c.vertex] = c.resolved;
                 let ph = c.resolved;

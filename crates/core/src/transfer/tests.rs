@@ -335,6 +335,28 @@ fn one_iteration_per_collision_step_ends_converged_and_outside_the_body() {
     assert!((nc - nf).abs() < 0.25, "{nf} vs {nc}");
 }
 
+/// The band option resolves every colliding vertex near the top of the front in one step:
+/// fewer steps, still nothing inside and the same normal deviation.
+#[test]
+fn a_collision_band_takes_fewer_steps_and_ends_outside_the_body() {
+    let g = skirt();
+    let target = pregnant_params().character();
+    let pairs = run(&target, &[g.clone()], &TransferOptions::default());
+    let mut o = TransferOptions::default();
+    o.collisions.batch_band_cm = 1.0;
+    let band = run(&target, &[g.clone()], &o);
+    let (p, b) = (&pairs.layers[0], &band.layers[0]);
+    assert!(p.collision_steps > 2, "the test needs collisions ({} steps)", p.collision_steps);
+    assert!(b.collision_steps < p.collision_steps, "steps {} vs {}", b.collision_steps, p.collision_steps);
+    assert!(b.collisions_resolved > 2 * b.collision_steps, "{} resolved in {} steps", b.collisions_resolved, b.collision_steps);
+    assert!(penetrating_vertices(&target.body.positions, &target.body.triangles, &b.positions).is_empty());
+    assert_eq!(b.collisions_left, 0);
+    assert_monotone(&b.energy_history);
+    let (np, nb) = (deviation_report(&target, &g, p).method_loose, deviation_report(&target, &g, b).method_loose);
+    eprintln!("loose normal deviation: two per step {np:.3}° in {} steps, 1 cm band {nb:.3}° in {} steps", p.collision_steps, b.collision_steps);
+    assert!((nb - np).abs() < 0.25, "{np} vs {nb}");
+}
+
 #[test]
 #[ignore = "exploration: prints variants"]
 fn explore_collision_variants() {
