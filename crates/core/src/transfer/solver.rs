@@ -16,17 +16,25 @@
 //! Low-rank updates (collision phase, §5.3). A collision step changes A only on the few
 //! vertices of the new constraints (their relative-location/fit forms, and the triangles that
 //! leave the shape term), yet a refactorisation costs 10–15 back-substitutions on the dress.
-//! So after the first factorisation A₀ the solver keeps it and treats the accumulated change
-//! ΔA = A − A₀, supported on the dof set S (|S| = s), by the Woodbury identity: with
-//! W = A₀⁻¹ E_S (one multi-column solve per *new* dof of S), C = ΔA_SS and G = W_S (the S
-//! rows of W), A x = b becomes
+//! So after the first factorisation P A₀ Pᵀ = L Lᵀ the solver keeps it and treats the
+//! accumulated change ΔA = A − A₀, supported on the dof set S (|S| = s), by the Woodbury
+//! identity. With V = L⁻¹ P E_S, G = Vᵀ V = E_Sᵀ A₀⁻¹ E_S and C = ΔA_SS, A x = b becomes
 //!
-//!   z = A₀⁻¹ b,   (I + G C) y = z_S,   x = z − W C y,
+//!   w = L⁻¹ P b,   (I + G C) y = Vᵀ w,   x = Pᵀ L⁻ᵀ (w − V C y),
 //!
 //! exact in exact arithmetic for any symmetric ΔA (up- and downdates alike) while A stays
-//! non-singular. It refactorises when s would exceed the cap (memory: W is n × s), when the
-//! s × s capacitance system is badly conditioned, or when the residual of a solve is not
-//! small; so results agree with a fresh factorisation to the solve's rounding.
+//! non-singular: one forward and one backward substitution per solve, as without an update.
+//! A new column of V is a forward solve of a unit vector, which is non-zero only on the
+//! supernodes along the elimination-tree path of its dof (`sparse_forward`); so the factor is
+//! forced supernodal. It refactorises when s would exceed the cap, when the s × s capacitance
+//! system is badly conditioned, or when the residual of a solve is not small; so results
+//! agree with a fresh factorisation to the solve's rounding.
+//!
+//! Measured (dress → man, 107 collision steps, 10 factorisations, 98 updates; two runs each,
+//! alternating): the transfer 8.1 → 5.6 s against W = A₀⁻¹ E_S by multi-column solves (about
+//! 1 450 new columns at 1.75 ms each, and an n × s correction per solve), with the same
+//! iterations and the same normal deviation to 4 decimals; the mean over the 77 shipped
+//! layer-pairs is unchanged (4.896°).
 //!
 //! ε = `regularisation` (1e-6 in cm⁻² units) only removes the null space of a garment whose
 //! relative-location frames happen to leave a common direction free; it is zero on the exact
@@ -35,10 +43,13 @@
 //! Notation: `neighbours_below[j]` = vertices i < j sharing a triangle with j; `values` = the
 //! upper triangle of A in compressed sparse columns.
 
+use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::linalg::cholesky::supernodal::{SupernodalLltRef, SymbolicSupernodalCholesky};
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
-use faer::{MatMut, Side};
+use faer::{Accum, MatMut, MatRef, Par, Side};
 use glam::{DMat3, DVec3};
 
 /// Which linear solver the global step uses.
@@ -220,8 +231,10 @@ impl SystemPattern {
 pub struct GlobalSolver {
     pub kind: SolverKind,
     symbolic_matrix: SymbolicSparseColMat<usize>,
-    symbolic_llt: Option<SymbolicLlt<usize>>,
-    llt: Option<Llt<usize, f64>>,
+    /// The symbolic analysis (AMD ordering, supernodes), once per pattern.
+    symbolic_llt: Option<SymbolicCholesky<usize>>,
+    /// The numeric factor L of P A₀ Pᵀ = L Lᵀ (supernodal values), once factorised.
+    llt: Option<Vec<f64>>,
     values: Vec<f64>,
     inverse_diagonal: Vec<f64>,
     /// Values of A₀, the factorised matrix (Cholesky only).
@@ -242,16 +255,19 @@ struct LowRankUpdate {
     dofs: Vec<usize>,
     /// `slot[d]` = index of dof d in `dofs`, or `u32::MAX`.
     slot: Vec<u32>,
-    /// W = A₀⁻¹ E_S, n × s column-major.
-    w: Vec<f64>,
+    /// V = L⁻¹ P E_S, column by column (sparse: the supernodes on the path of each dof).
+    v: Vec<SparseColumn>,
+    /// G = Vᵀ V = E_Sᵀ A₀⁻¹ E_S, s × s column-major.
+    g: Vec<f64>,
     /// C = ΔA_SS, s × s column-major (symmetric).
     c: Vec<f64>,
     /// LU of I + G C.
     capacitance: Option<faer::linalg::solvers::PartialPivLu<f64>>,
 }
 
-/// Automatic cap of s: W (n × s doubles) within about 32 MB, and at most 240 dofs (beyond
-/// that a multi-column solve for the new dofs costs more than a refactorisation).
+/// Automatic cap of s: 4·10⁶ / n, at most 240 dofs. The s × s capacitance system is
+/// factorised again on every update (s³) and costs s² per solve: on the dress onto the man
+/// (27 648 dofs, cap 144) caps of 96–240 take 5.5–5.7 s, 480 takes 9.3 s and 960 31 s.
 pub fn automatic_update_dofs(dofs: usize) -> usize {
     (4_000_000 / dofs.max(1)).min(240)
 }
@@ -304,32 +320,48 @@ impl GlobalSolver {
 
     fn factorise(&mut self) -> Result<(), SolveFailure> {
         if self.symbolic_llt.is_none() {
-            let s = SymbolicLlt::try_new(self.symbolic_matrix.as_ref(), Side::Upper)
+            // Supernodal always: the low-rank update's sparse forward solves walk its supernodes.
+            let params = CholeskySymbolicParams { supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL, ..Default::default() };
+            let s = factorize_symbolic_cholesky(self.symbolic_matrix.as_ref(), Side::Upper, SymmetricOrdering::Amd, params)
                 .map_err(|e| SolveFailure::Factorisation(format!("{e:?}")))?;
             self.symbolic_llt = Some(s);
         }
-        let symbolic = self.symbolic_llt.clone().expect("set above");
+        let symbolic = self.symbolic_llt.as_ref().expect("set above");
+        let mut values = self.llt.take().unwrap_or_default();
+        values.resize(symbolic.len_val(), 0.0);
+        let mut mem = MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
         let mat = SparseColMatRef::new(self.symbolic_matrix.as_ref(), &self.values);
-        let llt = Llt::try_new_with_symbolic(symbolic, mat, Side::Upper).map_err(|_| SolveFailure::NotPositiveDefinite)?;
-        self.llt = Some(llt);
+        symbolic
+            .factorize_numeric_llt(&mut values, mat, Side::Upper, Default::default(), Par::Seq, MemStack::new(&mut mem), Default::default())
+            .map_err(|_| SolveFailure::NotPositiveDefinite)?;
+        self.llt = Some(values);
         self.factored_values.clone_from(&self.values);
         self.update = None;
         self.factorisations += 1;
         Ok(())
     }
 
+    /// The factor's supernodal structure, its values and the permutation (fwd, inv).
+    fn factor(&self) -> Option<(&SymbolicSupernodalCholesky<usize>, &[f64], &[usize], &[usize])> {
+        let symbolic = self.symbolic_llt.as_ref()?;
+        let values = self.llt.as_deref()?;
+        let SymbolicCholeskyRaw::Supernodal(supernodal) = symbolic.raw() else { return None };
+        let (fwd, inv) = symbolic.perm()?.arrays();
+        Some((supernodal, values, fwd, inv))
+    }
+
     /// Absorbs `values − factored_values` into the Woodbury update; false when it does not
     /// fit (no factorisation yet, too many dofs, or an ill-conditioned capacitance system).
     fn try_low_rank_update(&mut self, pattern: &SystemPattern) -> bool {
-        let Some(llt) = self.llt.as_ref() else { return false };
-        if self.max_update_dofs == 0 || self.factored_values.len() != self.values.len() {
+        if self.llt.is_none() || self.max_update_dofs == 0 || self.factored_values.len() != self.values.len() {
             return false;
         }
         let n = pattern.dofs();
         let mut update = self.update.take().unwrap_or_else(|| LowRankUpdate {
             dofs: Vec::new(),
             slot: vec![u32::MAX; n],
-            w: Vec::new(),
+            v: Vec::new(),
+            g: Vec::new(),
             c: Vec::new(),
             capacitance: None,
         });
@@ -351,15 +383,27 @@ impl GlobalSolver {
             }
         }
         let s = update.dofs.len();
-        // New columns of W: A₀⁻¹ e_d for the dofs added now.
-        let added = s - old;
-        if added > 0 {
-            let mut columns = vec![0.0; n * added];
-            for (j, &d) in update.dofs[old..].iter().enumerate() {
-                columns[j * n + d] = 1.0;
+        let Some((supernodal, values, _, inv)) = self.factor() else { return false };
+        // New columns of V (L⁻¹ P e_d, sparse forward solves) and the new rows of G = VᵀV.
+        if s > old {
+            let mut dense = vec![0.0; n];
+            for &d in &update.dofs[old..] {
+                update.v.push(sparse_forward(supernodal, values, inv[d], &mut dense));
             }
-            llt.solve_in_place(MatMut::from_column_major_slice_mut(&mut columns, n, added));
-            update.w.extend_from_slice(&columns);
+            let mut g = vec![0.0; s * s];
+            for j in 0..old {
+                g[j * s..j * s + old].copy_from_slice(&update.g[j * old..(j + 1) * old]);
+            }
+            for j in old..s {
+                update.v[j].scatter(&mut dense);
+                for i in 0..=j {
+                    let gij = update.v[i].dot(&dense);
+                    g[j * s + i] = gij;
+                    g[i * s + j] = gij;
+                }
+                update.v[j].clear(&mut dense);
+            }
+            update.g = g;
         }
         // C = ΔA_SS (the stored upper triangle, mirrored).
         update.c = vec![0.0; s * s];
@@ -373,10 +417,9 @@ impl GlobalSolver {
                 }
             }
         }
-        // M = I + G C, G = W_S.
+        // M = I + G C.
         let m = faer::Mat::<f64>::from_fn(s, s, |i, j| {
-            let row = update.dofs[i];
-            let gc: f64 = (0..s).map(|l| update.w[l * n + row] * update.c[j * s + l]).sum();
+            let gc: f64 = (0..s).map(|l| update.g[l * s + i] * update.c[j * s + l]).sum();
             if i == j { 1.0 + gc } else { gc }
         });
         let lu = m.partial_piv_lu();
@@ -416,24 +459,29 @@ impl GlobalSolver {
         }
     }
 
-    /// x = (A₀ + ΔA)⁻¹ b through the factorisation and the Woodbury update.
+    /// x = (A₀ + ΔA)⁻¹ b through the factorisation and the Woodbury update:
+    /// w = L⁻¹ P b, z_S = Vᵀ w, (I + G C) y = z_S, x = Pᵀ L⁻ᵀ (w − V C y).
     fn cholesky_solve(&self, b: &[f64], x: &mut [f64]) -> Result<(), SolveFailure> {
-        let llt = self.llt.as_ref().ok_or(SolveFailure::NotPositiveDefinite)?;
-        x.copy_from_slice(b);
+        let (supernodal, values, fwd, inv) = self.factor().ok_or(SolveFailure::NotPositiveDefinite)?;
         let n = x.len();
-        llt.solve_in_place(MatMut::from_column_major_slice_mut(x, n, 1));
-        if let Some(LowRankUpdate { dofs, w, c, capacitance: Some(lu), .. }) = &self.update {
-            let s = dofs.len();
-            let mut y: Vec<f64> = dofs.iter().map(|&d| x[d]).collect();
+        let mut w: Vec<f64> = fwd.iter().map(|&d| b[d]).collect();
+        let factor = SupernodalLltRef::new(supernodal, values);
+        let mut mem = MemBuffer::new(supernodal.solve_in_place_scratch::<f64>(1, Par::Seq));
+        factor.l_solve_with_conj(faer::Conj::No, MatMut::from_column_major_slice_mut(&mut w, n, 1), Par::Seq, MemStack::new(&mut mem));
+        if let Some(LowRankUpdate { v, c, capacitance: Some(lu), .. }) = &self.update {
+            let s = v.len();
+            let mut y: Vec<f64> = v.iter().map(|col| col.dot(&w)).collect();
             lu.solve_in_place(MatMut::from_column_major_slice_mut(&mut y, s, 1));
-            for j in 0..s {
+            for (j, col) in v.iter().enumerate() {
                 let cy: f64 = (0..s).map(|l| c[j * s + l] * y[l]).sum();
                 if cy != 0.0 {
-                    for (xi, wi) in x.iter_mut().zip(&w[j * n..(j + 1) * n]) {
-                        *xi -= cy * wi;
-                    }
+                    col.add_to(-cy, &mut w);
                 }
             }
+        }
+        factor.l_transpose_solve_with_conj(faer::Conj::No, MatMut::from_column_major_slice_mut(&mut w, n, 1), Par::Seq, MemStack::new(&mut mem));
+        for (xd, &i) in x.iter_mut().zip(inv) {
+            *xd = w[i];
         }
         Ok(())
     }
@@ -446,6 +494,91 @@ impl GlobalSolver {
         let bb: f64 = b.iter().map(|v| v * v).sum();
         r <= 1e-18 * bb
     }
+}
+
+/// A column of V = L⁻¹ P E_S: nonzero only on the supernodes along the elimination-tree
+/// path of its dof, stored as those row ranges and their values.
+struct SparseColumn {
+    ranges: Vec<(usize, usize)>,
+    values: Vec<f64>,
+}
+
+impl SparseColumn {
+    fn dot(&self, dense: &[f64]) -> f64 {
+        let mut k = 0;
+        let mut sum = 0.0;
+        for &(a, b) in &self.ranges {
+            for (v, d) in self.values[k..k + b - a].iter().zip(&dense[a..b]) {
+                sum += v * d;
+            }
+            k += b - a;
+        }
+        sum
+    }
+
+    fn add_to(&self, scale: f64, dense: &mut [f64]) {
+        let mut k = 0;
+        for &(a, b) in &self.ranges {
+            for (d, v) in dense[a..b].iter_mut().zip(&self.values[k..k + b - a]) {
+                *d += scale * v;
+            }
+            k += b - a;
+        }
+    }
+
+    fn scatter(&self, dense: &mut [f64]) {
+        let mut k = 0;
+        for &(a, b) in &self.ranges {
+            dense[a..b].copy_from_slice(&self.values[k..k + b - a]);
+            k += b - a;
+        }
+    }
+
+    fn clear(&self, dense: &mut [f64]) {
+        for &(a, b) in &self.ranges {
+            dense[a..b].fill(0.0);
+        }
+    }
+}
+
+/// L⁻¹ e_p by a forward solve that visits only the supernodes on the path from p's
+/// supernode to the root: the solution is zero elsewhere (its row structure is that path).
+/// `dense` is zero on entry and on exit.
+fn sparse_forward(symbolic: &SymbolicSupernodalCholesky<usize>, values: &[f64], p: usize, dense: &mut [f64]) -> SparseColumn {
+    let factor = SupernodalLltRef::new(symbolic, values);
+    let begin = symbolic.supernode_begin();
+    let mut node = begin.partition_point(|&b| b <= p) - 1;
+    let mut column = SparseColumn { ranges: Vec::new(), values: Vec::new() };
+    let mut tmp = Vec::new();
+    dense[p] = 1.0;
+    loop {
+        let sn = factor.supernode(node);
+        let start = sn.start();
+        let size = sn.val().ncols();
+        let (top, bottom): (MatRef<'_, f64>, MatRef<'_, f64>) = sn.val().split_at_row(size);
+        let x = MatMut::from_column_major_slice_mut(&mut dense[start..start + size], size, 1);
+        faer::linalg::triangular_solve::solve_lower_triangular_in_place(top, x, Par::Seq);
+        let pattern = sn.pattern();
+        tmp.clear();
+        tmp.resize(pattern.len(), 0.0);
+        faer::linalg::matmul::matmul(
+            MatMut::from_column_major_slice_mut(&mut tmp, pattern.len(), 1),
+            Accum::Replace,
+            bottom,
+            MatRef::from_column_major_slice(&dense[start..start + size], size, 1),
+            1.0,
+            Par::Seq,
+        );
+        for (&i, t) in pattern.iter().zip(&tmp) {
+            dense[i] -= t;
+        }
+        column.ranges.push((start, start + size));
+        column.values.extend_from_slice(&dense[start..start + size]);
+        dense[start..start + size].fill(0.0);
+        let Some(&next) = pattern.first() else { break };
+        node = begin.partition_point(|&b| b <= next) - 1;
+    }
+    column
 }
 
 /// Preconditioned CG from the warm start in `x`. Returns the iteration count.
@@ -591,6 +724,58 @@ mod low_rank_tests {
 
     /// Constraint changes absorbed by the Woodbury update give the solution of a fresh
     /// factorisation (to rounding) without refactorising, up- and downdates alike.
+    /// A column of V from the path of supernodes equals the full forward substitution of the
+    /// unit vector, and is zero off that path (a grid, so that supernodes branch).
+    #[test]
+    fn sparse_forward_solve_matches_the_full_one() {
+        let side = 12u32;
+        let id = |i: u32, j: u32| i * side + j;
+        let mut triangles = Vec::new();
+        for i in 0..side - 1 {
+            for j in 0..side - 1 {
+                triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        let n = (side * side) as usize;
+        let pattern = SystemPattern::new(n, &triangles);
+        let mut values = vec![0.0; pattern.nonzeros()];
+        for (t, tri) in triangles.iter().enumerate() {
+            for e in 0..3 {
+                let (i, j) = (tri[e], tri[(e + 1) % 3]);
+                pattern.add_off_diagonal(&mut values, t, e, i, j, -1.0);
+                pattern.add_diagonal_block(&mut values, i as usize, &DMat3::IDENTITY);
+                pattern.add_diagonal_block(&mut values, j as usize, &DMat3::IDENTITY);
+            }
+        }
+        for j in 0..n {
+            let m = DMat3::from_cols(DVec3::new(0.5, 0.1, 0.0), DVec3::new(0.1, 0.3, 0.05), DVec3::new(0.0, 0.05, 0.2));
+            pattern.add_diagonal_block(&mut values, j, &m);
+        }
+        let mut solver = GlobalSolver::new(&pattern, SolverKind::Cholesky);
+        solver.set_matrix(&pattern, values).unwrap();
+        let (supernodal, l, _, _) = solver.factor().expect("a supernodal factor");
+        assert!(supernodal.n_supernodes() > 10, "{} supernodes", supernodal.n_supernodes());
+        let dofs = 3 * n;
+        let factor = SupernodalLltRef::new(supernodal, l);
+        let mut dense = vec![0.0; dofs];
+        let mut shortest = dofs;
+        for p in (0..dofs).step_by(7) {
+            let column = sparse_forward(supernodal, l, p, &mut dense);
+            assert!(dense.iter().all(|&v| v == 0.0), "scratch left dirty");
+            let mut full = vec![0.0; dofs];
+            full[p] = 1.0;
+            let mut mem = MemBuffer::new(supernodal.solve_in_place_scratch::<f64>(1, Par::Seq));
+            factor.l_solve_with_conj(faer::Conj::No, MatMut::from_column_major_slice_mut(&mut full, dofs, 1), Par::Seq, MemStack::new(&mut mem));
+            column.scatter(&mut dense);
+            let diff = dense.iter().zip(&full).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(diff < 1e-13, "dof {p}: differs by {diff}");
+            shortest = shortest.min(column.values.len());
+            column.clear(&mut dense);
+        }
+        assert!(shortest < dofs / 2, "the paths should be short: {shortest} of {dofs}");
+    }
+
     #[test]
     fn low_rank_update_matches_a_fresh_factorisation() {
         let n = 60;
@@ -676,7 +861,11 @@ mod timing {
                 cols[j * 3 * n + 7 * j] = 1.0;
             }
             let t = now();
-            s.llt.as_ref().unwrap().solve_in_place(MatMut::from_column_major_slice_mut(&mut cols, 3 * n, k));
+            for j in 0..k {
+                let (b, mut x) = (cols[j * 3 * n..(j + 1) * 3 * n].to_vec(), vec![0.0; 3 * n]);
+                s.cholesky_solve(&b, &mut x).unwrap();
+                cols[j * 3 * n..(j + 1) * 3 * n].copy_from_slice(&x);
+            }
             eprintln!("  solve with {k} columns: {:?}", now() - t);
         }
         eprintln!(
