@@ -117,8 +117,12 @@ fn transfer(args: &[String]) -> Result<(), Failure> {
     let out_path = args.out.as_ref().ok_or_else(|| usage("--out GRADED.glb is required"))?;
     let mut options = JobOptions::from_json(&serde_json::Value::Object(args.options.clone())).map_err(|e| usage(e.to_string()))?;
     options.transfer.clock = Some(seconds);
-    options.patterns = args.svg.is_some() || args.report.is_some();
-    if args.svg.is_none() && args.report.is_none() && options.method == Method::Regrade {
+    // Patterns and baselines default to what the asked-for files need; an explicit
+    // `--options` key wins.
+    if !args.options.contains_key("patterns") {
+        options.patterns = args.svg.is_some() || args.report.is_some();
+    }
+    if args.svg.is_none() && args.report.is_none() && options.method == Method::Regrade && !args.options.contains_key("baselines") {
         options.baselines = false;
     }
     let source = read(source_path, "source")?;

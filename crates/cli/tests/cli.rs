@@ -45,6 +45,22 @@ fn transfer_writes_the_graded_glb_and_a_report_with_every_field() {
     assert_eq!(g["penetrating_vertices"], 0);
 }
 
+/// `--options` keys win over the defaults the command derives from the files asked for.
+#[test]
+fn explicit_options_win_over_the_file_defaults() {
+    let (out, report) = (temp("graded-no-patterns.glb"), temp("report-no-patterns.json"));
+    let (code, _, err) = regrade(&[
+        "transfer", "--quiet", "--source", "public/characters/woman.glb", "--target", "public/characters/man.glb",
+        "--garment", "public/garments/a-line-skirt.glb", "--out", out.to_str().unwrap(), "--report", report.to_str().unwrap(),
+        "--options", r#"{"patterns":false,"baselines":false}"#,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(&report).unwrap()).unwrap();
+    assert_eq!(report["options"]["patterns"], false);
+    assert_eq!(report["options"]["baselines"], false);
+    assert!(report["garments"][0]["patterns"].is_null(), "patterns were graded: {}", report["garments"][0]["patterns"]);
+}
+
 #[test]
 fn bad_input_gives_one_clear_line_and_a_non_zero_status() {
     let out = temp("never.glb");
