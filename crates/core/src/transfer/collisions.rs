@@ -45,8 +45,8 @@
 //! 64 shipped pairs with 0.2 (and one iteration per step) the overall and the trousers lost
 //! 1.0–1.7° on the men. With a 0.5 cm band and one iteration per step: mean loose normal
 //! deviation over the 77 layer-pairs 4.90° → 4.88°, the largest rise +0.30° (trousers → heavy
-//! man), the same 0 inside and 8 panels above L² 1.003; the dress onto the man 8.1 → 3.8 s,
-//! the t-shirt onto the fat man 25.5 → 5.9 s (BENCHMARKS.md, session 8).
+//! man), the same 0 inside and 8 panels above L² 1.003; the dress onto the man 5.8 → 2.1 s,
+//! the t-shirt onto the fat man 17.4 → 3.6 s (BENCHMARKS.md, session 8).
 //!
 //! Margin ε: automatic by default, 0.4 × the garment's own 5 % garment–body distance (its
 //! skin-tight offset, the same statistic as the tight threshold), clamped to [0.5, 3] mm.
