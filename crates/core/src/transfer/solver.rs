@@ -693,7 +693,13 @@ mod low_rank_tests {
     /// step does).
     fn strip(n: usize, tight: &[usize], boost: &[usize]) -> (SystemPattern, Vec<f64>) {
         let triangles: Vec<[u32; 3]> = (0..n as u32 - 2).map(|i| [i, i + 1, i + 2]).collect();
-        let pattern = SystemPattern::new(n, &triangles);
+        system(n, &triangles, tight, boost)
+    }
+
+    /// A shape-term-like system on `triangles` (the `tight` ones left out) with anisotropic
+    /// diagonal blocks, stiff on the `boost` vertices.
+    fn system(n: usize, triangles: &[[u32; 3]], tight: &[usize], boost: &[usize]) -> (SystemPattern, Vec<f64>) {
+        let pattern = SystemPattern::new(n, triangles);
         let mut values = vec![0.0; pattern.nonzeros()];
         for (t, tri) in triangles.iter().enumerate() {
             if tight.contains(&t) {
@@ -738,20 +744,7 @@ mod low_rank_tests {
             }
         }
         let n = (side * side) as usize;
-        let pattern = SystemPattern::new(n, &triangles);
-        let mut values = vec![0.0; pattern.nonzeros()];
-        for (t, tri) in triangles.iter().enumerate() {
-            for e in 0..3 {
-                let (i, j) = (tri[e], tri[(e + 1) % 3]);
-                pattern.add_off_diagonal(&mut values, t, e, i, j, -1.0);
-                pattern.add_diagonal_block(&mut values, i as usize, &DMat3::IDENTITY);
-                pattern.add_diagonal_block(&mut values, j as usize, &DMat3::IDENTITY);
-            }
-        }
-        for j in 0..n {
-            let m = DMat3::from_cols(DVec3::new(0.5, 0.1, 0.0), DVec3::new(0.1, 0.3, 0.05), DVec3::new(0.0, 0.05, 0.2));
-            pattern.add_diagonal_block(&mut values, j, &m);
-        }
+        let (pattern, values) = system(n, &triangles, &[], &[]);
         let mut solver = GlobalSolver::new(&pattern, SolverKind::Cholesky);
         solver.set_matrix(&pattern, values).unwrap();
         let (supernodal, l, _, _) = solver.factor().expect("a supernodal factor");
