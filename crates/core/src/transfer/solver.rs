@@ -234,7 +234,7 @@ pub struct GlobalSolver {
     /// The symbolic analysis (AMD ordering, supernodes), once per pattern.
     symbolic_llt: Option<SymbolicCholesky<usize>>,
     /// The numeric factor L of P A₀ Pᵀ = L Lᵀ (supernodal values), once factorised.
-    llt: Option<Vec<f64>>,
+    l_values: Option<Vec<f64>>,
     values: Vec<f64>,
     inverse_diagonal: Vec<f64>,
     /// Values of A₀, the factorised matrix (Cholesky only).
@@ -278,7 +278,7 @@ impl GlobalSolver {
             kind,
             symbolic_matrix: pattern.symbolic(),
             symbolic_llt: None,
-            llt: None,
+            l_values: None,
             values: Vec::new(),
             inverse_diagonal: Vec::new(),
             factored_values: Vec::new(),
@@ -327,14 +327,14 @@ impl GlobalSolver {
             self.symbolic_llt = Some(s);
         }
         let symbolic = self.symbolic_llt.as_ref().expect("set above");
-        let mut values = self.llt.take().unwrap_or_default();
+        let mut values = self.l_values.take().unwrap_or_default();
         values.resize(symbolic.len_val(), 0.0);
         let mut mem = MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
         let mat = SparseColMatRef::new(self.symbolic_matrix.as_ref(), &self.values);
         symbolic
             .factorize_numeric_llt(&mut values, mat, Side::Upper, Default::default(), Par::Seq, MemStack::new(&mut mem), Default::default())
             .map_err(|_| SolveFailure::NotPositiveDefinite)?;
-        self.llt = Some(values);
+        self.l_values = Some(values);
         self.factored_values.clone_from(&self.values);
         self.update = None;
         self.factorisations += 1;
@@ -344,7 +344,7 @@ impl GlobalSolver {
     /// The factor's supernodal structure, its values and the permutation (fwd, inv).
     fn factor(&self) -> Option<(&SymbolicSupernodalCholesky<usize>, &[f64], &[usize], &[usize])> {
         let symbolic = self.symbolic_llt.as_ref()?;
-        let values = self.llt.as_deref()?;
+        let values = self.l_values.as_deref()?;
         let SymbolicCholeskyRaw::Supernodal(supernodal) = symbolic.raw() else { return None };
         let (fwd, inv) = symbolic.perm()?.arrays();
         Some((supernodal, values, fwd, inv))
@@ -353,7 +353,7 @@ impl GlobalSolver {
     /// Absorbs `values − factored_values` into the Woodbury update; false when it does not
     /// fit (no factorisation yet, too many dofs, or an ill-conditioned capacitance system).
     fn try_low_rank_update(&mut self, pattern: &SystemPattern) -> bool {
-        if self.llt.is_none() || self.max_update_dofs == 0 || self.factored_values.len() != self.values.len() {
+        if self.l_values.is_none() || self.max_update_dofs == 0 || self.factored_values.len() != self.values.len() {
             return false;
         }
         let n = pattern.dofs();
@@ -728,8 +728,6 @@ mod low_rank_tests {
         x
     }
 
-    /// Constraint changes absorbed by the Woodbury update give the solution of a fresh
-    /// factorisation (to rounding) without refactorising, up- and downdates alike.
     /// A column of V from the path of supernodes equals the full forward substitution of the
     /// unit vector, and is zero off that path (a grid, so that supernodes branch).
     #[test]
@@ -769,6 +767,8 @@ mod low_rank_tests {
         assert!(shortest < dofs / 2, "the paths should be short: {shortest} of {dofs}");
     }
 
+    /// Constraint changes absorbed by the Woodbury update give the solution of a fresh
+    /// factorisation (to rounding) without refactorising, up- and downdates alike.
     #[test]
     fn low_rank_update_matches_a_fresh_factorisation() {
         let n = 60;
