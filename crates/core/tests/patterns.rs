@@ -225,6 +225,11 @@ fn seam_edges_keep_their_3d_length_so_a_curved_panel_still_matches_its_neighbour
     assert!(held_stretch < free_stretch + 0.002, "{held_stretch} vs {free_stretch}");
 }
 
+/// Every held edge as its own run.
+fn each_edge(held: &[([u32; 2], f64)]) -> Vec<(Vec<[u32; 2]>, f64)> {
+    held.iter().map(|&(e, l)| (vec![e], l)).collect()
+}
+
 /// The boundary edges of a panel with their 3D lengths (what a seam holds).
 fn boundary_lengths(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<([u32; 2], f64)> {
     let mut count = std::collections::BTreeMap::new();
@@ -248,7 +253,7 @@ fn least_stretch_straightens_a_distorted_developable_panel() {
     let before = l2_stretch(&distorted, &p, &t);
     assert!(before.l2_normalised > 1.001 && before.flipped == 0, "the start must be visibly distorted: {before:?}");
     let held = boundary_lengths(&p, &t);
-    let result = refine_least_stretch(&p, &t, &distorted, &held, &LeastStretchOptions::default(), 0).unwrap().expect("unflipped start");
+    let result = refine_least_stretch(&p, &t, &distorted, &each_edge(&held), &LeastStretchOptions::default(), 0).unwrap().expect("unflipped start");
     let after = l2_stretch(&result.uv, &p, &t);
     assert!(after.l2_normalised <= 1.0001, "{after:?}");
     assert_eq!(after.flipped, 0);
@@ -271,7 +276,7 @@ fn least_stretch_lowers_what_arap_leaves_on_a_doubly_curved_panel() {
     let start = flatten_lscm(&p, &t, 0).unwrap();
     let arap = refine_arap(&p, &t, &start, &held.iter().map(|h| h.0).collect::<Vec<_>>(), &ArapOptions::default(), 0).unwrap().uv;
     let arap_stretch = l2_stretch(&arap, &p, &t);
-    let result = refine_least_stretch(&p, &t, &arap, &held, &LeastStretchOptions::default(), 0).unwrap().expect("unflipped start");
+    let result = refine_least_stretch(&p, &t, &arap, &each_edge(&held), &LeastStretchOptions::default(), 0).unwrap().expect("unflipped start");
     let least = l2_stretch(&result.uv, &p, &t);
     // Measured: ARAP 1.000491 (converged on this smooth grid), least stretch 1.000400.
     assert!(least.l2_normalised < arap_stretch.l2_normalised - 0.00005, "{least:?} vs ARAP {arap_stretch:?}");
@@ -301,4 +306,48 @@ fn only_panels_above_the_stretch_limit_are_refined_for_least_stretch() {
     // Measured: 1.00175 → 1.00157.
     assert!(worst(&always) < worst(&never) - 0.0001, "{} vs {}", worst(&always), worst(&never));
     assert!(always.seams.iter().all(|s| s.mismatch < 2e-4), "{:?}", always.seams);
+}
+
+#[test]
+fn holding_boundary_runs_instead_of_edges_stretches_less_and_still_sews() {
+    // The bulging front again, refined for least stretch on every panel: holding each
+    // boundary edge at its length pins the rim, holding 20 cm runs lets the stretch spread
+    // along it while the two sides of each seam keep the same length piece by piece.
+    let (positions, triangles, weld) = tube_with_radius(&bulging_front);
+    let graded = |run: f64| {
+        let options = GradeOptions { start: PatternStart::Lscm, stretch_limit: 1.0, held_run_length: run, ..Default::default() };
+        grade_patterns(&positions, &triangles, &weld, None, &options).unwrap()
+    };
+    let (edges, runs) = (graded(0.0), graded(0.2));
+    let worst = |g: &regrade_core::patterns::GradedPatterns| g.panels.iter().map(|p| p.stretch.l2_normalised).fold(1.0, f64::max);
+    // Measured: 1.00157 (edges) → 1.00137 (runs).
+    assert!(worst(&runs) < worst(&edges) - 0.0001, "{} vs {}", worst(&runs), worst(&edges));
+    assert!(runs.seams.iter().all(|s| s.mismatch < 2e-4), "{:?}", runs.seams);
+    // Piece by piece: at the cuts (the seam's 3D length in thirds: 0.5 m in 0.2 m pieces)
+    // the two sides have the same length from the seam's start; within a piece they may
+    // differ a little (the tube's welded ids grow down the seam, so its edge pairs come in
+    // order along it).
+    let uv = |v: u32| runs.uv[v as usize].as_dvec2();
+    let p3 = |v: u32| positions[v as usize].as_dvec3();
+    for seam in &runs.seams {
+        let total: f64 = seam.edges.iter().map(|(e, _)| p3(e[0]).distance(p3(e[1]))).sum();
+        let (mut a, mut b, mut walked) = (0.0, 0.0, 0.0);
+        let (mut at_cuts, mut within) = (0.0f64, 0.0f64);
+        for (e, f) in &seam.edges {
+            a += uv(e[0]).distance(uv(e[1]));
+            b += uv(f[0]).distance(uv(f[1]));
+            walked += p3(e[0]).distance(p3(e[1]));
+            within = within.max((a - b).abs());
+            if [1.0, 2.0].iter().any(|k| (walked - k * total / 3.0).abs() < 1e-3 * total) {
+                at_cuts = at_cuts.max((a - b).abs());
+            }
+        }
+        // Measured: 0.005 mm at the cuts, 2.9 mm within a piece.
+        assert!(at_cuts < 1e-4, "seam {}: the sides differ by {at_cuts} m at a cut", seam.id);
+        assert!(within < 5e-3, "seam {}: the sides drift apart by {within} m", seam.id);
+        assert!((seam.drift - within).abs() < 1e-12, "the seam's own drift {} against {within}", seam.drift);
+    }
+    // Hems keep their length too (one run each, the whole hem).
+    let hem = |g: &regrade_core::patterns::GradedPatterns| g.panels.iter().map(|p| p.perimeter).sum::<f64>();
+    assert!((hem(&runs) - hem(&edges)).abs() < 1e-3, "perimeters {} vs {}", hem(&runs), hem(&edges));
 }

@@ -33,6 +33,9 @@ pub struct SvgSeam {
     pub label: String,
     pub panels: (usize, usize),
     pub edges: Vec<([u32; 2], [u32; 2])>,
+    /// Notch positions along `edges` (k < len: the start of pair k, len: the end of the last);
+    /// empty: the ends and the middle.
+    pub notches: Vec<usize>,
 }
 
 #[derive(Clone, Debug)]
@@ -331,7 +334,8 @@ pub fn layout_patterns_svg(panels: &[SvgPanel], seams: &[SvgSeam], options: &Svg
             centre.y,
             escape(&panels[index].name)
         );
-        // Seam sides on this panel: notches at the ends and the middle, the label by the middle.
+        // Seam sides on this panel: notches where the seam puts them (its ends, and inside it
+        // where its two sides meet), the label by the middle.
         for seam in seams {
             let sides: Vec<Vec<[u32; 2]>> = [(seam.panels.0, 0), (seam.panels.1, 1)]
                 .iter()
@@ -348,7 +352,11 @@ pub fn layout_patterns_svg(panels: &[SvgPanel], seams: &[SvgSeam], options: &Svg
                 if points.len() < 2 {
                     continue;
                 }
-                let mut notches = vec![points[0], points[points.len() - 1], points[points.len() / 2]];
+                let mut notches: Vec<DVec2> = if seam.notches.is_empty() || points.len() != 2 * edges.len() {
+                    vec![points[0], points[points.len() - 1], points[points.len() / 2]]
+                } else {
+                    seam.notches.iter().filter_map(|&k| points.get(if k < edges.len() { 2 * k } else { 2 * edges.len() - 1 }).copied()).collect()
+                };
                 notches.dedup_by(|a, b| a.distance(*b) < 1e-6);
                 for notch in &notches {
                     let inward = (centre - *notch).normalize_or(DVec2::Y);

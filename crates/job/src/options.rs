@@ -106,9 +106,10 @@ fn boolean(value: &Value, key: &str) -> Result<bool, JobError> {
 impl JobOptions {
     /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
-    /// "auto"), alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
+    /// "auto"), tight_min_up, alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
     /// collision_batch, collision_batch_fraction, collision_batch_band_cm (0 = off), max_collision_steps, collision_step_iterations (0 = to the tolerance), low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
     /// pattern_rest ("source" | "garment"), pattern_stretch_limit (null = off),
+    /// pattern_held_run_mm (0 = hold every boundary edge),
     /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags,
     /// bone_map (`{ joint name: humanoid bone }` for rigs no built-in convention names),
     /// correspondence ("auto" | "same_topology" | "skeleton_driven"), match_rest_pose
@@ -135,6 +136,7 @@ impl JobOptions {
                         _ => TightThreshold::Fixed { cm: number(v, key)? },
                     }
                 }
+                "tight_min_up" => t.tight_min_up = number(v, key)?.clamp(-1.0, 1.0),
                 "alpha_loose" => t.alpha_loose = number(v, key)?,
                 "alpha_strong" => t.alpha_strong = number(v, key)?,
                 "beta" => t.beta = number(v, key)?,
@@ -172,6 +174,7 @@ impl JobOptions {
                         _ => return Err(JobError::BadOption("'pattern_rest' must be \"source\" or \"garment\"".into())),
                     }
                 }
+                "pattern_held_run_mm" => options.grade.held_run_length = number(v, key)?.max(0.0) / 1000.0,
                 "pattern_stretch_limit" => {
                     // null: never refine for least stretch; a number ≥ 1 (1 = every panel).
                     options.grade.stretch_limit = if v.is_null() { f64::INFINITY } else { number(v, key)?.max(1.0) };
@@ -205,6 +208,7 @@ impl JobOptions {
             "method": self.method.name(),
             "solver": match t.solver { SolverKind::Cholesky => "cholesky", SolverKind::ConjugateGradient { .. } => "cg" },
             "tight_threshold_cm": match t.tight_threshold { TightThreshold::Fixed { cm } => json!(cm), TightThreshold::Auto { .. } => json!("auto") },
+            "tight_min_up": t.tight_min_up,
             "alpha_loose": t.alpha_loose,
             "alpha_strong": t.alpha_strong,
             "beta": t.beta,
@@ -223,6 +227,7 @@ impl JobOptions {
             "patterns": self.patterns,
             "pattern_start": match self.grade.start { PatternStart::Source => "source", PatternStart::Lscm => "lscm", PatternStart::Best => "best" },
             "pattern_rest": match self.grade.rest { PatternRest::Source => "source", PatternRest::Garment => "garment" },
+            "pattern_held_run_mm": self.grade.held_run_length * 1000.0,
             "pattern_stretch_limit": if self.grade.stretch_limit.is_finite() { json!(self.grade.stretch_limit) } else { Value::Null },
             "baselines": self.baselines,
             "seam_allowance_mm": self.seam_allowance_mm,
@@ -287,5 +292,20 @@ mod tests {
         assert_eq!(off.to_json()["pattern_stretch_limit"], Value::Null);
         assert_eq!(JobOptions::from_json(&json!({ "pattern_stretch_limit": 0.5 })).unwrap().grade.stretch_limit, 1.0);
         assert!(JobOptions::from_json(&json!({ "pattern_stretch_limit": "low" })).is_err());
+    }
+
+    #[test]
+    fn pattern_held_runs_and_the_tight_normal_are_options() {
+        assert_eq!(JobOptions::default().grade.held_run_length, 0.2);
+        assert_eq!(JobOptions::default().to_json()["pattern_held_run_mm"], json!(200.0));
+        let edges = JobOptions::from_json(&json!({ "pattern_held_run_mm": 0 })).unwrap();
+        assert_eq!(edges.grade.held_run_length, 0.0);
+        assert_eq!(JobOptions::from_json(&json!({ "pattern_held_run_mm": 50 })).unwrap().grade.held_run_length, 0.05);
+        assert!(JobOptions::from_json(&json!({ "pattern_held_run_mm": "long" })).is_err());
+        assert_eq!(JobOptions::default().transfer.tight_min_up, 0.0);
+        let sideways = JobOptions::from_json(&json!({ "tight_min_up": 0.2 })).unwrap();
+        assert_eq!(sideways.transfer.tight_min_up, 0.2);
+        assert_eq!(sideways.to_json()["tight_min_up"], json!(0.2));
+        assert_eq!(JobOptions::from_json(&json!({ "tight_min_up": 3 })).unwrap().transfer.tight_min_up, 1.0);
     }
 }

@@ -135,6 +135,7 @@ pub(crate) fn patterns_svg(garments: &[SourceGarment], patterns: &[Option<Graded
                 label: format!("{}{}", (b'A' + (g % 26) as u8) as char, seam.id + 1),
                 panels: (first_panel + seam.panels.0, first_panel + seam.panels.1),
                 edges: seam.edges.clone(),
+                notches: seam.notches.clone(),
             });
         }
     }

@@ -99,6 +99,7 @@ fn patterns_json(graded: &GradedPatterns) -> Value {
                 "perimeter_change": p.source_perimeter.map(|s| p.perimeter / s - 1.0),
                 "arap_iterations": p.arap_iterations,
                 "least_stretch_iterations": p.least_stretch_iterations,
+                "least_stretch_held_run_mm": p.held_run.map(|r| r * 1000.0),
                 "relative_to_source": p.relative_to_source,
                 // Intrinsic curvature of the graded 3D panel: no flattening removes it.
                 "angle_defect_max_deg": p.angle_defect_max.map(|(d, _)| d.to_degrees()),
@@ -109,12 +110,13 @@ fn patterns_json(graded: &GradedPatterns) -> Value {
     let seams: Vec<Value> = graded
         .seams
         .iter()
-        .map(|s| json!({ "id": s.id, "panels": [s.panels.0, s.panels.1], "lengths_mm": [s.lengths.0 * 1000.0, s.lengths.1 * 1000.0], "mismatch_mm": s.mismatch * 1000.0 }))
+        .map(|s| json!({ "id": s.id, "panels": [s.panels.0, s.panels.1], "lengths_mm": [s.lengths.0 * 1000.0, s.lengths.1 * 1000.0], "mismatch_mm": s.mismatch * 1000.0, "drift_mm": s.drift * 1000.0 }))
         .collect();
     json!({
         "pieces": graded.panels.len(),
         "l2_stretch_max": graded.panels.iter().map(|p| p.stretch.l2_normalised).fold(1.0, f64::max),
         "seam_length_mismatch_mm_max": graded.seams.iter().map(|s| s.mismatch * 1000.0).fold(0.0, f64::max),
+        "seam_drift_mm_max": graded.seams.iter().map(|s| s.drift * 1000.0).fold(0.0, f64::max),
         "panels": panels,
         "seams": seams,
     })

@@ -154,14 +154,14 @@ fn every_shipped_pair_runs_and_grades_its_patterns() {
 /// The issue's bound (the paper reports 1.0002–1.003). Ignored because it fails where the
 /// transferred 3D garment is crumpled (interior vertices with angle defects of 69–127° where
 /// the source panel has under 6°: intrinsic curvature no flattening can remove), see issue
-/// 5's report. 8 panels fail, all at most 1.0049 and none folded: the dress's bodice sides on
-/// the girl (1.0033, 1.0031), the t-shirt's sleeves on the girl (1.0046 ×2) and its front on
-/// the pregnant woman (1.0049), the tunic's underarms on the man (1.0042, 1.0043), the
-/// layered overskirt on the pregnant woman (1.0035). Before the least-stretch refinement
-/// (`patterns/least_stretch.rs`, 2026-12-17 session 6): 47 panels, the worst 1.59 (t-shirt →
-/// girl), 11 of them with folded triangles. Run with `--ignored` to list them.
+/// 5's report. 3 panels fail, all at most 1.0043 and none folded: the t-shirt's sleeves on
+/// the girl (1.0038 ×2) and its front on the pregnant woman (1.0043); with their rims free
+/// they reach only 1.0035 and 1.0039. Holding boundary runs instead of every boundary edge
+/// where needed (`GradeOptions::held_run_length`, session 9) took it from 8 panels (worst
+/// 1.0049); before the least-stretch refinement (session 6): 47 panels, the worst 1.59
+/// (t-shirt → girl), 11 of them with folded triangles. Run with `--ignored` to list them.
 #[test]
-#[ignore = "8 panels above 1.003, all at most 1.0049 (crumpled 3D garment): see issue 5"]
+#[ignore = "3 panels above 1.003, all at most 1.0043 (crumpled 3D garment): see issue 5"]
 fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
     let mut failures = Vec::new();
     for pair in shipped_pairs() {
@@ -197,14 +197,25 @@ fn l2_stretch_of_identity_transfers_is_at_most_1_003() {
 #[test]
 fn seam_length_mismatch_is_at_most_1_mm_on_every_pair() {
     let mut failures = Vec::new();
+    let (mut worst_mismatch, mut worst_drift) = ((0.0, String::new()), (0.0, String::new()));
     for pair in shipped_pairs() {
         for (garment, patterns) in patterns_of(&pair.output().report) {
             let mismatch = patterns["seam_length_mismatch_mm_max"].as_f64().unwrap_or(f64::NAN);
             if !(mismatch <= 1.0) {
                 failures.push(format!("{} {garment}: seam length mismatch {mismatch:.3} mm", pair.name()));
             }
+            let drift = patterns["seam_drift_mm_max"].as_f64().unwrap_or(f64::NAN);
+            if mismatch > worst_mismatch.0 {
+                worst_mismatch = (mismatch, format!("{} {garment}", pair.name()));
+            }
+            if drift > worst_drift.0 {
+                worst_drift = (drift, format!("{} {garment}", pair.name()));
+            }
         }
     }
+    // The drift (the sides' difference along the seam, pinned at its start) is reported, not
+    // bounded: between the held runs' ends the sides may differ by a few mm (see `GradeOptions::held_run_length`).
+    eprintln!("seams: mismatch at most {:.3} mm ({}), drift at most {:.2} mm ({})", worst_mismatch.0, worst_mismatch.1, worst_drift.0, worst_drift.1);
     assert_none("seam length mismatch > 1 mm", failures);
 }
 

@@ -1,7 +1,10 @@
 //! Graded patterns of a transferred garment (paper §5.5): cut along the source seams,
 //! flatten every panel (LSCM or the source pattern as the start, then ARAP; then, where the
-//! panel's L² stretch is above `stretch_limit`, the least-stretch refinement), align it
-//! rigidly to its source panel and measure stretch, size change and seam agreement.
+//! panel's L² stretch is above `stretch_limit`, the least-stretch refinement, holding every
+//! boundary edge and, if that is not enough, runs of the boundary), align it rigidly to its
+//! source panel and measure stretch, size change and seam agreement.
+
+use std::collections::BTreeMap;
 
 use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
 
@@ -54,6 +57,16 @@ pub struct GradeOptions {
     /// refinement off, `1.0` runs it on every panel.
     pub stretch_limit: f64,
     pub least_stretch: LeastStretchOptions,
+    /// Where holding every boundary edge at its length leaves a panel above `stretch_limit`,
+    /// the least-stretch refinement is repeated holding boundary runs of at most a quarter,
+    /// a half and all of this length instead (metres; [`super::seams::boundary_runs`]),
+    /// stopping at the first under the limit. The two sides of a seam then still have the
+    /// same length at every run's end, while the stretch spreads along the rim: between the
+    /// ends they may differ by a few mm ([`super::seams::Seam::drift`]; notches go where they
+    /// meet). 0 holds every edge only. Measured on the 64 shipped pairs (BENCHMARKS.md,
+    /// session 9): 8 → 3 panels above 1.003, seam drift at most 10.4 mm (layered overskirt →
+    /// pregnant woman, 200 mm runs), 0.76 mm with edges only.
+    pub held_run_length: f64,
 }
 
 impl Default for GradeOptions {
@@ -64,6 +77,7 @@ impl Default for GradeOptions {
             arap: ArapOptions::default(),
             stretch_limit: 1.003,
             least_stretch: LeastStretchOptions::default(),
+            held_run_length: 0.2,
         }
     }
 }
@@ -111,8 +125,11 @@ pub struct GradedPanel {
     pub source_area: Option<f64>,
     pub source_perimeter: Option<f64>,
     pub arap_iterations: usize,
-    /// Iterations of the least-stretch refinement when it ran and was kept.
+    /// Iterations of the least-stretch refinements when one ran and was kept (all of them up
+    /// to the kept one).
     pub least_stretch_iterations: Option<usize>,
+    /// The longest boundary run the kept refinement held, metres (0: every edge).
+    pub held_run: Option<f64>,
     /// Whether the panel was graded relative to its source pattern ([`PatternRest::Source`]
     /// and the source is a true-scale pattern of its panel), else flattened from the 3D alone.
     pub relative_to_source: bool,
@@ -170,7 +187,16 @@ pub fn grade_patterns_from_source(
     let mut uv_all = vec![Vec2::ZERO; positions.len()];
     let mut panel_of_vertex = vec![u32::MAX; positions.len()];
     let mut graded = Vec::new();
-    for (index, panel) in panels(positions.len(), triangles).into_iter().enumerate() {
+    let all_panels = panels(positions.len(), triangles);
+    // The panels on each welded boundary edge, once per side.
+    let mut sides: BTreeMap<(u32, u32), Vec<u32>> = BTreeMap::new();
+    for (index, panel) in all_panels.iter().enumerate() {
+        for e in super::seams::boundary_edges(&panel.triangles) {
+            let (a, b) = (weld[panel.vertices[e[0] as usize] as usize], weld[panel.vertices[e[1] as usize] as usize]);
+            sides.entry((a.min(b), a.max(b))).or_default().push(index as u32);
+        }
+    }
+    for (index, panel) in all_panels.into_iter().enumerate() {
         let p3: Vec<DVec3> = panel.vertices.iter().map(|&v| positions[v as usize].as_dvec3()).collect();
         let source: Option<Vec<DVec2>> = source_uv.map(|uv| panel.vertices.iter().map(|&v| uv[v as usize].as_dvec2()).collect());
         // Every boundary edge keeps its 3D length: seams then match across panels, and hems
@@ -202,6 +228,25 @@ pub fn grade_patterns_from_source(
                 ([i as u32, j as u32], p3[i].distance(p3[j]) * ratio)
             })
             .collect();
+        let welded = |v: u32| weld[panel.vertices[v as usize] as usize];
+        let partner = |e: [u32; 2]| {
+            let (a, b) = (welded(e[0]), welded(e[1]));
+            match sides.get(&(a.min(b), a.max(b))).map(Vec::as_slice) {
+                Some([p, q]) => Some(if *p == index as u32 { *q } else { *p }),
+                Some([_]) | None => None,
+                Some(_) => Some(u32::MAX),
+            }
+        };
+        let target: BTreeMap<[u32; 2], f64> = held_lengths.iter().copied().collect();
+        let held_runs = |max_length: f64| -> Vec<(Vec<[u32; 2]>, f64)> {
+            super::seams::boundary_runs(&held, welded, partner, |e| p3[e[0] as usize].distance(p3[e[1] as usize]), max_length)
+                .into_iter()
+                .map(|run| {
+                    let total = run.iter().map(|e| target[e]).sum();
+                    (run, total)
+                })
+                .collect()
+        };
         let refine = |start: &[DVec2]| match &rest {
             Some(shapes) => refine_arap_to_shapes(shapes, &panel.triangles, start, &held_lengths, &options.arap, index),
             None => refine_arap(&p3, &panel.triangles, start, &held, &options.arap, index),
@@ -217,16 +262,39 @@ pub fn grade_patterns_from_source(
         };
         let mut uv = refined.uv;
         let mut least_stretch_iterations = None;
+        let mut held_run = None;
         let arap_stretch = l2_stretch(&uv, &p3, &panel.triangles);
         if options.stretch_limit.is_finite() && (!(arap_stretch.l2_normalised <= options.stretch_limit) || arap_stretch.flipped > 0) {
-            // Kept when it stretches less, or unfolds what ARAP left folded (a flipped
+            // Every boundary edge held first; where that stays above the limit, runs of a
+            // quarter, a half and all of `held_run_length` (each refinement starting from the
+            // last). Kept when it stretches less, or unfolds what ARAP left folded (a flipped
             // triangle is left out of the L² sum, so it is compared first).
-            if let Some(least) = refine_least_stretch(&p3, &panel.triangles, &uv, &held_lengths, &options.least_stretch, index)? {
-                let stretch = l2_stretch(&least.uv, &p3, &panel.triangles);
-                if (stretch.flipped, stretch.l2_normalised) < (arap_stretch.flipped, arap_stretch.l2_normalised) {
-                    uv = least.uv;
-                    least_stretch_iterations = Some(least.iterations);
+            let mut best = (arap_stretch.flipped, arap_stretch.l2_normalised);
+            let mut start = uv.clone();
+            let ladder = [0.0, 0.25, 0.5, 1.0].map(|f| f * options.held_run_length);
+            let mut ran = 0;
+            for (step, &run_length) in ladder.iter().enumerate() {
+                if step > 0 && !(run_length > ladder[step - 1]) {
+                    continue;
                 }
+                // Freer runs stop once under the limit (a margin of 0.0001 below it), so the
+                // two sides of a seam drift apart between the runs' ends only as far as needed.
+                let least_options = LeastStretchOptions { stop_at_stretch: if step > 0 { options.stretch_limit - 1e-4 } else { 0.0 }, ..options.least_stretch };
+                let Some(least) = refine_least_stretch(&p3, &panel.triangles, &start, &held_runs(run_length), &least_options, index)? else {
+                    break;
+                };
+                ran += least.iterations;
+                let stretch = l2_stretch(&least.uv, &p3, &panel.triangles);
+                if (stretch.flipped, stretch.l2_normalised) < best {
+                    best = (stretch.flipped, stretch.l2_normalised);
+                    uv = least.uv.clone();
+                    least_stretch_iterations = Some(ran);
+                    held_run = Some(run_length);
+                }
+                if stretch.flipped == 0 && stretch.l2_normalised <= options.stretch_limit {
+                    break;
+                }
+                start = least.uv;
             }
         }
         let (mut source_area, mut source_perimeter) = (None, None);
@@ -255,6 +323,7 @@ pub fn grade_patterns_from_source(
             source_perimeter,
             arap_iterations: refined.iterations,
             least_stretch_iterations,
+            held_run,
             relative_to_source: rest.is_some(),
         });
     }

@@ -5,11 +5,12 @@
 //!
 //! Minimises, over the 2D points u of a panel (a folded start is [`untangle`]d first),
 //!
-//!   F(u) = L²_n(u)² + (w / |H|) Σ_{e ∈ H} ((|u_i − u_j| − ℓ_e) / ℓ_e)² + κ (A₂/A₃ − r₀)²,
+//!   F(u) = L²_n(u)² + (w / |H|) Σ_{R ∈ H} ((Σ_{(i,j) ∈ R} |u_i − u_j| − ℓ_R) / ℓ_R)² + κ (A₂/A₃ − r₀)²,
 //!
 //! with L²_n the normalised L² stretch of `stretch.rs`, w = `held_edge_weight` and κ =
-//! `area_weight`. L²_n is scale-invariant, so the held edges H and their lengths ℓ_e set
-//! the scale and keep the seams sewable; and, left alone, it trades stretch for area: with
+//! `area_weight`; each held run R is a chain of boundary edges (a single edge, or a piece of
+//! the rim: `seams::boundary_runs`) held at length ℓ_R. L²_n is scale-invariant, so the held
+//! runs H and their lengths set the scale and keep the seams sewable; and, left alone, it trades stretch for area: with
 //! its rim held, the dress's 288-triangle side panel on the girl grew 2.8 % in area to reach
 //! 1.00302. The last term keeps the pattern's area ratio r₀ of the start (the source's ease,
 //! carried by the ARAP pattern): that panel then stays within 0.05 % of its area at 1.0032.
@@ -44,11 +45,14 @@ pub struct LeastStretchOptions {
     pub area_weight: f64,
     /// L-BFGS memory (pairs kept).
     pub memory: usize,
+    /// Stop as soon as the normalised L² stretch is at most this (0: run to the tolerance).
+    /// With freer held runs the refinement then moves the rim only as far as it must.
+    pub stop_at_stretch: f64,
 }
 
 impl Default for LeastStretchOptions {
     fn default() -> Self {
-        Self { max_iterations: 2000, relative_tolerance: 1e-10, held_edge_weight: 1000.0, area_weight: 1000.0, memory: 8 }
+        Self { max_iterations: 2000, relative_tolerance: 1e-10, held_edge_weight: 1000.0, area_weight: 1000.0, memory: 8, stop_at_stretch: 0.0 }
     }
 }
 
@@ -66,7 +70,8 @@ struct Objective<'a> {
     triangles: &'a [[u32; 3]],
     area3: Vec<f64>,
     area3_sum: f64,
-    held: Vec<(usize, usize, f64)>,
+    /// Boundary runs (chains of edges) and the length each is held at.
+    held: Vec<(Vec<(usize, usize)>, f64)>,
     held_weight: f64,
     area_ratio: f64,
     area_weight: f64,
@@ -116,17 +121,24 @@ impl Objective<'_> {
                 gradient[t[k] as usize] += DVec2::new(gs, gt);
             }
         }
-        for &(i, j, length) in &self.held {
-            let d = uv[i] - uv[j];
-            let l = d.length();
-            if !(l > 0.0) {
-                return None;
+        for (edges, length) in &self.held {
+            let mut l = 0.0;
+            for &(i, j) in edges {
+                let e = uv[i].distance(uv[j]);
+                if !(e > 0.0) {
+                    return None;
+                }
+                l += e;
             }
             let r = (l - length) / length;
             f += self.held_weight * r * r;
-            let g = d * (2.0 * self.held_weight * r / (length * l));
-            gradient[i] += g;
-            gradient[j] -= g;
+            let slope = 2.0 * self.held_weight * r / length;
+            for &(i, j) in edges {
+                let d = uv[i] - uv[j];
+                let g = d * (slope / d.length());
+                gradient[i] += g;
+                gradient[j] -= g;
+            }
         }
         Some(f)
     }
@@ -144,7 +156,7 @@ pub fn refine_least_stretch(
     positions: &[DVec3],
     triangles: &[[u32; 3]],
     start: &[DVec2],
-    held: &[([u32; 2], f64)],
+    held: &[(Vec<[u32; 2]>, f64)],
     options: &LeastStretchOptions,
     panel: usize,
 ) -> Result<Option<LeastStretchResult>, PatternError> {
@@ -162,10 +174,10 @@ pub fn refine_least_stretch(
     }
     let Some(start) = untangle(positions, start, triangles) else { return Ok(None) };
     let area3: Vec<f64> = frames.iter().flatten().map(|f| f.area).collect();
-    let held: Vec<(usize, usize, f64)> = held
+    let held: Vec<(Vec<(usize, usize)>, f64)> = held
         .iter()
-        .map(|&(e, length)| (e[0] as usize, e[1] as usize, length))
-        .filter(|&(i, j, length)| i != j && i < n && j < n && length > 0.0 && length.is_finite())
+        .map(|(run, length)| (run.iter().map(|e| (e[0] as usize, e[1] as usize)).collect::<Vec<_>>(), *length))
+        .filter(|(run, length)| !run.is_empty() && run.iter().all(|&(i, j)| i != j && i < n && j < n) && *length > 0.0 && length.is_finite())
         .collect();
     let area3_sum: f64 = area3.iter().sum();
     let start_area: f64 = triangles.iter().map(|t| 0.5 * (start[t[1] as usize] - start[t[0] as usize]).perp_dot(start[t[2] as usize] - start[t[0] as usize])).sum();
@@ -261,7 +273,7 @@ pub fn refine_least_stretch(
         f = value;
         std::mem::swap(&mut gradient, &mut trial_gradient);
         history.push(f);
-        if converged {
+        if converged || (options.stop_at_stretch > 0.0 && super::stretch::l2_stretch(&uv, positions, triangles).l2_normalised <= options.stop_at_stretch) {
             break;
         }
     }
@@ -373,7 +385,7 @@ mod tests {
         let held = [([0u32, 1u32], 0.1), ([1, 2], 0.1)];
         let uv: Vec<DVec2> = p.iter().enumerate().map(|(i, q)| DVec2::new(q.x * 1.1 + 0.003 * (i as f64).sin(), q.y * 0.95 + 0.002 * (i as f64).cos())).collect();
         let area3: Vec<f64> = t.iter().map(|_| 0.005).collect();
-        let objective = Objective { positions: &p, triangles: &t, area3_sum: area3.iter().sum(), area3, held: held.iter().map(|&(e, l)| (e[0] as usize, e[1] as usize, l)).collect(), held_weight: 5.0, area_ratio: 0.97, area_weight: 30.0 };
+        let objective = Objective { positions: &p, triangles: &t, area3_sum: area3.iter().sum(), area3, held: held.iter().map(|&(e, l)| (vec![(e[0] as usize, e[1] as usize)], l)).collect(), held_weight: 5.0, area_ratio: 0.97, area_weight: 30.0 };
         let mut g = vec![DVec2::ZERO; p.len()];
         let f = objective.evaluate(&uv, &mut g).unwrap();
         let mut scratch = g.clone();
