@@ -361,7 +361,15 @@ pub fn layout_patterns_svg(panels: &[SvgPanel], seams: &[SvgSeam], options: &Svg
                 for notch in &notches {
                     let inward = (centre - *notch).normalize_or(DVec2::Y);
                     let (a, b) = (*notch - inward * allowance.max(4.0) * 0.6, *notch + inward * 3.0);
-                    let _ = writeln!(svg, r##"    <line class="notch" x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#000" stroke-width="0.6"/>"##, a.x, a.y, b.x, b.y);
+                    let _ = writeln!(
+                        svg,
+                        r##"    <line class="notch" data-seam="{}" x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#000" stroke-width="0.6"/>"##,
+                        escape(&seam.label),
+                        a.x,
+                        a.y,
+                        b.x,
+                        b.y
+                    );
                 }
                 let mid = points[points.len() / 2];
                 let label_at = mid + (centre - mid).normalize_or(DVec2::Y) * 8.0;

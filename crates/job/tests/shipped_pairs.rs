@@ -456,6 +456,42 @@ fn svg_is_xml_at_true_scale_with_panels_apart() {
     assert_none("SVG", failures);
 }
 
+/// Notches mark where the two sides of a seam meet: each seam has as many on one side as on
+/// the other (a seam of a panel to itself: an even number in that panel).
+#[test]
+fn notches_come_in_pairs_across_each_seam() {
+    let mut failures = Vec::new();
+    let mut notches = 0;
+    for pair in shipped_pairs() {
+        let root = parse_xml(&pair.output().svg).expect("XML");
+        // (seam label, panel) → notches.
+        let mut count: BTreeMap<(String, String), usize> = BTreeMap::new();
+        for g in root.descendants().into_iter().filter(|e| e.name == "g" && e.attributes.contains_key("data-panel")) {
+            for line in g.children.iter().filter(|c| c.attributes.get("class").map(String::as_str) == Some("notch")) {
+                let seam = line.attributes.get("data-seam").cloned().unwrap_or_default();
+                *count.entry((seam, g.attributes["data-panel"].clone())).or_default() += 1;
+                notches += 1;
+            }
+        }
+        let mut by_seam: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
+        for ((seam, _), &n) in &count {
+            by_seam.entry(seam.as_str()).or_default().push(n);
+        }
+        for (seam, sides) in by_seam {
+            let paired = match sides.as_slice() {
+                [a, b] => a == b,
+                [a] => a % 2 == 0,
+                _ => false,
+            };
+            if seam.is_empty() || !paired {
+                failures.push(format!("{}: seam {seam:?} has notches {sides:?} on its panels", pair.name()));
+            }
+        }
+    }
+    assert!(notches > 0, "no notches drawn");
+    assert_none("notches", failures);
+}
+
 /// The cutting line (sewing line offset by the seam allowance) must not cross itself (the
 /// per-vertex offset did at corners and short edges on 35 panels; its loops are now cut out).
 #[test]
