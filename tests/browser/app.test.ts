@@ -274,7 +274,7 @@ describe('the app: parameters, views, comparison, patterns', () => {
 
   it('explains every parameter and passes them to the job: solver and tight threshold change the result', async () => {
     const { page } = browser;
-    for (const id of ['param-tight-threshold-cm', 'param-alpha-loose', 'param-alpha-strong', 'param-beta', 'param-solver', 'param-collision-batch']) {
+    for (const id of ['param-tight-threshold-cm', 'param-alpha-loose', 'param-alpha-strong', 'param-beta', 'param-solver', 'param-collision-batch', 'param-collision-steps']) {
       await page.focus(`[data-testid="${id}"]`);
       const tip = page.locator(`#${id}-tip`);
       expect((await tip.textContent())!.length).toBeGreaterThan(40);
@@ -302,6 +302,16 @@ describe('the app: parameters, views, comparison, patterns', () => {
     expect(narrow.garments[0].penetrating_vertices).toBe(0);
     expect(wide.garments[0].penetrating_vertices).toBe(0);
     expect(wide.garments[0].tight_triangles).toBeGreaterThan(narrow.garments[0].tight_triangles);
+    // Band-by-band collision steps: the two speed options reach the job, and the result is
+    // still outside the body, in no more steps and iterations.
+    await page.selectOption('[data-testid="param-collision-steps"]', 'fast');
+    const fast = await transfer(page);
+    expect(fast.options).toMatchObject({ collision_batch_band_cm: 0.5, collision_step_iterations: 1 });
+    expect(wide.options).toMatchObject({ collision_batch_band_cm: 0, collision_step_iterations: 0 });
+    expect(fast.garments[0].penetrating_vertices).toBe(0);
+    expect(fast.garments[0].collision_steps).toBeLessThanOrEqual(wide.garments[0].collision_steps);
+    expect(fast.garments[0].iterations).toBeLessThanOrEqual(wide.garments[0].iterations);
+    await page.selectOption('[data-testid="param-collision-steps"]', 'paper');
     const summary = await page.locator('[data-testid="result-summary"]').textContent();
     expect(summary).toContain(`${wide.garments[0].tight_triangles} tight triangles`);
     expect(summary).toMatch(/Bones matched by name: \d+ source and \d+ target joints/);

@@ -27,7 +27,16 @@ interface ThresholdParameter {
   defaultCm: number;
   tip: string;
 }
-type Parameter = NumberParameter | ChoiceParameter | ThresholdParameter;
+/** A choice that sets several job options at once (an empty set: the core's defaults). */
+interface PresetParameter {
+  kind: 'preset';
+  key: 'collision_steps';
+  label: string;
+  choices: [string, string, JobParameterValues][];
+  defaultValue: string;
+  tip: string;
+}
+type Parameter = NumberParameter | ChoiceParameter | ThresholdParameter | PresetParameter;
 
 const parameters: Parameter[] = [
   {
@@ -42,20 +51,22 @@ const parameters: Parameter[] = [
   {
     kind: 'number',
     key: 'alpha_loose',
-    label: 'Shape weight α, loose',
+    label: 'Relative location α, loose',
     defaultValue: 0.5,
     min: 0,
     step: 0.1,
-    tip: 'Weight of the shape term (Eq. 2) on loose regions: higher keeps the design’s shape more rigidly, lower follows the body’s proportions more.',
+    tip:
+      'Weight of the relative-location term (Eq. 2) on loose regions: how strongly each vertex keeps its place along and around its bone after the proportional scaling (its distance to the bone stays free). ' +
+      'Lower lets the shape term keep the design’s surface more; higher follows the proportional scaling more.',
   },
   {
     kind: 'number',
     key: 'alpha_strong',
-    label: 'Shape weight α, strong',
+    label: 'Relative location α, strong',
     defaultValue: 1000,
     min: 0,
     step: 10,
-    tip: 'Weight of the shape term on boundaries, seams and tight regions, where the paper keeps the design strictly.',
+    tip: 'Weight of the relative-location term on boundaries, seams and tight regions: hems and seams stay at the same place on the body, as the paper keeps them.',
   },
   {
     kind: 'number',
@@ -86,6 +97,20 @@ const parameters: Parameter[] = [
     step: 1,
     integer: true,
     tip: 'Colliding vertices constrained per collision step (§5.3; 2 in the paper). Larger batches take fewer re-solves; a stalled front escalates it automatically.',
+  },
+  {
+    kind: 'preset',
+    key: 'collision_steps',
+    label: 'Collision steps',
+    choices: [
+      ['paper', 'Two at a time (the paper)', {}],
+      ['fast', 'Band by band (faster)', { collision_batch_band_cm: 0.5, collision_step_iterations: 1 }],
+    ],
+    defaultValue: 'paper',
+    tip:
+      'How the collisions are resolved, top to bottom (§5.3). The paper: the batch above per step, each step optimised to convergence. ' +
+      'Band by band: every colliding vertex within 0.5 cm below the highest per step, one iteration per step; 1.2–5× faster, ' +
+      'about the same normal deviation over the shipped garments (up to 0.3° more on some).',
   },
 ];
 
@@ -128,7 +153,7 @@ export class ParametersPanel {
         input.inputMode = p.integer ? 'numeric' : 'decimal';
         this.inputs.set(p.key, input);
         container.appendChild(row(id, p.label, p.tip, input));
-      } else if (p.kind === 'choice') {
+      } else if (p.kind === 'choice' || p.kind === 'preset') {
         const select = document.createElement('select');
         for (const [value, text] of p.choices) select.add(new Option(text, value));
         this.inputs.set(p.key, select);
@@ -177,6 +202,7 @@ export class ParametersPanel {
     for (const p of parameters) {
       const input = this.inputs.get(p.key)!;
       if (p.kind === 'choice') out[p.key] = input.value;
+      else if (p.kind === 'preset') Object.assign(out, p.choices.find(([value]) => value === input.value)?.[2] ?? {});
       else if (p.kind === 'threshold') {
         if (input.value === 'auto') out[p.key] = 'auto';
         else out[p.key] = this.number(this.thresholdCm.value, p.label, 0, false);
