@@ -106,7 +106,7 @@ fn boolean(value: &Value, key: &str) -> Result<bool, JobError> {
 impl JobOptions {
     /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
-    /// "auto"), tight_min_up, alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
+    /// "auto"), tight_min_up, shape_area_weights, alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
     /// collision_batch, collision_batch_fraction, collision_batch_band_cm (0 = off), max_collision_steps, collision_step_iterations (0 = to the tolerance), low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
     /// pattern_rest ("source" | "garment"), pattern_stretch_limit (null = off),
     /// pattern_held_run_mm (0 = hold every boundary edge),
@@ -137,6 +137,7 @@ impl JobOptions {
                     }
                 }
                 "tight_min_up" => t.tight_min_up = number(v, key)?.clamp(-1.0, 1.0),
+                "shape_area_weights" => t.shape_area_weights = boolean(v, key)?,
                 "alpha_loose" => t.alpha_loose = number(v, key)?,
                 "alpha_strong" => t.alpha_strong = number(v, key)?,
                 "beta" => t.beta = number(v, key)?,
@@ -209,6 +210,7 @@ impl JobOptions {
             "solver": match t.solver { SolverKind::Cholesky => "cholesky", SolverKind::ConjugateGradient { .. } => "cg" },
             "tight_threshold_cm": match t.tight_threshold { TightThreshold::Fixed { cm } => json!(cm), TightThreshold::Auto { .. } => json!("auto") },
             "tight_min_up": t.tight_min_up,
+            "shape_area_weights": t.shape_area_weights,
             "alpha_loose": t.alpha_loose,
             "alpha_strong": t.alpha_strong,
             "beta": t.beta,
@@ -295,7 +297,7 @@ mod tests {
     }
 
     #[test]
-    fn pattern_held_runs_and_the_tight_normal_are_options() {
+    fn pattern_held_runs_the_tight_normal_and_area_weights_are_options() {
         assert_eq!(JobOptions::default().grade.held_run_length, 0.2);
         assert_eq!(JobOptions::default().to_json()["pattern_held_run_mm"], json!(200.0));
         let edges = JobOptions::from_json(&json!({ "pattern_held_run_mm": 0 })).unwrap();
@@ -307,5 +309,9 @@ mod tests {
         assert_eq!(sideways.transfer.tight_min_up, 0.2);
         assert_eq!(sideways.to_json()["tight_min_up"], json!(0.2));
         assert_eq!(JobOptions::from_json(&json!({ "tight_min_up": 3 })).unwrap().transfer.tight_min_up, 1.0);
+        assert!(JobOptions::default().transfer.shape_area_weights);
+        let printed = JobOptions::from_json(&json!({ "shape_area_weights": false })).unwrap();
+        assert!(!printed.transfer.shape_area_weights);
+        assert_eq!(printed.to_json()["shape_area_weights"], json!(false));
     }
 }

@@ -380,7 +380,10 @@ fn transfer_layer(
     for &p in &source {
         distances.push(source_bvh.closest_point(p).map(|c| c.distance_squared.sqrt()).unwrap_or(f64::INFINITY));
     }
-    let shape = ShapeTerm::new(&source, &triangles);
+    let mut shape = ShapeTerm::new(&source, &triangles);
+    if options.shape_area_weights {
+        shape.weight_by_area(&source, &triangles);
+    }
     let mut outward_winding = Vec::with_capacity(triangles.len());
     let mut outward_normals = Vec::with_capacity(triangles.len());
     for (t, tri) in triangles.iter().enumerate() {

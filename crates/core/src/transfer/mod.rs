@@ -72,6 +72,9 @@ pub struct TransferOptions {
     pub tight_threshold: TightThreshold,
     /// A tight triangle's outward source normal must satisfy ⟨n, up⟩ > `tight_min_up`.
     pub tight_min_up: f64,
+    /// Weight each triangle's shape term by its source area over the mean (beyond the
+    /// paper's unweighted sum; see `shape`); `false` = the printed sum.
+    pub shape_area_weights: bool,
     /// World up (glTF: +Y).
     pub up: Vec3,
     pub solver: SolverKind,
@@ -120,6 +123,7 @@ impl Default for TransferOptions {
             beta: 1000.0,
             tight_threshold: TightThreshold::default(),
             tight_min_up: 0.0,
+            shape_area_weights: true,
             up: Vec3::Y,
             solver: SolverKind::Cholesky,
             low_rank_max_dofs: None,

@@ -7,8 +7,19 @@
 //!   G_t = Σ_j p̃_j g_jᵀ,  g_j = ∇φ_j the gradient of vertex j's hat function on the source
 //!   triangle (so G_t is the deformation gradient restricted to the source plane, G_t n_t = 0),
 //!   Π_t = I − n_t n_tᵀ.
-//! The energy is unweighted by area, as printed; it is dimensionless and decouples per
+//! The printed energy is unweighted by area; it is dimensionless and decouples per
 //! coordinate: its matrix is K ⊗ I₃ with K_ij = Σ_t g_i·g_j.
+//!
+//! Area weights (beyond the paper, default; `TransferOptions::shape_area_weights`):
+//! E_shape = Σ_t w_t ‖G_t − T_t Π_t‖²_F with w_t = A_t / mean A, the discretisation of the
+//! continuous ∫ ‖∇p̃ − T‖² dA (the printed sum gives a small triangle the say of a large
+//! one), on the same scale as the unweighted sum. It is carried by the gradients
+//! (g_j → √w_t g_j): G_t scales by √w_t, the local step is positively homogeneous (so T_t
+//! scales alike) and the energy by w_t. The normal deviation the method is judged by is
+//! area-weighted too. Measured over the 77 shipped layer-pairs (BENCHMARKS.md, session 9):
+//! mean loose normal deviation 4.90 → 4.79°, 31 better and 5 worse by more than 0.05°
+//! (trousers → fat man 9.67 → 8.60°, overall → man 9.46 → 8.64°; the worst, flamenco tier 1 →
+//! fat man, 6.77 → 7.11°).
 //!
 //! Local step (T update): T_t Π_t = Π_t G_t Π_t restricted to the source plane, i.e. the 2×2
 //! block A = Bᵀ G B in an orthonormal basis B = (u, v) of the plane; out-of-plane rotation is
@@ -73,6 +84,26 @@ impl ShapeTerm {
             degenerate.push(false);
         }
         ShapeTerm { gradients, basis, normal, degenerate }
+    }
+
+    /// Weights every triangle's term by its source area over the mean area (see the module
+    /// header): scales its gradients by √(A_t / mean A).
+    pub fn weight_by_area(&mut self, source: &[DVec3], triangles: &[[u32; 3]]) {
+        let areas: Vec<f64> = triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| source[v as usize]);
+                0.5 * (b - a).cross(c - a).length()
+            })
+            .collect();
+        let mean = areas.iter().sum::<f64>() / areas.len().max(1) as f64;
+        if !(mean > 0.0) {
+            return;
+        }
+        for (g, a) in self.gradients.iter_mut().zip(&areas) {
+            let w = (a / mean).sqrt();
+            g.iter_mut().for_each(|gj| *gj *= w);
+        }
     }
 
     /// G_t for the current positions.
@@ -157,5 +188,31 @@ mod tests {
         // The nearest such map to diag(1, −½) is diag(1, 0).
         assert!((b.x_axis.x - 1.0).abs() < 1e-12 && b.y_axis.y.abs() < 1e-12);
         assert!(b.x_axis.y.abs() < 1e-12 && b.y_axis.x.abs() < 1e-12);
+    }
+
+    #[test]
+    fn area_weights_scale_each_triangles_energy_by_its_area_ratio() {
+        // Two triangles of areas 1 and 4 (mean 2.5), both tilted out of their plane: after the
+        // local step the weighted energies are the unweighted ones times 0.4 and 1.6.
+        let src = vec![
+            DVec3::new(0., 0., 0.),
+            DVec3::new(1., 0., 0.),
+            DVec3::new(0., 2., 0.),
+            DVec3::new(3., 0., 0.),
+            DVec3::new(5., 0., 0.),
+            DVec3::new(3., 4., 0.),
+        ];
+        let tris = [[0, 1, 2], [3, 4, 5]];
+        let moved: Vec<DVec3> = src.iter().map(|&p| DMat3::from_rotation_x(0.4) * DMat3::from_rotation_y(0.2) * p * 1.1).collect();
+        let plain = ShapeTerm::new(&src, &tris);
+        let mut weighted = plain.clone();
+        weighted.weight_by_area(&src, &tris);
+        for (t, w) in [(0, 0.4), (1, 1.6)] {
+            let e = |s: &ShapeTerm| s.triangle_energy(t, tris[t], &moved, &s.local_step(t, tris[t], &moved));
+            assert!(e(&plain) > 1e-3, "the tilt must cost energy");
+            assert!((e(&weighted) - w * e(&plain)).abs() < 1e-12 * e(&plain), "triangle {t}: {} against {w} × {}", e(&weighted), e(&plain));
+            // The source itself still costs nothing.
+            assert!(weighted.triangle_energy(t, tris[t], &src, &weighted.local_step(t, tris[t], &src)) < 1e-20);
+        }
     }
 }
