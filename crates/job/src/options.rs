@@ -106,7 +106,7 @@ fn boolean(value: &Value, key: &str) -> Result<bool, JobError> {
 impl JobOptions {
     /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
-    /// "auto"), tight_min_up, shape_area_weights, alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
+    /// "auto"), tight_min_up, tight_target_smoothing_cm (0 = off), shape_area_weights, alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
     /// collision_batch, collision_batch_fraction, collision_batch_band_cm (0 = off), max_collision_steps, collision_step_iterations (0 = to the tolerance), low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
     /// pattern_rest ("source" | "garment"), pattern_stretch_limit (null = off),
     /// pattern_held_run_mm (0 = hold every boundary edge),
@@ -138,6 +138,7 @@ impl JobOptions {
                 }
                 "tight_min_up" => t.tight_min_up = number(v, key)?.clamp(-1.0, 1.0),
                 "shape_area_weights" => t.shape_area_weights = boolean(v, key)?,
+                "tight_target_smoothing_cm" => t.tight_target_smoothing_cm = number(v, key)?.max(0.0),
                 "alpha_loose" => t.alpha_loose = number(v, key)?,
                 "alpha_strong" => t.alpha_strong = number(v, key)?,
                 "beta" => t.beta = number(v, key)?,
@@ -211,6 +212,7 @@ impl JobOptions {
             "tight_threshold_cm": match t.tight_threshold { TightThreshold::Fixed { cm } => json!(cm), TightThreshold::Auto { .. } => json!("auto") },
             "tight_min_up": t.tight_min_up,
             "shape_area_weights": t.shape_area_weights,
+            "tight_target_smoothing_cm": t.tight_target_smoothing_cm,
             "alpha_loose": t.alpha_loose,
             "alpha_strong": t.alpha_strong,
             "beta": t.beta,
@@ -313,5 +315,9 @@ mod tests {
         let printed = JobOptions::from_json(&json!({ "shape_area_weights": false })).unwrap();
         assert!(!printed.transfer.shape_area_weights);
         assert_eq!(printed.to_json()["shape_area_weights"], json!(false));
+        assert_eq!(JobOptions::default().transfer.tight_target_smoothing_cm, 1.0);
+        let unsmoothed = JobOptions::from_json(&json!({ "tight_target_smoothing_cm": 0 })).unwrap();
+        assert_eq!(unsmoothed.transfer.tight_target_smoothing_cm, 0.0);
+        assert_eq!(unsmoothed.to_json()["tight_target_smoothing_cm"], json!(0.0));
     }
 }

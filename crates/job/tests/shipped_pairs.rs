@@ -154,15 +154,15 @@ fn every_shipped_pair_runs_and_grades_its_patterns() {
 /// The issue's bound (the paper reports 1.0002–1.003). Ignored because it fails where the
 /// transferred 3D garment is crumpled (interior vertices with angle defects of 69–127° where
 /// the source panel has under 6°: intrinsic curvature no flattening can remove), see issue
-/// 5's report. 3 panels fail, all at most 1.0046 and none folded: the t-shirt's sleeves on
-/// the girl (1.0040 ×2) and its front on the pregnant woman (1.0046); with their rims free
-/// they reached only 1.0035 and 1.0039 (before the area-weighted shape term, when runs held
-/// them at 1.0038 and 1.0043). Holding boundary runs instead of every boundary edge
-/// where needed (`GradeOptions::held_run_length`, session 9) took it from 8 panels (worst
-/// 1.0049); before the least-stretch refinement (session 6): 47 panels, the worst 1.59
-/// (t-shirt → girl), 11 of them with folded triangles. Run with `--ignored` to list them.
+/// 5's report. 1 panel fails, not folded: the t-shirt's front on the pregnant woman (1.0045;
+/// with its rim free it reached only 1.0039), crumpled at the lower belly. Session 9 took it
+/// from 8 panels (worst 1.0049): holding boundary runs instead of every boundary edge where
+/// needed (`GradeOptions::held_run_length`) fixed five, smoothing the tight regions' targets
+/// (`fit::smooth_tight_targets`) the girl's t-shirt sleeves. Before the least-stretch
+/// refinement (session 6): 47 panels, the worst 1.59 (t-shirt → girl), 11 of them with folded
+/// triangles. Run with `--ignored` to list them.
 #[test]
-#[ignore = "3 panels above 1.003, all at most 1.0046 (crumpled 3D garment): see issue 5"]
+#[ignore = "1 panel above 1.003, at 1.0045 (the t-shirt's front crumpled under the pregnant woman's belly): see issue 5"]
 fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
     let mut failures = Vec::new();
     for pair in shipped_pairs() {
@@ -738,12 +738,12 @@ fn normal_deviation_is_below_the_baselines() {
 /// Issue 4's bound: below half of proportional scaling on every pair. Ignored because it is
 /// not met: 36 of the 66 layer-pairs off the pregnant woman meet it (29 before the free
 /// direction and the smoothing of the relative-location frames, 35 before the area-weighted
-/// shape term), the method reaching 0.23–0.84 of proportional scaling (and 0.72–1.13 on the
+/// shape term), the method reaching 0.23–0.83 of proportional scaling (and 0.72–1.12 on the
 /// pregnant woman, whose garments
 /// proportional scaling already keeps within 1–6°); the table of
 /// `normal_deviation_is_below_the_baselines` lists every pair.
 #[test]
-#[ignore = "not met: 0.23–0.84 of proportional scaling (36 of 66 layer-pairs < 0.5), 0.72–1.13 on the pregnant woman; see issue 4"]
+#[ignore = "not met: 0.23–0.83 of proportional scaling (36 of 66 layer-pairs < 0.5), 0.72–1.12 on the pregnant woman; see issue 4"]
 fn normal_deviation_is_below_half_of_proportional_scaling() {
     let mut failures = Vec::new();
     for pair in shipped_pairs().iter().filter(|p| !p.is_identity()) {

@@ -80,6 +80,62 @@ pub fn tight_triangles(
         .collect()
 }
 
+/// Smooths the §4.2 targets p̂ of the tight vertices (beyond the paper): their displacement
+/// p̂ − s from the source is averaged over the 1-ring (all neighbours, tight or not),
+/// k = (radius / mean edge length)² times, a diffusion over about `radius` cm; feature
+/// vertices (hems, seams) and loose vertices keep theirs. Returns the vertices moved.
+///
+/// Why: tight regions follow p̂ (E_fit and strong E_rl hold them there, and they leave the
+/// shape term), and p̂ is a per-vertex map, noisy where the references switch between bones:
+/// the t-shirt's sleeve caps on the girl crumpled (23 vertices with angle defects above 15°,
+/// 14 of them tight), and no flattening of that panel reached L² 1.003. A smooth displacement
+/// keeps the fit's offsets on average and loses the noise. Measured over the 77 shipped
+/// layer-pairs (BENCHMARKS.md, session 9), radius 1 cm against none: mean loose normal
+/// deviation 4.79 → 4.70°, 38 layer-pairs better by more than 0.05° and none worse; panels
+/// above L² 1.003 3 → 1 (the girl's t-shirt sleeves 1.0040 → below); the largest mean fit
+/// error 0.79 mm. 2 cm: 4.68°, but the sleeves stay at 1.0035; 3 cm: 1.0039.
+pub fn smooth_tight_targets(
+    p_hat: &mut [DVec3],
+    source: &[DVec3],
+    tight_vertex: &[bool],
+    fixed: &[bool],
+    edges: &[([u32; 2], u32)],
+    radius: f64,
+) -> Vec<usize> {
+    let n = p_hat.len();
+    if !(radius > 0.0) || edges.is_empty() || source.len() != n {
+        return Vec::new();
+    }
+    let mean_edge = edges.iter().map(|(e, _)| source[e[0] as usize].distance(source[e[1] as usize])).sum::<f64>() / edges.len() as f64;
+    if !(mean_edge > 0.0) {
+        return Vec::new();
+    }
+    let iterations = ((radius / mean_edge).powi(2).round() as usize).clamp(1, 400);
+    let moving: Vec<bool> = (0..n).map(|v| tight_vertex[v] && !fixed[v]).collect();
+    let mut d: Vec<DVec3> = p_hat.iter().zip(source).map(|(p, s)| *p - *s).collect();
+    for _ in 0..iterations {
+        let mut sum = d.clone();
+        let mut count = vec![1.0f64; n];
+        for (e, _) in edges {
+            let (a, b) = (e[0] as usize, e[1] as usize);
+            sum[a] += d[b];
+            sum[b] += d[a];
+            count[a] += 1.0;
+            count[b] += 1.0;
+        }
+        for v in 0..n {
+            if moving[v] {
+                d[v] = sum[v] / count[v];
+            }
+        }
+    }
+    let moved: Vec<usize> = (0..n).filter(|&v| moving[v]).collect();
+    for &v in &moved {
+        p_hat[v] = source[v] + d[v];
+    }
+    moved
+}
+
 /// β Σ_r w_r d_q d_qᵀ.
 pub fn fit_form(frames: &[Frame], beta: f64) -> DMat3 {
     frames.iter().fold(DMat3::ZERO, |acc, f| acc + outer(f.d_q, f.d_q) * (beta * f.weight))
@@ -98,5 +154,44 @@ mod tests {
         }
         assert!((TightThreshold::default().resolve(&d) - 2.5).abs() < 1e-12);
         assert_eq!(TightThreshold::Fixed { cm: 0.7 }.resolve(&d), 0.7);
+    }
+
+    #[test]
+    fn smoothing_the_tight_targets_keeps_an_affine_map_and_removes_noise() {
+        // A 9 × 9 grid (1 cm), its targets an affine map (scaled 0.8, shifted) plus noise on
+        // the tight interior; hems (the rim) fixed.
+        let k = 9;
+        let source: Vec<DVec3> = (0..k * k).map(|i| DVec3::new((i % k) as f64, (i / k) as f64, 0.0)).collect();
+        let map = |p: DVec3| p * 0.8 + DVec3::new(3.0, -1.0, 2.0) + DVec3::new(0.0, 0.0, 0.1 * p.x);
+        let mut edges = Vec::new();
+        for i in 0..k * k {
+            let (x, y) = (i % k, i / k);
+            if x + 1 < k {
+                edges.push(([i as u32, i as u32 + 1], 1));
+            }
+            if y + 1 < k {
+                edges.push(([i as u32, (i + k) as u32], 1));
+            }
+        }
+        let rim: Vec<bool> = (0..k * k).map(|i| i % k == 0 || i % k == k - 1 || i / k == 0 || i / k == k - 1).collect();
+        let tight = vec![true; k * k];
+        let exact: Vec<DVec3> = source.iter().map(|&p| map(p)).collect();
+        // An affine map stays (up to the rim's pull: the rim is exact too).
+        let mut p = exact.clone();
+        let moved = smooth_tight_targets(&mut p, &source, &tight, &rim, &edges, 3.0);
+        assert_eq!(moved.len(), (k - 2) * (k - 2));
+        let worst = p.iter().zip(&exact).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
+        assert!(worst < 1e-9, "an affine map moved by {worst} cm");
+        // Noise on the interior is damped.
+        let noisy: Vec<DVec3> = exact.iter().enumerate().map(|(i, &q)| if rim[i] { q } else { q + DVec3::new(0.0, 0.0, if (i % k + i / k) % 2 == 0 { 0.5 } else { -0.5 }) }).collect();
+        let mut p = noisy.clone();
+        smooth_tight_targets(&mut p, &source, &tight, &rim, &edges, 3.0);
+        let error = |q: &[DVec3]| q.iter().zip(&exact).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
+        assert!(error(&p) < 0.2 * error(&noisy), "noise {} → {}", error(&noisy), error(&p));
+        // Radius 0 and loose vertices: nothing moves.
+        let mut q = noisy.clone();
+        assert!(smooth_tight_targets(&mut q, &source, &tight, &rim, &edges, 0.0).is_empty());
+        assert!(smooth_tight_targets(&mut q, &source, &vec![false; k * k], &rim, &edges, 3.0).is_empty());
+        assert_eq!(q, noisy);
     }
 }

@@ -406,8 +406,26 @@ fn transfer_layer(
         beta: options.beta,
         regularisation: options.regularisation,
     };
+    // Beyond the paper: the tight regions' targets smoothed (see `fit::smooth_tight_targets`);
+    // `p_hat` itself stays the §4.2 scaling (the proportional baseline).
+    let mut targets = p_hat.clone();
+    let mut frames = frames;
+    if options.optimise {
+        let tight_v: Vec<bool> = {
+            let mut v = vec![false; n];
+            for (t, tri) in triangles.iter().enumerate() {
+                if tight_initial[t] {
+                    tri.iter().for_each(|&i| v[i as usize] = true);
+                }
+            }
+            v
+        };
+        for v in super::fit::smooth_tight_targets(&mut targets, &source, &tight_v, &feature_vertex, &topo.edges, options.tight_target_smoothing_cm) {
+            refresh_frames(&mut frames[v], targets[v]);
+        }
+    }
     let mut problem =
-        Problem::new(triangles.clone(), shape, p_hat.clone(), frames, feature_vertex.clone(), tight_initial.clone(), weights, options.solver, options.low_rank_max_dofs);
+        Problem::new(triangles.clone(), shape, targets, frames, feature_vertex.clone(), tight_initial.clone(), weights, options.solver, options.low_rank_max_dofs);
     let tight_vertex = problem.tight_vertices();
     problem.hem = HemTerm::new(&topo.boundary_loops, &source, &distances, &tight_vertex, up, &options.hem);
     let mut history = Vec::new();

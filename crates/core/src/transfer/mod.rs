@@ -72,6 +72,9 @@ pub struct TransferOptions {
     pub tight_threshold: TightThreshold,
     /// A tight triangle's outward source normal must satisfy ⟨n, up⟩ > `tight_min_up`.
     pub tight_min_up: f64,
+    /// Radius (cm) over which the tight vertices' §4.2 targets are smoothed before §5
+    /// (`fit::smooth_tight_targets`, beyond the paper); 0 = off.
+    pub tight_target_smoothing_cm: f64,
     /// Weight each triangle's shape term by its source area over the mean (beyond the
     /// paper's unweighted sum; see `shape`); `false` = the printed sum.
     pub shape_area_weights: bool,
@@ -124,6 +127,7 @@ impl Default for TransferOptions {
             tight_threshold: TightThreshold::default(),
             tight_min_up: 0.0,
             shape_area_weights: true,
+            tight_target_smoothing_cm: 1.0,
             up: Vec3::Y,
             solver: SolverKind::Cholesky,
             low_rank_max_dofs: None,
