@@ -93,7 +93,7 @@ pub fn tight_triangles(
 /// layer-pairs (BENCHMARKS.md, session 9), radius 1 cm against none: mean loose normal
 /// deviation 4.79 → 4.70°, 38 layer-pairs better by more than 0.05° and none worse; panels
 /// above L² 1.003 3 → 1 (the girl's t-shirt sleeves 1.0040 → below); the largest mean fit
-/// error 0.79 mm. 2 cm: 4.68°, but the sleeves stay at 1.0035; 3 cm: 1.0039.
+/// error 0.71 → 0.79 mm. 2 cm: 4.68°, but the sleeves stay at 1.0035; 3 cm: 1.0039.
 pub fn smooth_tight_targets(
     p_hat: &mut [DVec3],
     source: &[DVec3],
