@@ -9,7 +9,7 @@ import { manifest } from '../support/wasm';
 
 type Report = {
   options: { solver: string; tight_threshold_cm: number | string; collision_batch: number };
-  garments: { name: string; penetrating_vertices: number; tight_triangles: number; tight_vertices: number[]; collision_vertices: number[] }[];
+  garments: { name: string; penetrating_vertices: number; tight_triangles: number; tight_vertices: number[]; collision_vertices: number[]; collision_steps: number; iterations: number }[];
 };
 
 const enabled = (page: Page, testId: string) =>
