@@ -188,10 +188,11 @@ pub fn grade_patterns_from_source(
     let mut panel_of_vertex = vec![u32::MAX; positions.len()];
     let mut graded = Vec::new();
     let all_panels = panels(positions.len(), triangles);
-    // The panels on each welded boundary edge, once per side.
+    // Every panel's boundary edges, and the panels on each welded boundary edge (once per side).
+    let mut boundaries: Vec<Vec<[u32; 2]>> = all_panels.iter().map(|panel| super::seams::boundary_edges(&panel.triangles)).collect();
     let mut sides: BTreeMap<(u32, u32), Vec<u32>> = BTreeMap::new();
-    for (index, panel) in all_panels.iter().enumerate() {
-        for e in super::seams::boundary_edges(&panel.triangles) {
+    for (index, (panel, edges)) in all_panels.iter().zip(&boundaries).enumerate() {
+        for e in edges {
             let (a, b) = (weld[panel.vertices[e[0] as usize] as usize], weld[panel.vertices[e[1] as usize] as usize]);
             sides.entry((a.min(b), a.max(b))).or_default().push(index as u32);
         }
@@ -201,7 +202,7 @@ pub fn grade_patterns_from_source(
         let source: Option<Vec<DVec2>> = source_uv.map(|uv| panel.vertices.iter().map(|&v| uv[v as usize].as_dvec2()).collect());
         // Every boundary edge keeps its 3D length: seams then match across panels, and hems
         // keep their length.
-        let held = super::seams::boundary_edges(&panel.triangles);
+        let held = std::mem::take(&mut boundaries[index]);
         // Relative to the source: each triangle's rest shape is its source pattern triangle
         // under the garment's strain, and each boundary edge keeps the ratio of its source
         // pattern length to its source 3D length (1 within 0.03 % on sewable source

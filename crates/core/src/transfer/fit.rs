@@ -136,6 +136,15 @@ pub fn smooth_tight_targets(
     moved
 }
 
+/// The vertices of the triangles flagged in `tight`.
+pub fn tight_vertices(vertex_count: usize, triangles: &[[u32; 3]], tight: &[bool]) -> Vec<bool> {
+    let mut v = vec![false; vertex_count];
+    for (tri, _) in triangles.iter().zip(tight).filter(|(_, &t)| t) {
+        tri.iter().for_each(|&i| v[i as usize] = true);
+    }
+    v
+}
+
 /// β Σ_r w_r d_q d_qᵀ.
 pub fn fit_form(frames: &[Frame], beta: f64) -> DMat3 {
     frames.iter().fold(DMat3::ZERO, |acc, f| acc + outer(f.d_q, f.d_q) * (beta * f.weight))

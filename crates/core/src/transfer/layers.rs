@@ -409,17 +409,8 @@ fn transfer_layer(
     // Beyond the paper: the tight regions' targets smoothed (see `fit::smooth_tight_targets`);
     // `p_hat` itself stays the §4.2 scaling (the proportional baseline).
     let mut targets = p_hat.clone();
-    let mut frames = frames;
     if options.optimise {
-        let tight_v: Vec<bool> = {
-            let mut v = vec![false; n];
-            for (t, tri) in triangles.iter().enumerate() {
-                if tight_initial[t] {
-                    tri.iter().for_each(|&i| v[i as usize] = true);
-                }
-            }
-            v
-        };
+        let tight_v = super::fit::tight_vertices(n, &triangles, &tight_initial);
         for v in super::fit::smooth_tight_targets(&mut targets, &source, &tight_v, &feature_vertex, &topo.edges, options.tight_target_smoothing_cm) {
             refresh_frames(&mut frames[v], targets[v]);
         }

@@ -115,15 +115,7 @@ impl Problem {
 
     /// Vertices of tight triangles.
     pub fn tight_vertices(&self) -> Vec<bool> {
-        let mut v = vec![false; self.p_hat.len()];
-        for (t, tri) in self.triangles.iter().enumerate() {
-            if self.tight[t] {
-                for &i in tri {
-                    v[i as usize] = true;
-                }
-            }
-        }
-        v
+        super::fit::tight_vertices(self.p_hat.len(), &self.triangles, &self.tight)
     }
 
     fn vertex_forms(&self) -> Vec<(DMat3, DMat3)> {
