@@ -151,18 +151,16 @@ fn every_shipped_pair_runs_and_grades_its_patterns() {
     assert_none("jobs", failures);
 }
 
-/// The issue's bound (the paper reports 1.0002–1.003). Ignored because it fails where the
-/// transferred 3D garment is crumpled (interior vertices with angle defects of 69–127° where
-/// the source panel has under 6°: intrinsic curvature no flattening can remove), see issue
-/// 5's report. 1 panel fails, not folded: the t-shirt's front on the pregnant woman (1.0045;
-/// with its rim free it reached only 1.0039), crumpled at the lower belly. Session 9 took it
-/// from 8 panels (worst 1.0049): holding boundary runs instead of every boundary edge where
-/// needed (`GradeOptions::held_run_length`) fixed five, smoothing the tight regions' targets
-/// (`fit::smooth_tight_targets`) the girl's t-shirt sleeves. Before the least-stretch
-/// refinement (session 6): 47 panels, the worst 1.59 (t-shirt → girl), 11 of them with folded
-/// triangles. Run with `--ignored` to list them.
+/// The issue's bound (the paper reports 1.0002–1.003), on every panel of every pair. Where it
+/// failed, the transferred 3D garment was crumpled (interior vertices with angle defects far
+/// above the source panel's: intrinsic curvature no flattening can remove). Before the
+/// least-stretch refinement (session 6): 47 panels, the worst 1.59 (t-shirt → girl). Session
+/// 9: 8 → 1 (holding boundary runs where needed, `GradeOptions::held_run_length`; smoothing
+/// the tight regions' targets, `fit::smooth_tight_targets`). Session 10: the last one, the
+/// t-shirt's front on the pregnant woman (1.0045; 1.0039 with its rim free), was pinned into
+/// two 38° cones under the belly by two specks of the tight set; dropping tight pieces under
+/// 2 cm² (`fit::drop_small_tight_islands`) took it to 1.0026.
 #[test]
-#[ignore = "1 panel above 1.003, at 1.0045 (the t-shirt's front crumpled under the pregnant woman's belly): see issue 5"]
 fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
     let mut failures = Vec::new();
     for pair in shipped_pairs() {

@@ -7,7 +7,9 @@
 //!
 //! Tight set (selective relaxation, Fig. 8): triangles whose three vertices are within the
 //! distance threshold of the source body *and* whose outward source normal points upward
-//! (⟨n_t, up⟩ > `min_up`, 0 by default: "downward or sideways" is relaxed).
+//! (⟨n_t, up⟩ > `min_up`, 0 by default: "downward or sideways" is relaxed). Beyond the
+//! paper, pieces of that set smaller than 2 cm² are dropped from it
+//! ([`drop_small_tight_islands`]): specks where a loose garment touches the body.
 //!
 //! The threshold is the paper's main stated limitation (it depends on how close the garment
 //! was modelled to the body). [`TightThreshold::Auto`] derives it from the garment's own
@@ -136,6 +138,80 @@ pub fn smooth_tight_targets(
     moved
 }
 
+/// The connected pieces of the tight set: triangles flagged in `tight` joined through shared
+/// edges, each as (its triangles, its area in the units of `positions`²).
+pub fn tight_islands(triangles: &[[u32; 3]], positions: &[DVec3], tight: &[bool]) -> Vec<(Vec<usize>, f64)> {
+    use std::collections::HashMap;
+    let mut by_edge: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
+    for (t, tri) in triangles.iter().enumerate().filter(|(t, _)| tight[*t]) {
+        for k in 0..3 {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            by_edge.entry([a.min(b), a.max(b)]).or_default().push(t);
+        }
+    }
+    let mut seen = vec![false; triangles.len()];
+    let mut islands = Vec::new();
+    for start in 0..triangles.len() {
+        if !tight[start] || seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        let mut stack = vec![start];
+        let mut members = Vec::new();
+        while let Some(t) = stack.pop() {
+            members.push(t);
+            let tri = triangles[t];
+            for k in 0..3 {
+                let (a, b) = (tri[k], tri[(k + 1) % 3]);
+                for &u in &by_edge[&[a.min(b), a.max(b)]] {
+                    if !seen[u] {
+                        seen[u] = true;
+                        stack.push(u);
+                    }
+                }
+            }
+        }
+        let area = members
+            .iter()
+            .map(|&t| {
+                let [a, b, c] = triangles[t].map(|v| positions[v as usize]);
+                0.5 * (b - a).cross(c - a).length()
+            })
+            .sum();
+        islands.push((members, area));
+    }
+    islands
+}
+
+/// Drops the pieces of the tight set ([`tight_islands`]) smaller than `min_area` (cm², on the
+/// source) from it (beyond the paper); returns how many triangles left F.
+///
+/// Why: the threshold test marks single triangles and specks of a few wherever a loose
+/// garment happens to touch the source body (the t-shirt has 16 specks of 0.1–1.6 cm² besides
+/// its two 610 cm² shoulder pieces). Each speck pins a point of the fabric to its
+/// proportional-scaling target, and where the target body bulges next to it the fabric
+/// cannot follow without a cone: on the pregnant woman two specks under the belly, at the
+/// front hem, made two 38° cone vertices, and the t-shirt's front could not flatten below
+/// L² 1.0039 even with a free rim. Measured over the 77 shipped layer-pairs (BENCHMARKS.md,
+/// session 10), 2 cm² against none: every panel within L² 1.003 (1 above before), mean loose
+/// normal deviation 4.700 → 4.661° (10 layer-pairs better by more than 0.05°, the t-shirt onto
+/// the fat man by 1.41°; 2 worse, at most +0.11°). The shipped garments' pieces are either
+/// below 1.6 cm² or above 3.4 cm²; 10 cm², which also drops the tunic's 3.4 cm² pieces by the
+/// armholes, folded the tunic's panel on the fat man (L² 1.017).
+pub fn drop_small_tight_islands(triangles: &[[u32; 3]], positions: &[DVec3], tight: &mut [bool], min_area: f64) -> usize {
+    if !(min_area > 0.0) {
+        return 0;
+    }
+    let mut dropped = 0;
+    for (members, area) in tight_islands(triangles, positions, tight) {
+        if area < min_area {
+            members.iter().for_each(|&t| tight[t] = false);
+            dropped += members.len();
+        }
+    }
+    dropped
+}
+
 /// The vertices of the triangles flagged in `tight`.
 pub fn tight_vertices(vertex_count: usize, triangles: &[[u32; 3]], tight: &[bool]) -> Vec<bool> {
     let mut v = vec![false; vertex_count];
@@ -202,5 +278,42 @@ mod tests {
         assert!(smooth_tight_targets(&mut q, &source, &tight, &rim, &edges, 0.0).is_empty());
         assert!(smooth_tight_targets(&mut q, &source, &vec![false; k * k], &rim, &edges, 3.0).is_empty());
         assert_eq!(q, noisy);
+    }
+
+    #[test]
+    fn small_tight_islands_are_dropped_and_large_ones_kept() {
+        // A 10 × 4 strip of unit squares (1 cm), two triangles each. Tight: a 2 × 2 cm
+        // block (4 cm²), a single triangle (0.5 cm²) and a triangle touching the block
+        // only at a corner (its own piece: pieces join through edges).
+        let (w, h) = (10, 4);
+        let positions: Vec<DVec3> = (0..(w + 1) * (h + 1)).map(|i| DVec3::new((i % (w + 1)) as f64, (i / (w + 1)) as f64, 0.0)).collect();
+        let vertex = |x: usize, y: usize| (y * (w + 1) + x) as u32;
+        let mut triangles = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                triangles.push([vertex(x, y), vertex(x + 1, y), vertex(x + 1, y + 1)]);
+                triangles.push([vertex(x, y), vertex(x + 1, y + 1), vertex(x, y + 1)]);
+            }
+        }
+        let square = |x: usize, y: usize| 2 * (y * w + x);
+        let mut tight = vec![false; triangles.len()];
+        for (x, y) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+            tight[square(x, y)] = true;
+            tight[square(x, y) + 1] = true;
+        }
+        tight[square(6, 2)] = true;
+        tight[square(2, 2)] = true; // meets the block at the vertex (2, 2) only
+        let islands = tight_islands(&triangles, &positions, &tight);
+        let mut areas: Vec<f64> = islands.iter().map(|(_, a)| *a).collect();
+        areas.sort_by(f64::total_cmp);
+        assert_eq!(areas, vec![0.5, 0.5, 4.0]);
+        let before = tight.clone();
+        assert_eq!(drop_small_tight_islands(&triangles, &positions, &mut tight, 0.0), 0);
+        assert_eq!(tight, before);
+        assert_eq!(drop_small_tight_islands(&triangles, &positions, &mut tight, 2.0), 2);
+        assert!(!tight[square(6, 2)] && !tight[square(2, 2)]);
+        assert_eq!(tight.iter().filter(|&&t| t).count(), 8);
+        assert_eq!(drop_small_tight_islands(&triangles, &positions, &mut tight, 5.0), 8);
+        assert!(tight.iter().all(|&t| !t));
     }
 }

@@ -395,7 +395,8 @@ fn transfer_layer(
         outward_normals.push(if outward { n } else { -n });
     }
     let threshold = options.tight_threshold.resolve(&distances);
-    let tight_initial = tight_triangles(&triangles, &distances, &outward_normals, up, threshold, options.tight_min_up);
+    let mut tight_initial = tight_triangles(&triangles, &distances, &outward_normals, up, threshold, options.tight_min_up);
+    super::fit::drop_small_tight_islands(&triangles, &source, &mut tight_initial, options.tight_min_island_cm2);
     let t3 = clock.now();
     timings.proportional_scaling = t3 - t2;
 

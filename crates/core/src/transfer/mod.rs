@@ -72,6 +72,9 @@ pub struct TransferOptions {
     pub tight_threshold: TightThreshold,
     /// A tight triangle's outward source normal must satisfy ⟨n, up⟩ > `tight_min_up`.
     pub tight_min_up: f64,
+    /// Connected pieces of the tight set smaller than this (cm², source area) are loose
+    /// (`fit::drop_small_tight_islands`, beyond the paper); 0 keeps every piece.
+    pub tight_min_island_cm2: f64,
     /// Radius (cm) over which the tight vertices' §4.2 targets are smoothed before §5
     /// (`fit::smooth_tight_targets`, beyond the paper); 0 = off.
     pub tight_target_smoothing_cm: f64,
@@ -128,6 +131,7 @@ impl Default for TransferOptions {
             tight_min_up: 0.0,
             shape_area_weights: true,
             tight_target_smoothing_cm: 1.0,
+            tight_min_island_cm2: 2.0,
             up: Vec3::Y,
             solver: SolverKind::Cholesky,
             low_rank_max_dofs: None,
