@@ -76,6 +76,7 @@ fn metrics_json(m: &LayerMetrics) -> Value {
         "relative_location_along_mm": stats(&rl.along_mm),
         "relative_location_around_mm": stats(&rl.around_mm),
         "fit_error_mm": { "mean": m.fit.millimetres.mean, "max": m.fit.millimetres.max },
+        "folded_edges": m.folded_edges,
     })
 }
 

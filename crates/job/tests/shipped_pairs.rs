@@ -176,6 +176,40 @@ fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
     assert_none("L2 stretch > 1.003", failures);
 }
 
+/// Sharp folds (`folded_edges`: adjacent triangles' normals more than 90° apart where the
+/// source was flat): the identity transfer has none, and the others are listed, the worst
+/// first, against proportional scaling's (not bounded yet: crumples the collision phase leaves
+/// where a garment is compressed, e.g. the tunic on the girl; BENCHMARKS.md session 10).
+#[test]
+fn identity_transfers_have_no_folds_and_the_folds_elsewhere_are_listed() {
+    let mut failures = Vec::new();
+    let mut folds = Vec::new();
+    for pair in shipped_pairs() {
+        for g in garments_of(&pair.output().report) {
+            let (folded, proportional) = (g["folded_edges"].as_u64(), g["baselines"]["proportional"]["folded_edges"].as_u64());
+            let Some(folded) = folded else {
+                failures.push(format!("{} / {}: no folded_edges in the report", pair.name(), g["name"]));
+                continue;
+            };
+            if pair.is_identity() && folded > 0 {
+                failures.push(format!("{} / {}: {folded} folded edges", pair.name(), g["name"]));
+            }
+            folds.push((folded, proportional.unwrap_or(0), format!("{} / {}", pair.name(), g["name"])));
+        }
+    }
+    folds.sort_by(|a, b| b.0.cmp(&a.0));
+    let total: u64 = folds.iter().map(|f| f.0).sum();
+    let total_proportional: u64 = folds.iter().map(|f| f.1).sum();
+    let worst: Vec<String> = folds.iter().take(8).map(|(f, p, name)| format!("{name} {f} (proportional {p})")).collect();
+    eprintln!(
+        "folded edges: {total} over {} layer-pairs, {} with any (proportional scaling: {total_proportional}); the most: {}",
+        folds.len(),
+        folds.iter().filter(|f| f.0 > 0).count(),
+        worst.join(", ")
+    );
+    assert_none("folds", failures);
+}
+
 /// The identity transfer keeps the source garment, which is flattenable: its graded
 /// patterns must reach the paper's range.
 #[test]

@@ -3,12 +3,14 @@
 //! They take plain positions, so the method and every baseline are measured the same way.
 
 mod fit_error;
+mod folds;
 mod normal_deviation;
 mod penetration;
 mod relative_location;
 mod report;
 
 pub use fit_error::{fit_error, FitError};
+pub use folds::folded_edges;
 pub use normal_deviation::{normal_deviation, NormalDeviation};
 pub use penetration::{penetrating_layer_vertices, penetrating_vertices};
 pub use relative_location::{relative_location_error, RelativeLocationError};

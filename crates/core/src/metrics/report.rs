@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use super::{
-    fit_error, normal_deviation, penetrating_layer_vertices, penetrating_vertices, relative_location_error, FitError,
+    fit_error, folded_edges, normal_deviation, penetrating_layer_vertices, penetrating_vertices, relative_location_error, FitError,
     NormalDeviation, RelativeLocationError,
 };
 use crate::character::Character;
@@ -20,6 +20,9 @@ pub struct LayerMetrics {
     pub behind_inner_layers: usize,
     pub relative_location: RelativeLocationError,
     pub fit: FitError,
+    /// Interior edges folded sharply (normals > 90° apart) where the source was flat
+    /// ([`folded_edges`]).
+    pub folded_edges: usize,
 }
 
 /// Metrics of `layer` (or of other `positions` for the same welded garment, e.g. a baseline),
@@ -58,5 +61,6 @@ pub fn layer_metrics(
         &layer.welded_triangles,
         &layer.tight_initial,
     );
-    LayerMetrics { normal_deviation, inside_body, behind_inner_layers, relative_location, fit }
+    let folded_edges = folded_edges(&layer.welded_source, result, &layer.welded_triangles);
+    LayerMetrics { normal_deviation, inside_body, behind_inner_layers, relative_location, fit, folded_edges }
 }

@@ -1,0 +1,85 @@
+//! Sharp folds of a transferred garment (beyond the paper's measures): interior edges where
+//! the two triangles' normals are more than 90° apart but were less than 30° apart on the
+//! source garment. A fold that sharp is a crease at the scale of one triangle (the fabric
+//! doubling back on itself), which the normal deviation hardly sees (a few small triangles)
+//! and the pattern stretch does not see at all (a fold is an isometry), but a render shows as
+//! a crumple.
+
+use std::collections::HashMap;
+
+use glam::Vec3;
+
+/// Two triangles' normals further apart than this (cos 90°) on the result …
+const FOLDED_COS: f32 = 0.0;
+/// … and closer than this (cos 30°) on the source.
+const FLAT_COS: f32 = 0.866_025_4;
+
+/// Interior edges (shared by exactly two triangles) folded in `result` but not in `source`
+/// (same triangles, welded); degenerate triangles are skipped.
+pub fn folded_edges(source: &[Vec3], result: &[Vec3], triangles: &[[u32; 3]]) -> usize {
+    let normal = |p: &[Vec3], t: &[u32; 3]| {
+        let [a, b, c] = t.map(|v| p[v as usize]);
+        (b - a).cross(c - a).try_normalize()
+    };
+    let mut by_edge: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
+    for (i, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            by_edge.entry([a.min(b), a.max(b)]).or_default().push(i);
+        }
+    }
+    by_edge
+        .values()
+        .filter(|ts| ts.len() == 2)
+        .filter(|ts| {
+            let (s, r) = (&triangles[ts[0]], &triangles[ts[1]]);
+            match (normal(source, s), normal(source, r), normal(result, s), normal(result, r)) {
+                (Some(s0), Some(s1), Some(r0), Some(r1)) => s0.dot(s1) > FLAT_COS && r0.dot(r1) < FOLDED_COS,
+                _ => false,
+            }
+        })
+        .count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A flat n × n sheet of unit squares in the xy-plane.
+    fn sheet(n: usize) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let positions = (0..(n + 1) * (n + 1)).map(|i| Vec3::new((i % (n + 1)) as f32, (i / (n + 1)) as f32, 0.0)).collect();
+        let v = |x: usize, y: usize| (y * (n + 1) + x) as u32;
+        let mut triangles = Vec::new();
+        for y in 0..n {
+            for x in 0..n {
+                triangles.push([v(x, y), v(x + 1, y), v(x + 1, y + 1)]);
+                triangles.push([v(x, y), v(x + 1, y + 1), v(x, y + 1)]);
+            }
+        }
+        (positions, triangles)
+    }
+
+    #[test]
+    fn a_sheet_folded_over_a_line_counts_the_edges_on_the_line_only() {
+        let n = 6;
+        let (flat, triangles) = sheet(n);
+        assert_eq!(folded_edges(&flat, &flat, &triangles), 0);
+        // Rigid motion and a gentle bend (60° over the sheet) are not folds.
+        let moved: Vec<Vec3> = flat.iter().map(|p| glam::Quat::from_rotation_y(1.0) * *p + Vec3::new(3.0, -2.0, 1.0)).collect();
+        assert_eq!(folded_edges(&flat, &moved, &triangles), 0);
+        let bent: Vec<Vec3> = flat
+            .iter()
+            .map(|p| {
+                let a = p.x / n as f32 * std::f32::consts::FRAC_PI_3;
+                Vec3::new(a.sin() * 6.0, p.y, (1.0 - a.cos()) * 6.0)
+            })
+            .collect();
+        assert_eq!(folded_edges(&flat, &bent, &triangles), 0);
+        // Fold the half x > 3 back over x = 3 (almost flat on the other half, 1 mm above):
+        // the 6 edges along x = 3 fold, nothing else.
+        let folded: Vec<Vec3> = flat.iter().map(|p| if p.x > 3.0 { Vec3::new(6.0 - p.x, p.y, 0.1) } else { *p }).collect();
+        assert_eq!(folded_edges(&flat, &folded, &triangles), n);
+        // A source already creased there is not counted.
+        assert_eq!(folded_edges(&folded, &folded, &triangles), 0);
+    }
+}
