@@ -23,6 +23,21 @@ pub fn lcg(seed: u64) -> impl FnMut() -> f64 {
     }
 }
 
+/// A w × h grid of unit squares in the xy-plane, two triangles each (the square at (x, y)
+/// is triangles 2(y w + x) and 2(y w + x) + 1), vertex (x, y) at index y (w + 1) + x.
+pub fn grid(w: usize, h: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let positions = (0..(w + 1) * (h + 1)).map(|i| DVec3::new((i % (w + 1)) as f64, (i / (w + 1)) as f64, 0.0)).collect();
+    let vertex = |x: usize, y: usize| (y * (w + 1) + x) as u32;
+    let mut triangles = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            triangles.push([vertex(x, y), vertex(x + 1, y), vertex(x + 1, y + 1)]);
+            triangles.push([vertex(x, y), vertex(x + 1, y + 1), vertex(x, y + 1)]);
+        }
+    }
+    (positions, triangles)
+}
+
 /// Outward-wound UV sphere.
 pub fn uv_sphere(radius: f64, segments: usize, rings: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let mut p = vec![DVec3::new(0.0, -radius, 0.0)];

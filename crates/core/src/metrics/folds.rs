@@ -47,16 +47,8 @@ mod tests {
 
     /// A flat n × n sheet of unit squares in the xy-plane.
     fn sheet(n: usize) -> (Vec<Vec3>, Vec<[u32; 3]>) {
-        let positions = (0..(n + 1) * (n + 1)).map(|i| Vec3::new((i % (n + 1)) as f32, (i / (n + 1)) as f32, 0.0)).collect();
-        let v = |x: usize, y: usize| (y * (n + 1) + x) as u32;
-        let mut triangles = Vec::new();
-        for y in 0..n {
-            for x in 0..n {
-                triangles.push([v(x, y), v(x + 1, y), v(x + 1, y + 1)]);
-                triangles.push([v(x, y), v(x + 1, y + 1), v(x, y + 1)]);
-            }
-        }
-        (positions, triangles)
+        let (positions, triangles) = crate::test_support::grid(n, n);
+        (positions.iter().map(|p| p.as_vec3()).collect(), triangles)
     }
 
     #[test]

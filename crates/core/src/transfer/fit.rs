@@ -285,16 +285,8 @@ mod tests {
         // A 10 × 4 strip of unit squares (1 cm), two triangles each. Tight: a 2 × 2 cm
         // block (4 cm²), a single triangle (0.5 cm²) and a triangle touching the block
         // only at a corner (its own piece: pieces join through edges).
-        let (w, h) = (10, 4);
-        let positions: Vec<DVec3> = (0..(w + 1) * (h + 1)).map(|i| DVec3::new((i % (w + 1)) as f64, (i / (w + 1)) as f64, 0.0)).collect();
-        let vertex = |x: usize, y: usize| (y * (w + 1) + x) as u32;
-        let mut triangles = Vec::new();
-        for y in 0..h {
-            for x in 0..w {
-                triangles.push([vertex(x, y), vertex(x + 1, y), vertex(x + 1, y + 1)]);
-                triangles.push([vertex(x, y), vertex(x + 1, y + 1), vertex(x, y + 1)]);
-            }
-        }
+        let w = 10;
+        let (positions, triangles) = crate::test_support::grid(w, 4);
         let square = |x: usize, y: usize| 2 * (y * w + x);
         let mut tight = vec![false; triangles.len()];
         for (x, y) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
