@@ -106,7 +106,7 @@ fn boolean(value: &Value, key: &str) -> Result<bool, JobError> {
 impl JobOptions {
     /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
     /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
-    /// "auto"), tight_min_up, tight_min_island_cm2 (0 = keep every piece), tight_target_smoothing_cm (0 = off), shape_area_weights, alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
+    /// "auto"), tight_min_up, tight_min_island_cm2 (0 = keep every piece), tight_target_smoothing_cm (0 = off), shape_area_weights, shape_min_stretch (0 = off), alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
     /// collision_batch, collision_batch_fraction, collision_batch_band_cm (0 = off), max_collision_steps, collision_step_iterations (0 = to the tolerance), low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
     /// pattern_rest ("source" | "garment"), pattern_stretch_limit (null = off),
     /// pattern_held_run_mm (0 = hold every boundary edge),
@@ -138,6 +138,7 @@ impl JobOptions {
                 }
                 "tight_min_up" => t.tight_min_up = number(v, key)?.clamp(-1.0, 1.0),
                 "shape_area_weights" => t.shape_area_weights = boolean(v, key)?,
+                "shape_min_stretch" => t.shape_min_stretch = number(v, key)?.clamp(0.0, 1.0),
                 "tight_target_smoothing_cm" => t.tight_target_smoothing_cm = number(v, key)?.max(0.0),
                 "tight_min_island_cm2" => t.tight_min_island_cm2 = number(v, key)?.max(0.0),
                 "alpha_loose" => t.alpha_loose = number(v, key)?,
@@ -213,6 +214,7 @@ impl JobOptions {
             "tight_threshold_cm": match t.tight_threshold { TightThreshold::Fixed { cm } => json!(cm), TightThreshold::Auto { .. } => json!("auto") },
             "tight_min_up": t.tight_min_up,
             "shape_area_weights": t.shape_area_weights,
+            "shape_min_stretch": t.shape_min_stretch,
             "tight_target_smoothing_cm": t.tight_target_smoothing_cm,
             "tight_min_island_cm2": t.tight_min_island_cm2,
             "alpha_loose": t.alpha_loose,
@@ -321,6 +323,11 @@ mod tests {
         let unsmoothed = JobOptions::from_json(&json!({ "tight_target_smoothing_cm": 0 })).unwrap();
         assert_eq!(unsmoothed.transfer.tight_target_smoothing_cm, 0.0);
         assert_eq!(unsmoothed.to_json()["tight_target_smoothing_cm"], json!(0.0));
+        assert_eq!(JobOptions::default().transfer.shape_min_stretch, 0.5);
+        let paper = JobOptions::from_json(&json!({ "shape_min_stretch": 0 })).unwrap();
+        assert_eq!(paper.transfer.shape_min_stretch, 0.0);
+        assert_eq!(paper.to_json()["shape_min_stretch"], json!(0.0));
+        assert_eq!(JobOptions::from_json(&json!({ "shape_min_stretch": 2 })).unwrap().transfer.shape_min_stretch, 1.0);
         assert_eq!(JobOptions::default().transfer.tight_min_island_cm2, 2.0);
         let every_piece = JobOptions::from_json(&json!({ "tight_min_island_cm2": 0 })).unwrap();
         assert_eq!(every_piece.transfer.tight_min_island_cm2, 0.0);

@@ -177,11 +177,12 @@ fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
 }
 
 /// Sharp folds (`folded_edges`: adjacent triangles' normals more than 90° apart where the
-/// source was flat): the identity transfer has none, and the others are listed, the worst
-/// first, against proportional scaling's (not bounded yet: crumples the collision phase leaves
-/// where a garment is compressed, e.g. the tunic on the girl; BENCHMARKS.md session 10).
+/// source was flat): none on the identity transfers, and over all layer-pairs at most half of
+/// proportional scaling's. Session 10 measured 1166 against 742 before the shape term's
+/// stretch floor (`TransferOptions::shape_min_stretch`) and 216 against 722 with it
+/// (BENCHMARKS.md). The layer-pairs with more than proportional scaling are listed.
 #[test]
-fn identity_transfers_have_no_folds_and_the_folds_elsewhere_are_listed() {
+fn sharp_folds_are_fewer_than_half_of_proportional_scaling_and_none_on_identity() {
     let mut failures = Vec::new();
     let mut folds = Vec::new();
     for pair in shipped_pairs() {
@@ -193,6 +194,9 @@ fn identity_transfers_have_no_folds_and_the_folds_elsewhere_are_listed() {
             };
             if pair.is_identity() && folded > 0 {
                 failures.push(format!("{} / {}: {folded} folded edges", pair.name(), g["name"]));
+            }
+            if folded > proportional.unwrap_or(0) {
+                eprintln!("more folds than proportional: {} / {} {folded} against {}", pair.name(), g["name"], proportional.unwrap_or(0));
             }
             folds.push((folded, proportional.unwrap_or(0), format!("{} / {}", pair.name(), g["name"])));
         }
@@ -207,6 +211,9 @@ fn identity_transfers_have_no_folds_and_the_folds_elsewhere_are_listed() {
         folds.iter().filter(|f| f.0 > 0).count(),
         worst.join(", ")
     );
+    if 2 * total > total_proportional {
+        failures.push(format!("{total} folded edges in all, more than half of proportional scaling's {total_proportional}"));
+    }
     assert_none("folds", failures);
 }
 

@@ -384,6 +384,9 @@ fn transfer_layer(
     if options.shape_area_weights {
         shape.weight_by_area(&source, &triangles);
     }
+    if options.shape_min_stretch > 0.0 {
+        shape.set_min_stretch(options.shape_min_stretch * super::shape::grading_scale(&source, &p_hat, &triangles));
+    }
     let mut outward_winding = Vec::with_capacity(triangles.len());
     let mut outward_normals = Vec::with_capacity(triangles.len());
     for (t, tri) in triangles.iter().enumerate() {

@@ -81,6 +81,10 @@ pub struct TransferOptions {
     /// Weight each triangle's shape term by its source area over the mean (beyond the
     /// paper's unweighted sum; see `shape`); `false` = the printed sum.
     pub shape_area_weights: bool,
+    /// Beyond the paper: the shape term's 2D-only targets T_t may not compress the fabric
+    /// below this fraction of the proportional scaling's overall scale (`shape`'s module
+    /// header); 0 = the paper (any in-plane map).
+    pub shape_min_stretch: f64,
     /// World up (glTF: +Y).
     pub up: Vec3,
     pub solver: SolverKind,
@@ -132,6 +136,7 @@ impl Default for TransferOptions {
             shape_area_weights: true,
             tight_target_smoothing_cm: 1.0,
             tight_min_island_cm2: 2.0,
+            shape_min_stretch: 0.5,
             up: Vec3::Y,
             solver: SolverKind::Cholesky,
             low_rank_max_dofs: None,

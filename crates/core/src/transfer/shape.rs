@@ -29,6 +29,23 @@
 //! such map when R > Q is ((Q+R)/2)(C/Q + D/R). Both choices minimise E over the admissible
 //! T for fixed positions, so the local step never raises the energy.
 //!
+//! Stretch floor (beyond the paper, default; `TransferOptions::shape_min_stretch` κ = 0.5):
+//! the admissible T_t also may not compress the fabric below κ·s in any direction, s the
+//! proportional scaling's overall linear scale (`grading_scale`: √ of its area over the
+//! source's); A is moved to the nearest map whose singular values are both ≥ κ·s
+//! (`nearest_with_min_singular_value`), again the exact minimiser over the admissible set, so
+//! the local step still never raises the energy. Why: the printed term leaves in-plane
+//! stretch free, so a triangle may shrink to a sliver at no cost, and a sliver flips its
+//! normal cheaply: where proportional scaling compresses a garment (the tunic on the girl,
+//! the t-shirt on the men) the result crumpled into one-triangle folds, whose triangles had a
+//! median smaller singular value of 0.12–0.27. Real fabric does not shrink to a tenth. Measured
+//! over the shipped pairs (BENCHMARKS.md, session 10), κ = 0.5 against none: sharp folds
+//! (`metrics::folded_edges`) 1166 → 216 over the 88 layer-pairs (proportional scaling: 722),
+//! mean loose normal deviation of the 77 layer-pairs 4.661 → 4.430°, 35 better by more than
+//! 0.05° and 2 worse (at most +0.19°), 41 → 34 above half of proportional scaling; every panel
+//! still within L² 1.003. κ = 0.3: 4.463°, 262 folds; κ = 0.7: 4.420°, 215 folds, but two of
+//! the tunic's panels on the fat man above L² 1.003.
+//!
 //! Notation: `gradients[t] = [g₁, g₂, g₃]`; `basis[t] = (u, v)`; `normal[t] = n_t`;
 //! `targets[t] = T_t Π_t` (3×3).
 
@@ -42,6 +59,11 @@ pub struct ShapeTerm {
     pub normal: Vec<DVec3>,
     /// Triangles that are degenerate on the source (zero area): left out of the energy.
     pub degenerate: Vec<bool>,
+    /// Each triangle's gradient scale √w_t (1 without area weights).
+    pub weight_sqrt: Vec<f64>,
+    /// The smallest singular value an admissible T_t may have, in source units (0: none; see
+    /// [`ShapeTerm::set_min_stretch`]).
+    pub min_stretch: f64,
 }
 
 #[inline]
@@ -83,7 +105,8 @@ impl ShapeTerm {
             normal.push(n);
             degenerate.push(false);
         }
-        ShapeTerm { gradients, basis, normal, degenerate }
+        let weight_sqrt = vec![1.0; triangles.len()];
+        ShapeTerm { gradients, basis, normal, degenerate, weight_sqrt, min_stretch: 0.0 }
     }
 
     /// Weights every triangle's term by its source area over the mean area (see the module
@@ -104,6 +127,15 @@ impl ShapeTerm {
             let w = (a / mean).sqrt();
             g.iter_mut().for_each(|gj| *gj *= w);
         }
+        for (s, a) in self.weight_sqrt.iter_mut().zip(&areas) {
+            *s = (a / mean).sqrt();
+        }
+    }
+
+    /// Beyond the paper: the admissible T_t may not compress the fabric below `min` in any
+    /// direction (its singular values ≥ `min`, source units). See the module header.
+    pub fn set_min_stretch(&mut self, min: f64) {
+        self.min_stretch = if min > 0.0 { min } else { 0.0 };
     }
 
     /// G_t for the current positions.
@@ -124,6 +156,7 @@ impl ShapeTerm {
         // Column-major 2×2: A = [[u·Gu, u·Gv], [v·Gu, v·Gv]].
         let a = DMat2::from_cols(DVec2::new(u.dot(gu), v.dot(gu)), DVec2::new(u.dot(gv), v.dot(gv)));
         let a = nearest_orientation_preserving(a);
+        let a = if self.min_stretch > 0.0 { nearest_with_min_singular_value(a, self.min_stretch * self.weight_sqrt[t]) } else { a };
         // B A Bᵀ = Σ_ab A_ab e_a e_bᵀ.
         outer(u, u) * a.x_axis.x + outer(v, u) * a.x_axis.y + outer(u, v) * a.y_axis.x + outer(v, v) * a.y_axis.y
     }
@@ -157,6 +190,47 @@ pub fn nearest_orientation_preserving(a: DMat2) -> DMat2 {
     let (df, dg) = (f / cr, g / cr); // cr > cq ≥ 0 here
     // m·(C/Q + D/R), rows [[ce + df, −ch + dg], [ch + dg, ce − df]].
     DMat2::from_cols(DVec2::new(m * (ce + df), m * (ch + dg)), DVec2::new(m * (-ch + dg), m * (ce - df)))
+}
+
+/// The overall linear scale of `graded` against `source` (same triangles): √(Σ area / Σ
+/// source area); 1 when the source has no area.
+pub fn grading_scale(source: &[DVec3], graded: &[DVec3], triangles: &[[u32; 3]]) -> f64 {
+    let area = |p: &[DVec3]| -> f64 {
+        triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|v| p[v as usize]);
+                0.5 * (b - a).cross(c - a).length()
+            })
+            .sum()
+    };
+    let (s, g) = (area(source), area(graded));
+    if s > 0.0 && g.is_finite() { (g / s).sqrt() } else { 1.0 }
+}
+
+/// Nearest 2×2 matrix to `a` (det a ≥ 0) whose singular values are both at least `min`
+/// (Frobenius norm): with a = C + D (conformal part of scale Q, anticonformal of scale
+/// R ≤ Q), the singular values are Q + R and Q − R along fixed directions, so both are
+/// raised to `min` and C/Q, D/R kept. The zero matrix becomes `min` times the identity.
+pub fn nearest_with_min_singular_value(a: DMat2, min: f64) -> DMat2 {
+    let (p, r) = (a.x_axis.x, a.x_axis.y);
+    let (q, s) = (a.y_axis.x, a.y_axis.y);
+    let (e, f, g, h) = (0.5 * (p + s), 0.5 * (p - s), 0.5 * (q + r), 0.5 * (r - q));
+    let cq = (e * e + h * h).sqrt();
+    let cr = (f * f + g * g).sqrt();
+    let (s1, s2) = (cq + cr, (cq - cr).max(0.0));
+    if s2 >= min {
+        return a;
+    }
+    let (t1, t2) = (s1.max(min), min);
+    let (nq, nr) = (0.5 * (t1 + t2), 0.5 * (t1 - t2));
+    let (ce, ch) = if cq > 1e-300 { (e / cq, h / cq) } else { (1.0, 0.0) };
+    let (df, dg) = if cr > 1e-300 { (f / cr, g / cr) } else { (1.0, 0.0) };
+    // nq·C/Q + nr·D/R, rows [[nq ce + nr df, −nq ch + nr dg], [nq ch + nr dg, nq ce − nr df]].
+    DMat2::from_cols(
+        DVec2::new(nq * ce + nr * df, nq * ch + nr * dg),
+        DVec2::new(-nq * ch + nr * dg, nq * ce - nr * df),
+    )
 }
 
 #[cfg(test)]
@@ -214,5 +288,41 @@ mod tests {
             // The source itself still costs nothing.
             assert!(weighted.triangle_energy(t, tris[t], &src, &weighted.local_step(t, tris[t], &src)) < 1e-20);
         }
+    }
+
+    #[test]
+    fn the_stretch_floor_is_the_nearest_map_with_large_enough_singular_values() {
+        let svd = |m: DMat2| {
+            let (a, b, c, d) = (m.x_axis.x, m.y_axis.x, m.x_axis.y, m.y_axis.y);
+            let s = a * a + b * b + c * c + d * d;
+            let det = m.determinant();
+            let root = (s * s - 4.0 * det * det).max(0.0).sqrt();
+            (((s + root) / 2.0).sqrt(), ((s - root) / 2.0).max(0.0).sqrt())
+        };
+        let rotation = |angle: f64| DMat2::from_angle(angle);
+        let mut rng = crate::test_support::lcg(7);
+        for _ in 0..200 {
+            let (s1, s2) = (0.05 + 2.0 * rng(), 0.05 + 2.0 * rng());
+            let a = rotation(6.0 * rng()) * DMat2::from_diagonal(DVec2::new(s1, s2)) * rotation(6.0 * rng());
+            let min = 0.1 + rng();
+            let b = nearest_with_min_singular_value(a, min);
+            let (b1, b2) = svd(b);
+            assert!(b.determinant() >= 0.0 && b2 >= min - 1e-6, "singular values {b1} {b2} below {min}");
+            // (The test's closed-form singular values lose digits when the two are close.)
+            assert!((b1 - s1.max(s2).max(min)).abs() < 1e-6 && (b2 - s1.min(s2).max(min)).abs() < 1e-6);
+            // Nearest: no admissible map found by perturbation is closer.
+            let d = (b - a).to_cols_array().iter().map(|x| x * x).sum::<f64>();
+            for _ in 0..20 {
+                let c = b + DMat2::from_cols_array(&[rng() - 0.5, rng() - 0.5, rng() - 0.5, rng() - 0.5]) * 0.1;
+                let (_, c2) = svd(c);
+                if c.determinant() > 0.0 && c2 >= min + 1e-6 {
+                    assert!((c - a).to_cols_array().iter().map(|x| x * x).sum::<f64>() >= d - 1e-12);
+                }
+            }
+            if s1.min(s2) >= min {
+                assert!((b - a).abs_diff_eq(DMat2::ZERO, 1e-12));
+            }
+        }
+        assert!((nearest_with_min_singular_value(DMat2::ZERO, 0.5) - DMat2::from_diagonal(DVec2::splat(0.5))).abs_diff_eq(DMat2::ZERO, 1e-12));
     }
 }

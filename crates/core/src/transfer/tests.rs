@@ -99,6 +99,13 @@ fn energy_never_increases_within_a_constraint_set_with_both_solvers() {
         assert!(h.len() > 3);
         assert_monotone(h);
     }
+    // With a stretch floor high enough to hold most triangles (the local step is then the
+    // nearest map with large enough singular values) and without one (the paper).
+    for shape_min_stretch in [0.98, 0.0] {
+        let o = TransferOptions { shape_min_stretch, ..TransferOptions::default() };
+        let r = run(&curvy_params().character(), &[skirt()], &o);
+        assert_monotone(&r.layers[0].energy_history);
+    }
 }
 
 #[test]
