@@ -110,7 +110,7 @@ const parameters: Parameter[] = [
     tip:
       'How the collisions are resolved, top to bottom (§5.3). The paper: the batch above per step, each step optimised to convergence. ' +
       'Band by band: every colliding vertex within 0.5 cm below the highest per step, one iteration per step; 1.2–5× faster, ' +
-      'the same mean normal deviation over the shipped garments (4.78° against 4.79°; up to 0.17° more on some, 0.6° less on others).',
+      'about the same mean normal deviation over the shipped garments (4.45° against 4.43°; up to 0.15° more on some).',
   },
 ];
 

@@ -775,14 +775,13 @@ fn normal_deviation_is_below_the_baselines() {
 }
 
 /// Issue 4's bound: below half of proportional scaling on every pair. Ignored because it is
-/// not met: 36 of the 66 layer-pairs off the pregnant woman meet it (29 before the free
+/// not met: 43 of the 66 layer-pairs off the pregnant woman meet it (29 before the free
 /// direction and the smoothing of the relative-location frames, 35 before the area-weighted
-/// shape term), the method reaching 0.23–0.83 of proportional scaling (and 0.72–1.12 on the
-/// pregnant woman, whose garments
-/// proportional scaling already keeps within 1–6°); the table of
-/// `normal_deviation_is_below_the_baselines` lists every pair.
+/// shape term, 36 before the stretch floor), the method reaching 0.22–0.82 of proportional
+/// scaling (and 0.69–1.13 on the pregnant woman, whose garments proportional scaling already
+/// keeps within 1–6°); the table of `normal_deviation_is_below_the_baselines` lists every pair.
 #[test]
-#[ignore = "not met: 0.23–0.83 of proportional scaling (36 of 66 layer-pairs < 0.5), 0.72–1.12 on the pregnant woman; see issue 4"]
+#[ignore = "not met: 0.22–0.82 of proportional scaling (43 of 66 layer-pairs < 0.5), 0.69–1.13 on the pregnant woman; see issue 4"]
 fn normal_deviation_is_below_half_of_proportional_scaling() {
     let mut failures = Vec::new();
     for pair in shipped_pairs().iter().filter(|p| !p.is_identity()) {
