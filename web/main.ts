@@ -48,6 +48,7 @@ interface Loaded {
 interface Metrics {
   normal_deviation_deg: { mean: number };
   penetrating_vertices: number;
+  folded_edges: number;
 }
 type ReportGarment = Metrics & {
   name: string;
@@ -323,7 +324,7 @@ function showResult(output: TransferOutput): void {
     ...rows.map(([label, m, ours]) => {
       const row = document.createElement('tr');
       if (ours) row.className = 'ours';
-      row.append(cell(label), cell(m.normal_deviation_deg.mean.toFixed(2), true), cell(String(m.penetrating_vertices), true));
+      row.append(cell(label), cell(m.normal_deviation_deg.mean.toFixed(2), true), cell(String(m.penetrating_vertices), true), cell(String(m.folded_edges), true));
       return row;
     }),
   );

@@ -9,7 +9,7 @@ import { manifest } from '../support/wasm';
 
 type Report = {
   options: { solver: string; tight_threshold_cm: number | string; collision_batch: number };
-  garments: { name: string; penetrating_vertices: number; tight_triangles: number; tight_vertices: number[]; collision_vertices: number[]; collision_steps: number; iterations: number }[];
+  garments: { name: string; penetrating_vertices: number; folded_edges: number; normal_deviation_deg: { mean: number }; baselines: Record<string, unknown>; tight_triangles: number; tight_vertices: number[]; collision_vertices: number[]; collision_steps: number; iterations: number }[];
 };
 
 const enabled = (page: Page, testId: string) =>
@@ -215,6 +215,12 @@ describe('the app: parameters, views, comparison, patterns', () => {
     expect(texts[0]).toMatch(/Proportional scaling.*\d+\.\d° normal dev.*inside/);
     expect(texts[1]).toMatch(/Skinning.*\d+\.\d° normal dev/);
     expect(texts[2]).toMatch(/Regrade.*0 inside/);
+    // The metrics table: a row per method, its columns the report's numbers (folds included).
+    const report = await downloadedReport(page);
+    const rows = await page.locator('[data-testid="metrics"] tbody tr').evaluateAll((trs) => trs.map((tr) => Array.from(tr.children, (td) => td.textContent ?? '')));
+    expect(rows[0]).toEqual([`${garment} · Regrade`, report.garments[0].normal_deviation_deg.mean.toFixed(2), String(report.garments[0].penetrating_vertices), String(report.garments[0].folded_edges)]);
+    expect(rows.length).toBe(1 + Object.keys(report.garments[0].baselines).length);
+    expect(rows.every((r) => r.length === 4 && /^\d+$/.test(r[3]))).toBe(true);
     const xs = await captions.evaluateAll((elements) => elements.map((e) => e.getBoundingClientRect().left));
     expect(xs[0]).toBeLessThan(xs[1]);
     expect(xs[1]).toBeLessThan(xs[2]);
