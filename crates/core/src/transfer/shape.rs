@@ -61,8 +61,8 @@ pub struct ShapeTerm {
     pub degenerate: Vec<bool>,
     /// Each triangle's gradient scale √w_t (1 without area weights).
     pub weight_sqrt: Vec<f64>,
-    /// The smallest singular value an admissible T_t may have, in source units (0: none; see
-    /// [`ShapeTerm::set_min_stretch`]).
+    /// The smallest singular value an admissible T_t may have: a stretch ratio against the
+    /// source, before the area weights (0: none; see [`ShapeTerm::set_min_stretch`]).
     pub min_stretch: f64,
 }
 
@@ -133,7 +133,8 @@ impl ShapeTerm {
     }
 
     /// Beyond the paper: the admissible T_t may not compress the fabric below `min` in any
-    /// direction (its singular values ≥ `min`, source units). See the module header.
+    /// direction (its singular values ≥ `min`, a stretch ratio against the source). See the
+    /// module header.
     pub fn set_min_stretch(&mut self, min: f64) {
         self.min_stretch = if min > 0.0 { min } else { 0.0 };
     }
