@@ -5,5 +5,5 @@ mod topology;
 mod trimesh;
 
 pub use measure::{triangle_area, Aabb, MeshSummary};
-pub use topology::{topology, triangle_normals_and_areas, weld, TopologyInfo, Welded};
+pub use topology::{topology, triangle_normals_and_areas, triangles_by_edge, weld, TopologyInfo, Welded};
 pub use trimesh::TriMesh;

@@ -196,6 +196,18 @@ pub fn topology(mesh: &TriMesh) -> TopologyInfo {
     TopologyInfo { edges, boundary, boundary_loops, non_manifold_edges, vertex_triangles }
 }
 
+/// The triangles on each undirected edge (`a < b`), in triangle order.
+pub fn triangles_by_edge(triangles: &[[u32; 3]]) -> HashMap<[u32; 2], Vec<usize>> {
+    let mut by_edge: HashMap<[u32; 2], Vec<usize>> = HashMap::with_capacity(triangles.len() * 2);
+    for (i, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            by_edge.entry([a.min(b), a.max(b)]).or_default().push(i);
+        }
+    }
+    by_edge
+}
+
 /// Unit normal (right-handed winding) and area of each triangle, in f64.
 pub fn triangle_normals_and_areas(positions: &[DVec3], triangles: &[[u32; 3]]) -> (Vec<DVec3>, Vec<f64>) {
     triangles

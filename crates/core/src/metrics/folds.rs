@@ -5,38 +5,27 @@
 //! and the pattern stretch does not see at all (a fold is an isometry), but a render shows as
 //! a crumple.
 
-use std::collections::HashMap;
-
 use glam::Vec3;
 
+use crate::mesh::{triangle_normals_and_areas, triangles_by_edge};
+
 /// Two triangles' normals further apart than this (cos 90°) on the result …
-const FOLDED_COS: f32 = 0.0;
+const FOLDED_COS: f64 = 0.0;
 /// … and closer than this (cos 30°) on the source.
-const FLAT_COS: f32 = 0.866_025_4;
+const FLAT_COS: f64 = 0.866_025_403_784_438_6;
 
 /// Interior edges (shared by exactly two triangles) folded in `result` but not in `source`
 /// (same triangles, welded); degenerate triangles are skipped.
 pub fn folded_edges(source: &[Vec3], result: &[Vec3], triangles: &[[u32; 3]]) -> usize {
-    let normal = |p: &[Vec3], t: &[u32; 3]| {
-        let [a, b, c] = t.map(|v| p[v as usize]);
-        (b - a).cross(c - a).try_normalize()
-    };
-    let mut by_edge: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
-    for (i, t) in triangles.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            by_edge.entry([a.min(b), a.max(b)]).or_default().push(i);
-        }
-    }
-    by_edge
+    let normals = |p: &[Vec3]| triangle_normals_and_areas(&p.iter().map(|q| q.as_dvec3()).collect::<Vec<_>>(), triangles).0;
+    let (source, result) = (normals(source), normals(result));
+    triangles_by_edge(triangles)
         .values()
         .filter(|ts| ts.len() == 2)
         .filter(|ts| {
-            let (s, r) = (&triangles[ts[0]], &triangles[ts[1]]);
-            match (normal(source, s), normal(source, r), normal(result, s), normal(result, r)) {
-                (Some(s0), Some(s1), Some(r0), Some(r1)) => s0.dot(s1) > FLAT_COS && r0.dot(r1) < FOLDED_COS,
-                _ => false,
-            }
+            let (s, r) = ((source[ts[0]], source[ts[1]]), (result[ts[0]], result[ts[1]]));
+            let degenerate = [s.0, s.1, r.0, r.1].iter().any(|n| *n == glam::DVec3::ZERO);
+            !degenerate && s.0.dot(s.1) > FLAT_COS && r.0.dot(r.1) < FOLDED_COS
         })
         .count()
 }

@@ -141,14 +141,8 @@ pub fn smooth_tight_targets(
 /// The connected pieces of the tight set: triangles flagged in `tight` joined through shared
 /// edges, each as (its triangles, its area in the units of `positions`²).
 pub fn tight_islands(triangles: &[[u32; 3]], positions: &[DVec3], tight: &[bool]) -> Vec<(Vec<usize>, f64)> {
-    use std::collections::HashMap;
-    let mut by_edge: HashMap<[u32; 2], Vec<usize>> = HashMap::new();
-    for (t, tri) in triangles.iter().enumerate().filter(|(t, _)| tight[*t]) {
-        for k in 0..3 {
-            let (a, b) = (tri[k], tri[(k + 1) % 3]);
-            by_edge.entry([a.min(b), a.max(b)]).or_default().push(t);
-        }
-    }
+    let by_edge = crate::mesh::triangles_by_edge(triangles);
+    let (_, areas) = crate::mesh::triangle_normals_and_areas(positions, triangles);
     let mut seen = vec![false; triangles.len()];
     let mut islands = Vec::new();
     for start in 0..triangles.len() {
@@ -164,20 +158,14 @@ pub fn tight_islands(triangles: &[[u32; 3]], positions: &[DVec3], tight: &[bool]
             for k in 0..3 {
                 let (a, b) = (tri[k], tri[(k + 1) % 3]);
                 for &u in &by_edge[&[a.min(b), a.max(b)]] {
-                    if !seen[u] {
+                    if tight[u] && !seen[u] {
                         seen[u] = true;
                         stack.push(u);
                     }
                 }
             }
         }
-        let area = members
-            .iter()
-            .map(|&t| {
-                let [a, b, c] = triangles[t].map(|v| positions[v as usize]);
-                0.5 * (b - a).cross(c - a).length()
-            })
-            .sum();
+        let area = members.iter().map(|&t| areas[t]).sum();
         islands.push((members, area));
     }
     islands

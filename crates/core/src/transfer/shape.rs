@@ -112,23 +112,14 @@ impl ShapeTerm {
     /// Weights every triangle's term by its source area over the mean area (see the module
     /// header): scales its gradients by √(A_t / mean A).
     pub fn weight_by_area(&mut self, source: &[DVec3], triangles: &[[u32; 3]]) {
-        let areas: Vec<f64> = triangles
-            .iter()
-            .map(|t| {
-                let [a, b, c] = t.map(|v| source[v as usize]);
-                0.5 * (b - a).cross(c - a).length()
-            })
-            .collect();
+        let (_, areas) = crate::mesh::triangle_normals_and_areas(source, triangles);
         let mean = areas.iter().sum::<f64>() / areas.len().max(1) as f64;
         if !(mean > 0.0) {
             return;
         }
-        for (g, a) in self.gradients.iter_mut().zip(&areas) {
-            let w = (a / mean).sqrt();
-            g.iter_mut().for_each(|gj| *gj *= w);
-        }
-        for (s, a) in self.weight_sqrt.iter_mut().zip(&areas) {
+        for ((g, s), a) in self.gradients.iter_mut().zip(&mut self.weight_sqrt).zip(&areas) {
             *s = (a / mean).sqrt();
+            g.iter_mut().for_each(|gj| *gj *= *s);
         }
     }
 
@@ -196,15 +187,7 @@ pub fn nearest_orientation_preserving(a: DMat2) -> DMat2 {
 /// The overall linear scale of `graded` against `source` (same triangles): √(Σ area / Σ
 /// source area); 1 when the source has no area.
 pub fn grading_scale(source: &[DVec3], graded: &[DVec3], triangles: &[[u32; 3]]) -> f64 {
-    let area = |p: &[DVec3]| -> f64 {
-        triangles
-            .iter()
-            .map(|t| {
-                let [a, b, c] = t.map(|v| p[v as usize]);
-                0.5 * (b - a).cross(c - a).length()
-            })
-            .sum()
-    };
+    let area = |p: &[DVec3]| crate::mesh::triangle_normals_and_areas(p, triangles).1.iter().sum::<f64>();
     let (s, g) = (area(source), area(graded));
     if s > 0.0 && g.is_finite() { (g / s).sqrt() } else { 1.0 }
 }
