@@ -821,3 +821,126 @@ fn tight_regions_keep_their_fit() {
     eprintln!("largest mean fit error of an innermost layer: {worst:.2} mm");
     assert_none("fit", failures);
 }
+
+// --- The golden snapshot: every pair's outputs as the transfer produced them at 7c96b61.
+//
+// `tests/golden/shipped-pairs.json` holds, per pair, FNV-1a hashes of the graded GLB, the SVG
+// and the report's figures (the report as canonical JSON without its timings and options),
+// with a few headline figures a reader can compare by eye. A change of results must show
+// here: regenerate with `REGRADE_UPDATE_GOLDEN=1 cargo test -p regrade-job --test
+// shipped_pairs golden` and commit the new file with the change that caused it.
+//
+// The hashes are of floating-point output, which the sparse solver's SIMD kernels can change
+// between processors: they are compared only on a processor with the same vector features as
+// the one that wrote the file (`simd`); elsewhere the headline figures are compared within a
+// tolerance and the test says so.
+
+fn fnv1a64(bytes: &[u8]) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        hash ^= u64::from(b);
+        hash = hash.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{hash:016x}")
+}
+
+/// The report's figures: everything but timings and the options echo, as canonical JSON
+/// (object keys sorted: serde_json's map is ordered by key).
+fn report_figures(report: &Value) -> Value {
+    fn strip(value: &Value) -> Value {
+        match value {
+            Value::Object(map) => Value::Object(
+                map.iter().filter(|(k, _)| !matches!(k.as_str(), "timings_ms" | "options" | "solver")).map(|(k, v)| (k.clone(), strip(v))).collect(),
+            ),
+            Value::Array(items) => Value::Array(items.iter().map(strip).collect()),
+            other => other.clone(),
+        }
+    }
+    strip(report)
+}
+
+fn simd_features() -> String {
+    let mut features = Vec::new();
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx512f") {
+            features.push("avx512f");
+        }
+        if std::is_x86_feature_detected!("avx2") {
+            features.push("avx2");
+        }
+        if std::is_x86_feature_detected!("fma") {
+            features.push("fma");
+        }
+    }
+    format!("{}:{}", std::env::consts::ARCH, features.join("+"))
+}
+
+fn golden_entry(pair: &Pair) -> Value {
+    let output = pair.output();
+    let garments = garments_of(&output.report);
+    let each = |f: &dyn Fn(&Value) -> Value| Value::Array(garments.iter().map(f).collect());
+    serde_json::json!({
+        "pair": pair.name(),
+        "glb": fnv1a64(&output.glb),
+        "svg": fnv1a64(output.svg.as_bytes()),
+        "report": fnv1a64(report_figures(&output.report).to_string().as_bytes()),
+        "normal_deviation_deg_mean": each(&|g| g["normal_deviation_deg"]["mean"].clone()),
+        "penetrating_vertices": each(&|g| g["penetrating_vertices"].clone()),
+        "iterations": each(&|g| g["iterations"].clone()),
+        "collision_steps": each(&|g| g["collision_steps"].clone()),
+        "folded_edges": each(&|g| g["folded_edges"].clone()),
+    })
+}
+
+#[test]
+fn golden_snapshot_of_every_shipped_pair() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/shipped-pairs.json");
+    let entries: Vec<Value> = shipped_pairs().iter().map(golden_entry).collect();
+    let simd = simd_features();
+    if std::env::var_os("REGRADE_UPDATE_GOLDEN").is_some() {
+        let file = serde_json::json!({ "simd": simd, "pairs": entries });
+        std::fs::create_dir_all(path.parent().expect("a folder")).expect("golden folder");
+        std::fs::write(&path, serde_json::to_string_pretty(&file).expect("json") + "\n").expect("golden file written");
+        eprintln!("golden snapshot written to {}", path.display());
+        return;
+    }
+    let golden: Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("the golden file")).expect("golden JSON");
+    let same_processor = golden["simd"].as_str() == Some(simd.as_str());
+    if !same_processor {
+        eprintln!("golden snapshot: written on {} but this is {simd}; comparing headline figures only", golden["simd"]);
+    }
+    let expected: BTreeMap<String, &Value> =
+        golden["pairs"].as_array().expect("pairs").iter().map(|e| (e["pair"].as_str().expect("pair name").to_owned(), e)).collect();
+    let mut failures = Vec::new();
+    if expected.len() != entries.len() {
+        failures.push(format!("{} pairs in the golden file, {} run", expected.len(), entries.len()));
+    }
+    for entry in &entries {
+        let name = entry["pair"].as_str().expect("pair name");
+        let Some(want) = expected.get(name) else {
+            failures.push(format!("{name}: not in the golden file"));
+            continue;
+        };
+        for key in ["normal_deviation_deg_mean", "penetrating_vertices", "iterations", "collision_steps", "folded_edges"] {
+            let (got, wanted) = (entry[key].as_array().expect("figures"), want[key].as_array().expect("figures"));
+            let close = got.len() == wanted.len()
+                && got.iter().zip(wanted).all(|(g, w)| match (g.as_f64(), w.as_f64()) {
+                    (Some(g), Some(w)) if same_processor => g == w,
+                    (Some(g), Some(w)) => (g - w).abs() <= 1e-6 * w.abs().max(1.0) || key != "normal_deviation_deg_mean" && (g - w).abs() <= 2.0,
+                    _ => g == w,
+                });
+            if !close {
+                failures.push(format!("{name}: {key} {} (golden {})", entry[key], want[key]));
+            }
+        }
+        if same_processor {
+            for key in ["glb", "svg", "report"] {
+                if entry[key] != want[key] {
+                    failures.push(format!("{name}: the {key} differs (hash {} against golden {})", entry[key], want[key]));
+                }
+            }
+        }
+    }
+    assert_none("golden snapshot (REGRADE_UPDATE_GOLDEN=1 rewrites it)", failures);
+}
