@@ -56,10 +56,7 @@ fn check(condition: bool, message: impl FnOnce() -> String) -> Result<(), AssetE
 
 /// Signed volume of a triangle mesh (divergence theorem).
 fn signed_volume(positions: &[glam::DVec3], triangles: &[[u32; 3]]) -> f64 {
-    triangles.iter().map(|t| {
-        let [a, b, c] = t.map(|i| positions[i as usize]);
-        a.dot(b.cross(c)) / 6.0
-    }).sum()
+    regrade_core::mesh::signed_volume(triangles.iter().map(|t| t.map(|i| positions[i as usize])))
 }
 
 /// Whether a helper's triangles face the same way as the body under it: the sum over the

@@ -5,15 +5,7 @@ use glam::DVec3;
 
 /// Unit normals; a vertex with no area around it gets +Y.
 pub fn vertex_normals(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<DVec3> {
-    let mut sums = vec![DVec3::ZERO; positions.len()];
-    for t in triangles {
-        let [a, b, c] = t.map(|i| positions[i as usize]);
-        let n = (b - a).cross(c - a);
-        for &i in t {
-            sums[i as usize] += n;
-        }
-    }
-    sums.into_iter().map(|n| n.try_normalize().unwrap_or(DVec3::Y)).collect()
+    regrade_core::mesh::vertex_normals(positions, triangles, DVec3::Y)
 }
 
 #[cfg(test)]

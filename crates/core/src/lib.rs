@@ -16,14 +16,19 @@
 //! - [`correspondence`]: source ↔ target points (identity for shared topology).
 //! - [`transfer`]: §4.1 reference points → §4.2 proportional scaling → §5.1–5.2 local/global
 //!   optimisation → §5.3 collisions → §5.4 layers.
-//! - [`metrics`]: normal deviation, penetrations, relative location, fit.
+//! - [`linalg`]: the sparse SPD solvers of the global step (Cholesky with low-rank updates,
+//!   conjugate gradients).
+//! - [`patterns`]: §5.5 graded 2D patterns (flattening, alignment, L² stretch, seams).
+//! - [`metrics`]: normal deviation, penetrations, relative location, fit, sharp folds.
 //! - [`baselines`]: proportional scaling alone, skinning-like binding, axis-aligned scaling.
+//! - [`options`]: the schema of every option a job can set.
 
 pub mod baselines;
 pub mod character;
 pub mod correspondence;
 pub mod linalg;
 pub mod mesh;
+pub mod options;
 pub mod patterns;
 pub mod metrics;
 pub mod skeleton;

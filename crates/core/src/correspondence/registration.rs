@@ -17,10 +17,9 @@
 //! 3. Every image is projected onto the target surface.
 //!
 //! The smoothing keeps the arrangement of the skeleton start, so a point keeps its place
-//! relative to the bones, while the attraction removes the radial misfit. On the shipped
-//! same-topology pairs it agrees with the barycentric identity about as well as rays from
-//! the bones on average, without their hits on the wrong limb (max 4.6–12 cm against
-//! 10–57 cm; `crates/job/tests/correspondence_agreement.rs` has the numbers).
+//! relative to the bones, while the attraction removes the radial misfit; unlike plain rays
+//! from the bones it does not hit the wrong limb. Its agreement with the barycentric identity
+//! on same-topology pairs is checked by `crates/job/tests/correspondence_agreement.rs`.
 //!
 //! Notation: x source vertex, p̂_v its image, T_i bone transform, h/â/L bone head,
 //! direction, length (s source, t target).
@@ -61,15 +60,7 @@ fn carry(x: DVec3, source: &Bone, target: &Bone) -> DVec3 {
 }
 
 fn vertex_normals(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<DVec3> {
-    let mut n = vec![DVec3::ZERO; positions.len()];
-    for t in triangles {
-        let [a, b, c] = t.map(|i| positions[i as usize]);
-        let face = (b - a).cross(c - a);
-        for &i in t {
-            n[i as usize] += face;
-        }
-    }
-    n.into_iter().map(|v| v.normalize_or_zero()).collect()
+    crate::mesh::vertex_normals(positions, triangles, DVec3::ZERO)
 }
 
 /// The image of every source body vertex on the target body (`target`'s surface). Source

@@ -7,14 +7,10 @@
 //! registered corners, projected onto the target body. Points on inner garment layers
 //! (triangles from `source_body_triangles` on) map by identity onto the transferred layers.
 //!
-//! ALGORITHM.md first proposed rays: rotate unit(p_m − p_b) into the target bone frame and
-//! take the first exit through skin belonging to the bone. On the shipped same-topology
-//! pairs those rays disagreed with the barycentric identity by 5–34 mm on average, with
-//! hits on the wrong limb 10–57 cm away; the registration, which follows the same rays
-//! locally and smooths them over the body, by 4–25 mm with every point within 12 cm, and
-//! the a-line skirt onto the man kept its normals better (3.9° against 5.2° mean
-//! deviation, 0 inside). Its agreement is checked by
-//! `crates/job/tests/correspondence_agreement.rs`.
+//! ALGORITHM.md describes rays: rotate unit(p_m − p_b) into the target bone frame and take
+//! the first exit through skin belonging to the bone. The registration follows those rays
+//! locally and smooths them over the body, so no point lands on the wrong limb. Its
+//! agreement with the identity is checked by `crates/job/tests/correspondence_agreement.rs`.
 //!
 //! Notation: p_b, p_m source bone and skin points; p̂_b, p̂_m their images.
 

@@ -52,20 +52,42 @@ pub struct MeshSummary {
     pub bounds: Aabb,
 }
 
+/// Signed volume enclosed by triangles given by their corners: Σ a · (b × c) / 6
+/// (divergence theorem); positive when they wind outward.
+pub fn signed_volume(corners: impl IntoIterator<Item = [DVec3; 3]>) -> f64 {
+    corners.into_iter().map(|[a, b, c]| a.dot(b.cross(c)) / 6.0).sum()
+}
+
+/// Area-weighted normal sums: for each of `group_count` groups (vertices, or the welded
+/// groups of a split mesh, `group` of a vertex) the sum of the unnormalised normals
+/// (b − a) × (c − a) of the triangles at its vertices, so each triangle counts by its area.
+pub fn normal_sums(positions: &[DVec3], triangles: &[[u32; 3]], group_count: usize, group: impl Fn(u32) -> usize) -> Vec<DVec3> {
+    let mut sums = vec![DVec3::ZERO; group_count];
+    for t in triangles {
+        let [a, b, c] = t.map(|i| positions[i as usize]);
+        let n = (b - a).cross(c - a);
+        for &i in t {
+            sums[group(i)] += n;
+        }
+    }
+    sums
+}
+
+/// Smooth unit vertex normals (area-weighted, [`normal_sums`]); `fallback` where a vertex has
+/// no area around it.
+pub fn vertex_normals(positions: &[DVec3], triangles: &[[u32; 3]], fallback: DVec3) -> Vec<DVec3> {
+    normal_sums(positions, triangles, positions.len(), |i| i as usize).into_iter().map(|n| n.normalize_or(fallback)).collect()
+}
+
 impl TriMesh {
     /// Total surface area, m².
     pub fn area(&self) -> f64 {
         (0..self.triangle_count()).map(|t| triangle_area(self.corners(t))).sum()
     }
 
-    /// Signed volume enclosed by the mesh, m³: Σ (a · (b × c)) / 6 over its triangles.
+    /// Signed volume enclosed by the mesh, m³ ([`signed_volume`]).
     pub fn signed_volume(&self) -> f64 {
-        (0..self.triangle_count())
-            .map(|t| {
-                let [a, b, c] = self.corners(t).map(|p| p.as_dvec3());
-                a.dot(b.cross(c)) / 6.0
-            })
-            .sum()
+        signed_volume((0..self.triangle_count()).map(|t| self.corners(t).map(|p| p.as_dvec3())))
     }
 
     pub fn bounds(&self) -> Aabb {

@@ -4,6 +4,6 @@ mod measure;
 mod topology;
 mod trimesh;
 
-pub use measure::{triangle_area, Aabb, MeshSummary};
+pub use measure::{normal_sums, signed_volume, triangle_area, vertex_normals, Aabb, MeshSummary};
 pub use topology::{topology, triangle_normals_and_areas, triangles_by_edge, weld, TopologyInfo, Welded};
 pub use trimesh::TriMesh;

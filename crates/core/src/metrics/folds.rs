@@ -3,7 +3,7 @@
 //! source garment. A fold that sharp is a crease at the scale of one triangle (the fabric
 //! doubling back on itself), which the normal deviation hardly sees (a few small triangles)
 //! and the pattern stretch does not see at all (a fold is an isometry), but a render shows as
-//! a crumple.
+//! a crumple (docs/decisions/0009-stretch-floor-in-the-shape-term.md).
 
 use glam::Vec3;
 

@@ -26,10 +26,8 @@ pub struct ArapOptions {
     pub max_iterations: usize,
     /// Stop when the energy decreases by less than this fraction in one iteration.
     pub relative_tolerance: f64,
-    /// Weight of the held edges' length term, relative to one triangle's stiffness. 1500:
-    /// on the shipped pairs 1000 left one seam at 1.05 mm (A-line skirt → pregnant woman),
-    /// 3000 and 10 000 sew everywhere but raised the panels above L2 1.003 from 23 to 30 and
-    /// 47 (crumpled panels up to 3.4); 1500 sews everywhere with 23.
+    /// Weight of the held edges' length term, relative to one triangle's stiffness
+    /// (docs/decisions/0017-patterns-graded-relative-to-the-source.md).
     pub held_edge_weight: f64,
 }
 

@@ -2,7 +2,9 @@
 //! flatten every panel (LSCM or the source pattern as the start, then ARAP; then, where the
 //! panel's L² stretch is above `stretch_limit`, the least-stretch refinement, holding every
 //! boundary edge and, if that is not enough, runs of the boundary), align it rigidly to its
-//! source panel and measure stretch, size change and seam agreement.
+//! source panel and measure stretch, size change and seam agreement. Panels are graded
+//! relative to the source pattern by default
+//! (docs/decisions/0017-patterns-graded-relative-to-the-source.md).
 
 use std::collections::BTreeMap;
 
@@ -43,6 +45,7 @@ pub enum PatternRest {
     Garment,
 }
 
+/// Options of the pattern grading (§5.5).
 #[derive(Clone, Copy, Debug)]
 pub struct GradeOptions {
     pub start: PatternStart,
@@ -54,7 +57,8 @@ pub struct GradeOptions {
     /// folds less or stretches less. The default is the paper's 1.003: below it
     /// the pattern keeps the source pattern's own shape (its ease: the identity transfer
     /// gives the source patterns back), above it stretch wins. `f64::INFINITY` turns the
-    /// refinement off, `1.0` runs it on every panel.
+    /// refinement off, `1.0` runs it on every panel
+    /// (docs/decisions/0018-least-stretch-refinement-above-l2-1-003.md).
     pub stretch_limit: f64,
     pub least_stretch: LeastStretchOptions,
     /// Where holding every boundary edge at its length leaves a panel above `stretch_limit`,
@@ -63,9 +67,8 @@ pub struct GradeOptions {
     /// stopping at the first under the limit. The two sides of a seam then still have the
     /// same length at every run's end, while the stretch spreads along the rim: between the
     /// ends they may differ by a few mm ([`super::seams::Seam::drift`]; notches go where they
-    /// meet). 0 holds every edge only. Measured on the 64 shipped pairs (BENCHMARKS.md,
-    /// session 9): 8 → 3 panels above 1.003, seam drift at most 10.4 mm (layered overskirt →
-    /// pregnant woman, 200 mm runs), 0.76 mm with edges only.
+    /// meet). 0 holds every edge only
+    /// (docs/decisions/0019-held-boundary-runs-200-mm-seam-drift-and-notches.md).
     pub held_run_length: f64,
 }
 
@@ -205,8 +208,8 @@ pub fn grade_patterns_from_source(
         let held = std::mem::take(&mut boundaries[index]);
         // Relative to the source: each triangle's rest shape is its source pattern triangle
         // under the garment's strain, and each boundary edge keeps the ratio of its source
-        // pattern length to its source 3D length (1 within 0.03 % on sewable source
-        // patterns, so the two sides of a seam still get the same length).
+        // pattern length to its source 3D length (close to 1 on sewable source patterns, so
+        // the two sides of a seam still get the same length).
         // Only where the source texture coordinates are a sewing pattern of the source panel
         // (true scale within 10 %, normalised L2 ≤ 1.05, none flipped): a texture atlas in
         // [0, 1] from another tool would otherwise set the scale of the graded pattern.
@@ -261,43 +264,7 @@ pub fn grade_patterns_from_source(
             }
             _ => refine(&flatten_lscm(&p3, &panel.triangles, index)?)?,
         };
-        let mut uv = refined.uv;
-        let mut least_stretch_iterations = None;
-        let mut held_run = None;
-        let arap_stretch = l2_stretch(&uv, &p3, &panel.triangles);
-        if options.stretch_limit.is_finite() && (!(arap_stretch.l2_normalised <= options.stretch_limit) || arap_stretch.flipped > 0) {
-            // Every boundary edge held first; where that stays above the limit, runs of a
-            // quarter, a half and all of `held_run_length` (each refinement starting from the
-            // last). Kept when it stretches less, or unfolds what ARAP left folded (a flipped
-            // triangle is left out of the L² sum, so it is compared first).
-            let mut best = (arap_stretch.flipped, arap_stretch.l2_normalised);
-            let mut start = uv.clone();
-            let ladder = [0.0, 0.25, 0.5, 1.0].map(|f| f * options.held_run_length);
-            let mut ran = 0;
-            for (step, &run_length) in ladder.iter().enumerate() {
-                if step > 0 && !(run_length > ladder[step - 1]) {
-                    continue;
-                }
-                // Freer runs stop once under the limit (a margin of 0.0001 below it), so the
-                // two sides of a seam drift apart between the runs' ends only as far as needed.
-                let least_options = LeastStretchOptions { stop_at_stretch: if step > 0 { options.stretch_limit - 1e-4 } else { 0.0 }, ..options.least_stretch };
-                let Some(least) = refine_least_stretch(&p3, &panel.triangles, &start, &held_runs(run_length), &least_options, index)? else {
-                    break;
-                };
-                ran += least.iterations;
-                let stretch = l2_stretch(&least.uv, &p3, &panel.triangles);
-                if (stretch.flipped, stretch.l2_normalised) < best {
-                    best = (stretch.flipped, stretch.l2_normalised);
-                    uv = least.uv.clone();
-                    least_stretch_iterations = Some(ran);
-                    held_run = Some(run_length);
-                }
-                if stretch.flipped == 0 && stretch.l2_normalised <= options.stretch_limit {
-                    break;
-                }
-                start = least.uv;
-            }
-        }
+        let (mut uv, least_stretch_iterations, held_run) = refine_above_stretch_limit(&p3, &panel.triangles, refined.uv, &held_runs, options, index)?;
         let (mut source_area, mut source_perimeter) = (None, None);
         if let Some(source) = &source {
             let motion = align_rigid(&uv, source, None);
@@ -331,4 +298,56 @@ pub fn grade_patterns_from_source(
     let uv64: Vec<DVec2> = uv_all.iter().map(|p| p.as_dvec2()).collect();
     let seams = seam_lengths(triangles, &panel_of_vertex, weld, &uv64);
     Ok(GradedPatterns { panels: graded, seams, uv: uv_all })
+}
+
+/// Runs of held boundary edges for a run length: each run's edges and its target length.
+type HeldRuns<'a> = dyn Fn(f64) -> Vec<(Vec<[u32; 2]>, f64)> + 'a;
+
+/// The least-stretch refinement of a panel whose ARAP pattern `uv` is above
+/// `options.stretch_limit` or folds: every boundary edge held first; where that stays above
+/// the limit, runs of a quarter, a half and all of `held_run_length` (each refinement starting
+/// from the last). A refinement is kept when it stretches less, or unfolds what ARAP left
+/// folded (a flipped triangle is left out of the L² sum, so it is compared first). Returns
+/// the pattern, and the iterations and held run length of the refinement kept.
+fn refine_above_stretch_limit(
+    p3: &[DVec3],
+    triangles: &[[u32; 3]],
+    mut uv: Vec<DVec2>,
+    held_runs: &HeldRuns<'_>,
+    options: &GradeOptions,
+    index: usize,
+) -> Result<(Vec<DVec2>, Option<usize>, Option<f64>), PatternError> {
+    let (mut least_stretch_iterations, mut held_run) = (None, None);
+    let arap_stretch = l2_stretch(&uv, p3, triangles);
+    if !options.stretch_limit.is_finite() || (arap_stretch.l2_normalised <= options.stretch_limit && arap_stretch.flipped == 0) {
+        return Ok((uv, None, None));
+    }
+    let mut best = (arap_stretch.flipped, arap_stretch.l2_normalised);
+    let mut start = uv.clone();
+    let ladder = [0.0, 0.25, 0.5, 1.0].map(|f| f * options.held_run_length);
+    let mut ran = 0;
+    for (step, &run_length) in ladder.iter().enumerate() {
+        if step > 0 && !(run_length > ladder[step - 1]) {
+            continue;
+        }
+        // Freer runs stop once under the limit (a margin of 0.0001 below it), so the two sides
+        // of a seam drift apart between the runs' ends only as far as needed.
+        let least_options = LeastStretchOptions { stop_at_stretch: if step > 0 { options.stretch_limit - 1e-4 } else { 0.0 }, ..options.least_stretch };
+        let Some(least) = refine_least_stretch(p3, triangles, &start, &held_runs(run_length), &least_options, index)? else {
+            break;
+        };
+        ran += least.iterations;
+        let stretch = l2_stretch(&least.uv, p3, triangles);
+        if (stretch.flipped, stretch.l2_normalised) < best {
+            best = (stretch.flipped, stretch.l2_normalised);
+            uv = least.uv.clone();
+            least_stretch_iterations = Some(ran);
+            held_run = Some(run_length);
+        }
+        if stretch.flipped == 0 && stretch.l2_normalised <= options.stretch_limit {
+            break;
+        }
+        start = least.uv;
+    }
+    Ok((uv, least_stretch_iterations, held_run))
 }

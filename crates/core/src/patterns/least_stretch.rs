@@ -1,7 +1,7 @@
 //! Least-L²-stretch flattening: Sander, Snyder, Gortler, Hoppe (2001) minimise the stretch
 //! metric they define; the paper (§5.5) reports it for its patterns (1.0002–1.003). ARAP
-//! (arap.rs) minimises a neighbouring energy and stops short of the metric's own minimum:
-//! on the shipped t-shirt's sleeves on the man ARAP leaves 1.0033 where this reaches 1.0018.
+//! (arap.rs) minimises a neighbouring energy and stops short of the metric's own minimum
+//! (docs/decisions/0018-least-stretch-refinement-above-l2-1-003.md).
 //!
 //! Minimises, over the 2D points u of a panel (a folded start is [`untangle`]d first),
 //!
@@ -10,10 +10,9 @@
 //! with L²_n the normalised L² stretch of `stretch.rs`, w = `held_edge_weight` and κ =
 //! `area_weight`; each held run R is a chain of boundary edges (a single edge, or a piece of
 //! the rim: `seams::boundary_runs`) held at length ℓ_R. L²_n is scale-invariant, so the held
-//! runs H and their lengths set the scale and keep the seams sewable; and, left alone, it trades stretch for area: with
-//! its rim held, the dress's 288-triangle side panel on the girl grew 2.8 % in area to reach
-//! 1.00302. The last term keeps the pattern's area ratio r₀ of the start (the source's ease,
-//! carried by the ARAP pattern): that panel then stays within 0.05 % of its area at 1.0032.
+//! runs H and their lengths set the scale and keep the seams sewable; and, left alone, it
+//! trades stretch for area, so the last term keeps the pattern's area ratio r₀ of the start
+//! (the source's ease, carried by the ARAP pattern).
 //!
 //! Per triangle, with D = 2A₂ the signed double pattern area and
 //! a = Σ_k t_k (p_{k+2} − p_{k+1}), c = Σ_k s_k (p_{k+1} − p_{k+2}) (so S_s = a/D, S_t = c/D),
@@ -23,8 +22,7 @@
 //! Optimiser: L-BFGS (Nocedal & Wright, Alg. 7.4) whose initial inverse Hessian is the
 //! panel's Dirichlet matrix K (K_jk = Σ_T A₃ g_j·g_k, the ARAP matrix) factorised once and
 //! scaled by sᵀy / yᵀK⁻¹y: the metric is close to the Dirichlet energy near an isometry, so
-//! the preconditioned iteration converges in about a hundred steps where the plain one needs
-//! thousands (measured on the sleeve above: 1.00185 after 100 against 1.00314). Armijo
+//! the preconditioned iteration needs far fewer steps than the plain one. Armijo
 //! backtracking line search, so F never rises.
 
 use glam::{DVec2, DVec3};
@@ -33,15 +31,15 @@ use super::triangle_frame::{dirichlet_entries, TriangleFrame};
 use super::PatternError;
 use crate::linalg::SparseSpd;
 
+/// Options of the least-stretch refinement.
 #[derive(Clone, Copy, Debug)]
 pub struct LeastStretchOptions {
     pub max_iterations: usize,
     /// Stop when F decreases by less than this fraction over one iteration.
     pub relative_tolerance: f64,
-    /// w of the held edges' relative length term. 1000: the shipped panels keep every
-    /// boundary edge within 0.01 mm of its length.
+    /// w of the held edges' relative length term.
     pub held_edge_weight: f64,
-    /// κ of the area term. 1000: the area ratio stays within 0.05 % of the start's.
+    /// κ of the area term.
     pub area_weight: f64,
     /// L-BFGS memory (pairs kept).
     pub memory: usize,
@@ -288,9 +286,8 @@ fn double_area(uv: &[DVec2], t: &[u32; 3]) -> f64 {
 /// within k rings of them are placed at the average of their neighbours (Tutte's barycentric
 /// embedding, which folds nothing inside a convex ring; a boundary vertex at the average of
 /// its two boundary neighbours) with everything else held, for k = 0, 1, … 7 until no
-/// triangle is flipped. The folds ARAP leaves are a few
-/// triangles where the 3D panel crumples (the t-shirt's underarm on the fat man), so the
-/// repair stays local.
+/// triangle is flipped. The folds ARAP leaves are a few triangles where the 3D panel
+/// crumples, so the repair stays local.
 pub fn untangle(positions: &[DVec3], uv: &[DVec2], triangles: &[[u32; 3]]) -> Option<Vec<DVec2>> {
     let flipped = |uv: &[DVec2]| -> Vec<usize> { (0..triangles.len()).filter(|&t| !(double_area(uv, &triangles[t]) > 0.0)).collect() };
     let bad = flipped(uv);

@@ -25,6 +25,7 @@ pub mod least_stretch;
 pub mod lscm;
 pub mod seams;
 pub mod stretch;
+mod option_schema;
 mod triangle_frame;
 
 pub use grade::{grade_patterns, grade_patterns_from_source, GradeOptions, GradedPanel, GradedPatterns, PatternRest, PatternStart};

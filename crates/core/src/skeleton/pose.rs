@@ -9,8 +9,8 @@
 //! Rest-pose check: the direction of each upper arm (canonical leftUpperArm →
 //! leftLowerArm, see `humanoid`) on the source and the target, each in its body's frame
 //! (hips, neck, upper legs), so a character turned as a whole is not re-posed. When the
-//! directions differ by more than [`REST_POSE_TOLERANCE_DEGREES`] (a T-pose against an
-//! A-pose is 35–50°), the target is re-posed: each upper arm turns onto the source's
+//! directions differ by more than [`REST_POSE_TOLERANCE_DEGREES`] (as a T-pose and an
+//! A-pose do), the target is re-posed: each upper arm turns onto the source's
 //! upper-arm direction about its shoulder joint, then each forearm onto the source's
 //! forearm direction about its elbow; every other joint keeps its rest.
 //!
@@ -107,8 +107,8 @@ fn direction(skeleton: &Skeleton, joints: &HumanoidJoints, from: HumanBone, to: 
 }
 
 /// A body frame from the hips, the trunk and the upper legs: columns side (left → right
-/// hip), up (hips → neck, or the highest spine joint the rig has, orthogonalised), forward. It factors out a global rotation (a
-/// VRM 0.x avatar faces −Z) so only the pose is compared.
+/// hip), up (hips → neck, or the highest spine joint the rig has, orthogonalised), forward.
+/// It factors out a global rotation (a VRM 0.x avatar faces −Z) so only the pose is compared.
 fn body_frame(skeleton: &Skeleton, joints: &HumanoidJoints) -> Option<DMat3> {
     let at = |h: HumanBone| joints.joints.get(&h).map(|&j| skeleton.joints[j].position.as_dvec3());
     let side = (at(HumanBone::RightUpperLeg)? - at(HumanBone::LeftUpperLeg)?).try_normalize()?;

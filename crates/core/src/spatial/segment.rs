@@ -3,8 +3,8 @@
 //!
 //! Möller–Trumbore in f64 with edges included (barycentric tolerance), so a segment through
 //! a shared edge or vertex is never missed; such a segment then hits two or more triangles at
-//! the same parameter, and those hits are merged into one (ALGORITHM.md prototype findings:
-//! segments in the symmetry plane hit shared edges exactly).
+//! the same parameter, and those hits are merged into one (segments in the symmetry plane
+//! hit shared edges exactly; ALGORITHM.md).
 //!
 //! Notation: point = a + s (b − a), s ∈ [0, 1]; `exiting` = the segment leaves through the
 //! triangle's front (dir · n > 0), the sign a closed outward-wound surface gives an exit.

@@ -6,9 +6,7 @@
 //! bone joints by Horn's closed-form absolute orientation (unit quaternion, the eigenvector of
 //! the largest eigenvalue of his 4×4 matrix, by Jacobi rotations). When the rotation is below
 //! `snap_degrees` (default 5°) it is taken as exactly the identity, so proportion changes
-//! (which tilt the joint cloud slightly) do not rotate the garment: on the shipped MakeHuman
-//! pairs (woman → man, girl, pregnant, short, tall, heavy, fat) Horn's rotation is
-//! 0.0–1.33°, all proportion-induced.
+//! (which tilt the joint cloud slightly) do not rotate the garment.
 //!
 //! Notation: source joints s_i, target joints t_i; t ≈ R (s − s̄) + t̄.
 

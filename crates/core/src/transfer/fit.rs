@@ -1,15 +1,16 @@
 //! Fit term (paper §5.2, Eq. 3) and the selection of the tight triangles F.
 //!
 //! E_fit = β Σ_{p ∈ V(F)} Σ_r w_r ⟨p̃ − p̂, d_q⟩², β = 1000 (cm units). The printed sum runs
-//! over triangles and then their vertices, which counts a vertex once per tight triangle; we
-//! count each vertex of F once (a per-vertex weight, not a different energy). Tight triangles
-//! leave E_shape.
+//! over triangles and then their vertices, which counts a vertex once per tight triangle;
+//! here each vertex of F counts once (a per-vertex weight, not a different energy). Tight
+//! triangles leave E_shape.
 //!
 //! Tight set (selective relaxation, Fig. 8): triangles whose three vertices are within the
 //! distance threshold of the source body *and* whose outward source normal points upward
 //! (⟨n_t, up⟩ > `min_up`, 0 by default: "downward or sideways" is relaxed). Beyond the
 //! paper, pieces of that set smaller than 2 cm² are dropped from it
 //! ([`drop_small_tight_islands`]): specks where a loose garment touches the body.
+//! (docs/decisions/0005-tight-set-threshold-auto-and-tight-min-up-0.md)
 //!
 //! The threshold is the paper's main stated limitation (it depends on how close the garment
 //! was modelled to the body). [`TightThreshold::Auto`] derives it from the garment's own
@@ -26,11 +27,15 @@ use glam::{DMat3, DVec3};
 
 use super::relative_location::Frame;
 use super::shape::outer;
+use super::TransferOptions;
+use crate::spatial::Bvh;
 
 /// How the tight distance threshold is chosen (centimetres).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TightThreshold {
+    /// τ = min(`factor` · the `quantile` of the distances + `slack_cm`, `max_cm`).
     Auto { quantile: f64, factor: f64, slack_cm: f64, max_cm: f64 },
+    /// A fixed threshold.
     Fixed { cm: f64 },
 }
 
@@ -53,6 +58,46 @@ impl TightThreshold {
             }
         }
     }
+}
+
+/// The tight set F of a layer, chosen on the source (§5.2), and what it was chosen from.
+pub(super) struct TightSet {
+    /// Each welded vertex's distance to the source surface (body and inner layers), cm.
+    pub distances: Vec<f64>,
+    /// Whether each triangle's winding normal points away from the body.
+    pub outward_winding: Vec<bool>,
+    pub tight: Vec<bool>,
+    /// The distance threshold, cm.
+    pub threshold: f64,
+}
+
+/// F of a layer: triangles near the source surface `surface` (whose triangles face
+/// `surface_outward`) with an upward outward normal, without the pieces under
+/// `tight_min_island_cm2`. `normals` are the triangles' winding normals.
+pub(super) fn tight_set(
+    source: &[DVec3],
+    triangles: &[[u32; 3]],
+    normals: &[DVec3],
+    surface: &Bvh,
+    surface_outward: &[DVec3],
+    up: DVec3,
+    options: &TransferOptions,
+) -> TightSet {
+    let distances: Vec<f64> =
+        source.iter().map(|&p| surface.closest_point(p).map(|c| c.distance_squared.sqrt()).unwrap_or(f64::INFINITY)).collect();
+    let mut outward_winding = Vec::with_capacity(triangles.len());
+    let mut outward_normals = Vec::with_capacity(triangles.len());
+    for (tri, &n) in triangles.iter().zip(normals) {
+        let c = (source[tri[0] as usize] + source[tri[1] as usize] + source[tri[2] as usize]) / 3.0;
+        let body_n = surface.closest_point(c).map(|cp| surface_outward[cp.triangle as usize]).unwrap_or(DVec3::ZERO);
+        let outward = n.dot(body_n) >= 0.0;
+        outward_winding.push(outward);
+        outward_normals.push(if outward { n } else { -n });
+    }
+    let threshold = options.tight_threshold.resolve(&distances);
+    let mut tight = tight_triangles(triangles, &distances, &outward_normals, up, threshold, options.tight_min_up);
+    drop_small_tight_islands(triangles, source, &mut tight, options.tight_min_island_cm2);
+    TightSet { distances, outward_winding, tight, threshold }
 }
 
 /// The `q`-quantile of `values` (nearest rank), 0 for none.
@@ -88,14 +133,9 @@ pub fn tight_triangles(
 /// vertices (hems, seams) and loose vertices keep theirs. Returns the vertices moved.
 ///
 /// Why: tight regions follow p̂ (E_fit and strong E_rl hold them there, and they leave the
-/// shape term), and p̂ is a per-vertex map, noisy where the references switch between bones:
-/// the t-shirt's sleeve caps on the girl crumpled (23 vertices with angle defects above 15°,
-/// 14 of them tight), and no flattening of that panel reached L² 1.003. A smooth displacement
-/// keeps the fit's offsets on average and loses the noise. Measured over the 77 shipped
-/// layer-pairs (BENCHMARKS.md, session 9), radius 1 cm against none: mean loose normal
-/// deviation 4.79 → 4.70°, 38 layer-pairs better by more than 0.05° and none worse; panels
-/// above L² 1.003 3 → 1 (the girl's t-shirt sleeves 1.0040 → below); the largest mean fit
-/// error 0.71 → 0.79 mm. 2 cm: 4.68°, but the sleeves stay at 1.0035; 3 cm: 1.0039.
+/// shape term), and p̂ is a per-vertex map, noisy where the references switch between bones;
+/// a smooth displacement keeps the fit's offsets on average and loses the noise
+/// (docs/decisions/0007-tight-target-smoothing-1-cm.md).
 pub fn smooth_tight_targets(
     p_hat: &mut [DVec3],
     source: &[DVec3],
@@ -175,17 +215,9 @@ pub fn tight_islands(triangles: &[[u32; 3]], positions: &[DVec3], tight: &[bool]
 /// source) from it (beyond the paper); returns how many triangles left F.
 ///
 /// Why: the threshold test marks single triangles and specks of a few wherever a loose
-/// garment happens to touch the source body (the t-shirt has 16 specks of 0.1–1.6 cm² besides
-/// its two 610 cm² shoulder pieces). Each speck pins a point of the fabric to its
+/// garment happens to touch the source body; each speck pins a point of the fabric to its
 /// proportional-scaling target, and where the target body bulges next to it the fabric
-/// cannot follow without a cone: on the pregnant woman two specks under the belly, at the
-/// front hem, made two 38° cone vertices, and the t-shirt's front could not flatten below
-/// L² 1.0039 even with a free rim. Measured over the 77 shipped layer-pairs (BENCHMARKS.md,
-/// session 10), 2 cm² against none: every panel within L² 1.003 (1 above before), mean loose
-/// normal deviation 4.700 → 4.661° (10 layer-pairs better by more than 0.05°, the t-shirt onto
-/// the fat man by 1.41°; 2 worse, at most +0.11°). The shipped garments' pieces are either
-/// below 1.6 cm² or above 3.4 cm²; 10 cm², which also drops the tunic's 3.4 cm² pieces by the
-/// armholes, folded the tunic's panel on the fat man (L² 1.017).
+/// cannot follow without a cone (docs/decisions/0006-tight-pieces-under-2-cm2-are-loose.md).
 pub fn drop_small_tight_islands(triangles: &[[u32; 3]], positions: &[DVec3], tight: &mut [bool], min_area: f64) -> usize {
     if !(min_area > 0.0) {
         return 0;

@@ -10,12 +10,12 @@
 //!    level) while E_rl keeps its mean place.
 //! 2. For hem vertices farther than `free_beyond_cm` (3 cm) from the body, E_rl's tangent
 //!    plane span(d_b, d_t) is split into its vertical direction v = unit(up − ⟨up, d_q⟩d_q),
-//!    weighted α_loose, and its horizontal one h = d_q × v, weighted α_strong (freeing d_b
-//!    instead fails where long hems reference a near-horizontal foot bone).
+//!    weighted α_loose, and its horizontal one h = d_q × v, weighted α_strong (not d_b, which
+//!    is near-horizontal where long hems reference a foot bone).
 //!
 //! The hem loops are the boundary loops whose mean source height is within `band_cm` of the
-//! lowest loop's (so both trouser legs count) and that are not mostly tight.
-//! Measured on MakeHuman's helper-skirt, woman → man: see the report in the crate README.
+//! lowest loop's (so both trouser legs count) and that are not mostly tight
+//! (docs/decisions/0016-level-hems-off-by-default.md).
 //!
 //! Notation: `pairs` = (i, j, ⟨s_i − s_j, up⟩); `free_vertical[v]` = rule 2 applies to v.
 
@@ -94,6 +94,7 @@ impl HemTerm {
         outer(self.up, self.up) * self.weight
     }
 
+    /// E_hem at positions `x`.
     pub fn energy(&self, x: &[DVec3]) -> f64 {
         self.pairs
             .iter()

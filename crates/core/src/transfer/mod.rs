@@ -4,9 +4,9 @@
 //!
 //! Entry point: [`transfer`]. Inputs are in metres (glTF). Internally everything runs in
 //! **centimetres**: the weights α = 0.5 / 1000 and β = 1000 balance squared lengths against a
-//! dimensionless gradient residual, so they depend on the length unit; ALGORITHM.md's
-//! prototype found centimetres to match the paper's magnitudes (in metres the same numbers
-//! fold the garment). All weights are in [`TransferOptions`].
+//! dimensionless gradient residual, so they depend on the length unit
+//! (docs/decisions/0001-centimetres-and-the-weights-alpha-beta.md). All weights are in
+//! [`TransferOptions`].
 //!
 //! Nothing here reads a clock: wasm32 has no `Instant`. Callers that want phase timings pass
 //! `TransferOptions::clock` (seconds, any origin) and get them in [`TransferResult::timings`];
@@ -17,26 +17,27 @@ pub mod collisions;
 pub mod fit;
 pub mod hem;
 mod layers;
+mod option_schema;
+mod prepare;
 pub mod problem;
 pub mod proportional_scaling;
 pub mod reference_points;
 pub mod relative_location;
 mod rest_pose;
 pub mod shape;
-pub mod solver;
 
 use std::ops::ControlFlow;
 
 use glam::{DVec3, Vec3};
 
 pub use alignment::{rigid_alignment, RigidMap};
-pub use collisions::{CollisionConstraint, CollisionOptions};
+pub use collisions::CollisionOptions;
 pub use fit::TightThreshold;
 pub use hem::HemOptions;
 pub use problem::EnergyTerms;
 pub use proportional_scaling::ScalingOptions;
 pub use reference_points::{ReferenceBlend, ReferenceOptions, VertexReferences};
-pub use solver::SolverKind;
+pub use crate::linalg::SolverKind;
 
 use crate::character::{Character, Garment};
 use crate::skeleton::{BoneMatching, BoneOptions, RestPoseChange};
@@ -70,7 +71,8 @@ pub struct TransferOptions {
     /// β of the fit term (Eq. 3).
     pub beta: f64,
     pub tight_threshold: TightThreshold,
-    /// A tight triangle's outward source normal must satisfy ⟨n, up⟩ > `tight_min_up`.
+    /// A tight triangle's outward source normal must satisfy ⟨n, up⟩ > `tight_min_up`
+    /// (docs/decisions/0005-tight-set-threshold-auto-and-tight-min-up-0.md).
     pub tight_min_up: f64,
     /// Connected pieces of the tight set smaller than this (cm², source area) are loose
     /// (`fit::drop_small_tight_islands`, beyond the paper); 0 keeps every piece.
@@ -89,20 +91,16 @@ pub struct TransferOptions {
     pub up: Vec3,
     pub solver: SolverKind,
     /// Cholesky only: the largest number of dofs a low-rank (Woodbury) update of the
-    /// factorisation absorbs before it refactorises (see `solver`); `None` = automatic (W
-    /// within about 32 MB, at most 240), `Some(0)` = refactorise on every change.
+    /// factorisation absorbs before it refactorises (see [`crate::linalg`]); `None` =
+    /// automatic ([`crate::linalg::automatic_update_dofs`]: 4·10⁶ / dofs, at most 240),
+    /// `Some(0)` = refactorise on every change.
     pub low_rank_max_dofs: Option<usize>,
     /// Iteration cap per optimisation (before collisions and after each collision step).
     pub max_iterations: usize,
-    /// Stop when the relative energy decrease of one iteration is below this. 1e-3: on
-    /// MakeHuman's garments iterating on to 1e-4 (2–3× the iterations) traded normals for
-    /// relative location (A-line skirt on the man: 30 iterations 9.45°, 100 → 9.93°, 293 →
-    /// 10.16° loose normal deviation), and helper-skirt/tights were equal or better at 1e-3.
+    /// Stop when the relative energy decrease of one iteration is below this
+    /// (docs/decisions/0012-relative-tolerance-1e-3-and-max-iterations-100.md).
     pub relative_tolerance: f64,
     pub collisions: CollisionOptions,
-    /// With two references, use one frame built from the weighted bone point and direction
-    /// instead of summing the two frames' forms (default; see `relative_location`).
-    pub blend_frames: bool,
     /// Radius (cm) over which the one-frame vertices' bone points and directions are
     /// averaged with their neighbours' before §5 (`relative_location::smooth_frames`); 0 = off.
     pub frame_smoothing_cm: f64,
@@ -145,7 +143,6 @@ impl Default for TransferOptions {
             collisions: CollisionOptions::default(),
             optimise: true,
             hem: HemOptions::default(),
-            blend_frames: true,
             frame_smoothing_cm: 4.0,
             regularisation: 1e-6,
             weld_tolerance: 1e-5,

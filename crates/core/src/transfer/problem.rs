@@ -2,7 +2,7 @@
 //! local/global iteration and the collision loop.
 //!
 //! E = E_shape (loose triangles) + E_rl + E_fit + ε Σ_p ‖p̃ − p̂‖², minimised by alternating
-//! the local step (shape.rs, every T_t) and the global step (solver.rs, all positions). Both
+//! the local step (`shape`, every T_t) and the global step (`crate::linalg`, all positions). Both
 //! steps are exact minimisers of E over their variables, so E never increases within a fixed
 //! constraint set (tested). Iteration stops when the relative decrease of E falls below
 //! `relative_tolerance` (1e-3) or after `max_iterations` (100).
@@ -10,13 +10,17 @@
 //! Notation: `p_hat` ≙ p̂ (targets of E_rl/E_fit), `x` ≙ p̃, `frames[v]` ≙ the (d_b, d_q, d_t)
 //! of each reference of v, `tight[t]` ≙ t ∈ F, `targets[t]` ≙ T_t Π_t.
 
+use std::ops::ControlFlow;
+
 use glam::{DMat3, DVec3};
 
 use super::fit::fit_form;
 use super::hem::{free_vertical_form, HemTerm};
 use super::relative_location::{form_energy, relative_location_form, Frame};
 use super::shape::ShapeTerm;
-use super::solver::{flatten, unflatten, GlobalSolver, SolveFailure, SolverKind, SystemPattern};
+use crate::linalg::{flatten, unflatten, SolveFailure, SolverKind, SpdSolver, SystemPattern};
+use super::{EnergyRecord, TransferError, TransferOptions};
+use crate::mesh::TopologyInfo;
 
 /// Energy terms, internal units (cm², dimensionless shape).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -37,6 +41,7 @@ pub struct Weights {
     pub regularisation: f64,
 }
 
+/// The optimisation state of one layer: the terms of E, the positions p̃ and the T_t.
 pub struct Problem {
     pub triangles: Vec<[u32; 3]>,
     pub shape: ShapeTerm,
@@ -45,16 +50,13 @@ pub struct Problem {
     /// Vertices on a boundary or seam: α strong regardless of tightness.
     pub feature_vertex: Vec<bool>,
     pub tight: Vec<bool>,
-    /// Vertices constrained individually by a collision (fit + strong α) without their
-    /// triangles leaving the shape term.
-    pub pinned: Vec<bool>,
     pub weights: Weights,
     /// The optional level-hem term (hem.rs); empty when disabled.
     pub hem: HemTerm,
     pub x: Vec<DVec3>,
     pub targets: Vec<DMat3>,
     pattern: SystemPattern,
-    solver: GlobalSolver,
+    solver: SpdSolver,
     /// Per-vertex quadratic forms Q_v (rl + fit), cached with the matrix.
     forms: Vec<(DMat3, DMat3)>,
     matrix_dirty: bool,
@@ -75,7 +77,7 @@ impl Problem {
     ) -> Problem {
         let n = p_hat.len();
         let pattern = SystemPattern::new(n, &triangles);
-        let mut solver = GlobalSolver::new(&pattern, solver);
+        let mut solver = SpdSolver::new(&pattern, solver);
         if let Some(dofs) = low_rank_max_dofs {
             solver = solver.with_max_update_dofs(dofs);
         }
@@ -88,7 +90,6 @@ impl Problem {
             frames,
             feature_vertex,
             tight,
-            pinned: vec![false; n],
             weights,
             hem: HemTerm::default(),
             targets,
@@ -119,10 +120,7 @@ impl Problem {
     }
 
     fn vertex_forms(&self) -> Vec<(DMat3, DMat3)> {
-        let mut tight_v = self.tight_vertices();
-        for (t, &p) in tight_v.iter_mut().zip(&self.pinned) {
-            *t |= p;
-        }
+        let tight_v = self.tight_vertices();
         (0..self.p_hat.len())
             .map(|v| {
                 let alpha = if self.feature_vertex[v] || tight_v[v] { self.weights.alpha_strong } else { self.weights.alpha_loose };
@@ -253,5 +251,88 @@ impl Problem {
 pub fn refresh_frames(frames: &mut [Frame], p_hat: DVec3) {
     for f in frames.iter_mut() {
         *f = Frame::new(p_hat, f.bone_point, f.d_b, f.weight);
+    }
+}
+
+/// Why an optimisation stopped early.
+pub(super) enum OptimiseStop {
+    Cancelled,
+    Solver,
+}
+
+impl OptimiseStop {
+    pub(super) fn into_error(self, layer: usize) -> TransferError {
+        match self {
+            OptimiseStop::Cancelled => TransferError::Cancelled,
+            OptimiseStop::Solver => TransferError::Solver { layer },
+        }
+    }
+}
+
+/// Local/global iterations until the relative energy decrease is below the tolerance, at
+/// most `cap` (and `max_iterations`), numbered from `first`; the iterations done and whether
+/// the tolerance was met.
+pub(super) fn optimise(
+    problem: &mut Problem,
+    options: &TransferOptions,
+    cap: usize,
+    collision_step: usize,
+    first: usize,
+    history: &mut Vec<EnergyRecord>,
+    report: &mut dyn FnMut(usize, EnergyTerms, &[DVec3]) -> ControlFlow<()>,
+) -> Result<(usize, bool), OptimiseStop> {
+    let mut previous = f64::INFINITY;
+    let mut done = 0;
+    let limit = options.max_iterations.max(1);
+    for it in 0..limit.min(cap.max(1)) {
+        let e = problem.iterate().map_err(|_| OptimiseStop::Solver)?;
+        history.push(EnergyRecord { collision_step, iteration: first + it, energy: e });
+        done = it + 1;
+        if report(first + it, e, &problem.x).is_break() {
+            return Err(OptimiseStop::Cancelled);
+        }
+        let decrease = previous - e.total;
+        if e.total <= 1e-18 || (previous.is_finite() && decrease <= options.relative_tolerance * previous.abs()) {
+            return Ok((done, true));
+        }
+        previous = e.total;
+    }
+    Ok((done, done >= limit))
+}
+
+/// What a layer's §5.1–5.2 problem is made of.
+pub(super) struct LayerProblem<'a> {
+    pub source: &'a [DVec3],
+    pub triangles: &'a [[u32; 3]],
+    pub shape: ShapeTerm,
+    /// p̂ of §4.2 and its frames.
+    pub p_hat: &'a [DVec3],
+    pub frames: Vec<Vec<Frame>>,
+    pub feature_vertex: &'a [bool],
+    pub tight: &'a [bool],
+    pub distances: &'a [f64],
+    pub topology: &'a TopologyInfo,
+    pub up: DVec3,
+}
+
+impl Problem {
+    /// The problem of a layer: the relative-location targets are p̂, with the tight regions'
+    /// smoothed (beyond the paper, `fit::smooth_tight_targets`; only when optimising) and the
+    /// level-hem term when enabled.
+    pub(super) fn for_layer(layer: LayerProblem<'_>, options: &TransferOptions) -> Problem {
+        let LayerProblem { source, triangles, shape, p_hat, mut frames, feature_vertex, tight, distances, topology, up } = layer;
+        let weights = Weights { alpha_loose: options.alpha_loose, alpha_strong: options.alpha_strong, beta: options.beta, regularisation: options.regularisation };
+        let mut targets = p_hat.to_vec();
+        if options.optimise {
+            let tight_v = super::fit::tight_vertices(p_hat.len(), triangles, tight);
+            for v in super::fit::smooth_tight_targets(&mut targets, source, &tight_v, feature_vertex, &topology.edges, options.tight_target_smoothing_cm) {
+                refresh_frames(&mut frames[v], targets[v]);
+            }
+        }
+        let mut problem =
+            Problem::new(triangles.to_vec(), shape, targets, frames, feature_vertex.to_vec(), tight.to_vec(), weights, options.solver, options.low_rank_max_dofs);
+        let tight_vertex = problem.tight_vertices();
+        problem.hem = HemTerm::new(&topology.boundary_loops, source, distances, &tight_vertex, up, &options.hem);
+        problem
     }
 }

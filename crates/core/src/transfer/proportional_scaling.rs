@@ -5,16 +5,15 @@
 //! p̂_m = the correspondence of p_m, v_bm = unit(p̂_m − p̂_b), and the reference proposes
 //! p̂_m + o·v_bm; with two references p̂ is the weighted sum.
 //!
-//! Departure (ALGORITHM.md prototype findings): on the target, p̂_m − p̂_b is no longer
+//! Departure (ALGORITHM.md): on the target, p̂_m − p̂_b is no longer
 //! perpendicular to the bone, and with large loose offsets the lever arm drags hems along
 //! the bone. When p_b lies inside its bone (0 < τ < 1, where the source v is perpendicular to
 //! the bone by construction), v_bm is taken perpendicular to the target bone:
 //! v_bm = unit(w − ⟨w, d̂_b⟩ d̂_b), w = p̂_m − p̂_b. Beyond a bone end (τ ∈ {0, 1}) the
 //! source offset is slanted, c = ⟨unit(p_m − p_b), d_b⟩ ≠ 0, and the same rule keeps that
 //! slant: v_bm = c d̂_b + √(1 − c²) unit(w⊥). The direction is then continuous where p_b
-//! reaches the end (c → 0); taking unit(w) there instead (the paper's rule) jumps by the
-//! target's own slant and left a horizontal fold across the dress's front skirt at the
-//! man's knee level (the thigh bones' end).
+//! reaches the end (c → 0), where unit(w) (the paper's rule) would jump by the target's own
+//! slant and fold the garment across at the bone's end.
 //!
 //! Notation: `target_bone_point` ≙ p̂_b, `target_skin_point` ≙ p̂_m, `direction` ≙ v_bm.
 

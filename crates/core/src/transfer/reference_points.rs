@@ -17,9 +17,7 @@
 //!   then continuous wherever the scores are. The paper keeps only the best two: where a
 //!   third candidate overtakes the second the reference jumps, and at the symmetry plane,
 //!   where the left and right bones tie and take both places, every change of which pair of
-//!   bones ties is a jump. Measured on the dress and the A-line skirt onto the man
-//!   (proportional scaling, vertices whose angle defect changed by more than 10°): 111 → 44
-//!   and 106 → 31; the method's normal deviation 9.62° → 8.51° and 8.70° → 7.33°.
+//!   bones ties is a jump (docs/decisions/0002-reference-blend-by-scores-tie-ratio-2.md).
 //! - `ReferenceBlend::Pair` (the paper's rule, for comparison): the second best fades in
 //!   below `tie_ratio` with λ(r), and the weights are w₂ = λ·b(t), w₁ = 1 − w₂, where b(t) is
 //!   the paper's arctan blend on the parameter t of p_g projected on [p_b¹, p_b²],

@@ -3,44 +3,30 @@
 //! For each reference of vertex p (target bone point p̂_b, bone direction d_b):
 //! d_q = unit(p̂ − p̂_b), d_t = unit(d_b × d_q). E_rl = Σ_p α_p Σ_r w_r (⟨p̃ − p̂, d_b⟩² +
 //! ⟨p̃ − p̂, d_t⟩²): no sliding along or twisting around the bone, the distance to the bone
-//! free. With two references the two quadratic forms are summed with the blend weights w_r.
-//! α_p = `alpha_loose` (0.5) for loose interior vertices, `alpha_strong` (1000) on boundaries,
-//! seams and tight regions (centimetre units, see `transfer`).
+//! free. α_p = `alpha_loose` (0.5) for loose interior vertices, `alpha_strong` (1000) on
+//! boundaries, seams and tight regions (centimetre units, see `transfer`).
 //!
-//! Two references (`TransferOptions::blend_frames`, default on): summing the two frames'
-//! forms, as ALGORITHM.md reads the paper, constrains d_t of *both* bones; between the legs
-//! those two tangents span almost the whole horizontal plane, so the vertex loses the free
-//! distance direction its single-reference neighbours keep, and the surface creases along
-//! the centre front (the V-crease of the prototype). One frame from the blended bone point
-//! Σ w_r p̂_b^r and direction unit(Σ w_r d_b^r) keeps d_q free. Measured on MakeHuman's
-//! helper-skirt (woman → target, mean normal deviation over all triangles, summed → blended):
-//! man 9.36 → 8.04°, fat man 12.42 → 11.30°, girl 5.60 → 3.85°, tall 4.43 → 3.12°, pregnant
-//! 1.89 → 1.95°; centre front between the legs on the man 16.8 → 10.5°; 0 vertices inside in
-//! all cases.
+//! Two references (beyond the printed form): instead of summing the two frames' forms, a
+//! vertex with two references gets one frame from the blended bone point Σ w_r p̂_b^r and
+//! direction unit(Σ w_r d_b^r), which keeps its distance direction d_q free where two bones
+//! blend.
 //!
 //! The free direction (beyond the printed form). Eq. 2 presumes d_q ⟂ d_b; it is not at a
-//! bone end, nor in a blended frame of bones that point different ways. There
-//! α(d_b d_bᵀ + d_t d_tᵀ) fixes most of the distance (d_q lies mostly along d_b) and frees the
-//! normalised remainder of d_q off d_b, an ill-defined direction. On the t-shirt's back hem
-//! the frame blends the thigh (pointing down) with the root (pointing back), ⟨d_q, d_b⟩ =
-//! 0.85–0.98: the hem rolled under the man's buttocks with teeth 2 cm deep. So the form is
-//! α(I − f fᵀ) with f = unit(d_q − (1 − c²) c d_b), c = ⟨d_q, d_b⟩: the printed form where
-//! d_q ⟂ d_b (c = 0), the distance to the bone point itself where d_q runs along the bone
-//! (|c| → 1), continuous in between (|f|² ≥ 0.61 before normalising). Measured over the 64
-//! shipped pairs (loose normal deviation, mean of the 77 layer-pairs 5.15 → 5.05°):
-//! t-shirt → man 8.19 → 7.39°, tunic → fat man 9.51 → 7.99°, 29 → 33 of 66 non-pregnant
-//! layer-pairs below half of proportional scaling, 48 → 44 panels above L² 1.003; worse:
-//! dress → heavy man's bodice top edge under the arm (L² 1.0002 → 1.30, one fold), flamenco
-//! tier 1 on the fat man (6.93 → 7.11°). f = d_q alone (the distance to the bone point
-//! everywhere) was better on the tunic (7.30° on the fat man) but left a notch up the
-//! dress's centre front on the man, where the blended bone point jumps 7 cm between
-//! neighbouring vertices.
+//! bone end, nor in a blended frame of bones that point different ways, where
+//! α(d_b d_bᵀ + d_t d_tᵀ) would free an ill-defined direction. The form is α(I − f fᵀ) with
+//! f = unit(d_q − (1 − c²) c d_b), c = ⟨d_q, d_b⟩: the printed form where d_q ⟂ d_b (c = 0),
+//! the distance to the bone point itself where d_q runs along the bone (|c| → 1), continuous
+//! in between (|f|² ≥ 0.61 before normalising)
+//! (docs/decisions/0003-relative-location-blended-frame-and-free-direction.md).
 //!
 //! Notation: `Frame { d_b, d_q, d_t, weight ≙ w_r }`; f ≙ [`Frame::free_direction`].
 
 use glam::{DMat3, DVec3};
 
+use super::proportional_scaling::ScaledVertex;
+use super::reference_points::VertexReferences;
 use super::shape::outer;
+use crate::correspondence::Correspondence;
 
 /// One reference frame of a vertex.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,20 +76,35 @@ pub fn form_energy(q: &DMat3, d: DVec3) -> f64 {
     d.dot(*q * d)
 }
 
-/// Smooths the frame field (beyond the paper). Neighbouring vertices can hang from bone
-/// points far apart: at the dress's centre front the blended bone point jumps 7 cm between
-/// vertices 1 cm apart, between the tunic's armhole and side seam from the arm to the spine,
-/// so their free directions (and the collision rays from the bone points) jump with it and
-/// the surface creases there. Each one-frame vertex's bone point and bone direction become
-/// the average over its 1-ring, repeated k = (radius / mean edge length)² times (a diffusion
-/// over about `radius`), then the frame is rebuilt from p̂. Vertices with several frames
-/// (`blend_frames` off) keep theirs. The directions are lines, averaged as Σ d dᵀ: aligning
-/// the signs of neighbours first (flip when ⟨d_a, d_b⟩ < 0) made a discrete choice between
-/// near-perpendicular bones, and the rigid-motion test moved by 0.2 mm instead of 2e-7 m.
-/// Measured (radius 4 cm, k ≈ 10 on the shipped garments; all 64 shipped pairs): loose normal deviation mean 5.05 → 4.90°; tunic → heavy man 5.97
-/// → 4.64° and its worst panel's L² 1.70 → 1.01, dress → man 8.11 → 7.84°; worse: the
-/// t-shirt's front on the girl, L² 1.13 → 1.59 (crumpled at the sleeve caps); 10 and 30
-/// iterations gave the same within 0.06° on four pairs.
+/// The frames of every vertex after the proportional scaling (§4.2): one frame per vertex,
+/// from the reference-weighted bone point Σ w_r p̂_b^r and direction unit(Σ w_r d_b^r), so the
+/// distance direction d_q stays free where two bones blend.
+pub fn scaled_frames(references: &[VertexReferences], scaled: &[ScaledVertex], correspondence: &dyn Correspondence) -> Vec<Vec<Frame>> {
+    references
+        .iter()
+        .zip(scaled)
+        .map(|(vr, s)| {
+            if vr.refs.len() > 1 {
+                let pb: DVec3 = vr.refs.iter().zip(&s.target_bone_points).map(|(r, &pb)| r.weight * pb).sum();
+                let db: DVec3 = vr.refs.iter().map(|r| r.weight * correspondence.bone_direction(r.bone)).sum();
+                let db = db.normalize_or(correspondence.bone_direction(vr.primary().bone));
+                return vec![Frame::new(s.position, pb, db, 1.0)];
+            }
+            vr.refs
+                .iter()
+                .zip(&s.target_bone_points)
+                .map(|(r, &pb)| Frame::new(s.position, pb, correspondence.bone_direction(r.bone), r.weight))
+                .collect()
+        })
+        .collect()
+}
+
+/// Smooths the frame field (beyond the paper): each one-frame vertex's bone point and bone
+/// direction become the average over its 1-ring, repeated k = (radius / mean edge length)²
+/// times (a diffusion over about `radius`), then the frame is rebuilt from p̂, so that
+/// neighbouring vertices do not hang from bone points far apart. Vertices without exactly one
+/// frame keep theirs. The directions are lines, averaged as Σ d dᵀ, which is continuous in the
+/// inputs (docs/decisions/0004-relative-location-frame-smoothing-4-cm.md).
 pub fn smooth_frames(frames: &mut [Vec<Frame>], p_hat: &[DVec3], positions: &[DVec3], edges: &[([u32; 2], u32)], radius: f64) {
     let n = frames.len();
     if edges.is_empty() || n == 0 {
@@ -133,7 +134,7 @@ pub fn smooth_frames(frames: &mut [Vec<Frame>], p_hat: &[DVec3], positions: &[DV
             bone_point[v] = point_sum[v] / count[v];
             // Bone directions are lines (±d alike): the principal axis of Σ d dᵀ over the
             // ring, by power iteration from the vertex's own direction (continuous in the
-            // inputs; a sign test between near-perpendicular neighbours was not).
+            // inputs, unlike a sign test between near-perpendicular neighbours).
             let m = direction_sum[v];
             let mut d = direction[v];
             for _ in 0..4 {

@@ -13,6 +13,7 @@ use super::{layers, Progress, TransferError, TransferOptions, TransferResult};
 use crate::character::{Character, Garment};
 use crate::skeleton::{garment_skin_weights, match_rest_pose, unskin_points};
 
+/// [`super::transfer`]: re-poses the target when needed, transfers, and poses the results back.
 pub(super) fn transfer_in_source_pose(
     source: &Character,
     target: &Character,

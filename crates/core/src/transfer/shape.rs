@@ -2,8 +2,7 @@
 //!
 //! E_shape = Σ_t ‖P̃_t P_t⁻¹ − T_t‖²_F over the loose triangles. The virtual vertex p₄ enters
 //! only its own triangle's term, so at the optimum it cancels the normal column and the
-//! energy equals the edge form Σ_t ‖G_t − T_t Π_t‖²_F over the real vertices (ALGORITHM.md
-//! prototype findings), with
+//! energy equals the edge form Σ_t ‖G_t − T_t Π_t‖²_F over the real vertices (ALGORITHM.md):
 //!   G_t = Σ_j p̃_j g_jᵀ,  g_j = ∇φ_j the gradient of vertex j's hat function on the source
 //!   triangle (so G_t is the deformation gradient restricted to the source plane, G_t n_t = 0),
 //!   Π_t = I − n_t n_tᵀ.
@@ -12,14 +11,10 @@
 //!
 //! Area weights (beyond the paper, default; `TransferOptions::shape_area_weights`):
 //! E_shape = Σ_t w_t ‖G_t − T_t Π_t‖²_F with w_t = A_t / mean A, the discretisation of the
-//! continuous ∫ ‖∇p̃ − T‖² dA (the printed sum gives a small triangle the say of a large
-//! one), on the same scale as the unweighted sum. It is carried by the gradients
-//! (g_j → √w_t g_j): G_t scales by √w_t, the local step is positively homogeneous (so T_t
-//! scales alike) and the energy by w_t. The normal deviation the method is judged by is
-//! area-weighted too. Measured over the 77 shipped layer-pairs (BENCHMARKS.md, session 9):
-//! mean loose normal deviation 4.90 → 4.79°, 31 better and 5 worse by more than 0.05°
-//! (trousers → fat man 9.67 → 8.60°, overall → man 9.46 → 8.64°; the worst, flamenco tier 1 →
-//! fat man, 6.77 → 7.11°).
+//! continuous ∫ ‖∇p̃ − T‖² dA, on the same scale as the unweighted sum. It is carried by the
+//! gradients (g_j → √w_t g_j): G_t scales by √w_t, the local step is positively homogeneous
+//! (so T_t scales alike) and the energy by w_t
+//! (docs/decisions/0008-area-weighted-shape-term.md).
 //!
 //! Local step (T update): T_t Π_t = Π_t G_t Π_t restricted to the source plane, i.e. the 2×2
 //! block A = Bᵀ G B in an orthonormal basis B = (u, v) of the plane; out-of-plane rotation is
@@ -36,15 +31,7 @@
 //! (`nearest_with_min_singular_value`), again the exact minimiser over the admissible set, so
 //! the local step still never raises the energy. Why: the printed term leaves in-plane
 //! stretch free, so a triangle may shrink to a sliver at no cost, and a sliver flips its
-//! normal cheaply: where proportional scaling compresses a garment (the tunic on the girl,
-//! the t-shirt on the men) the result crumpled into one-triangle folds, whose triangles had a
-//! median smaller singular value of 0.12–0.27. Real fabric does not shrink to a tenth. Measured
-//! over the shipped pairs (BENCHMARKS.md, session 10), κ = 0.5 against none: sharp folds
-//! (`metrics::folded_edges`) 1166 → 216 over the 88 layer-pairs (proportional scaling: 722),
-//! mean loose normal deviation of the 77 layer-pairs 4.661 → 4.430°, 35 better by more than
-//! 0.05° and 2 worse (at most +0.19°), 41 → 34 above half of proportional scaling; every panel
-//! still within L² 1.003. κ = 0.3: 4.463°, 262 folds; κ = 0.7: 4.420°, 215 folds, but two of
-//! the tunic's panels on the fat man above L² 1.003.
+//! normal cheaply (docs/decisions/0009-stretch-floor-in-the-shape-term.md).
 //!
 //! Notation: `gradients[t] = [g₁, g₂, g₃]`; `basis[t] = (u, v)`; `normal[t] = n_t`;
 //! `targets[t] = T_t Π_t` (3×3).
@@ -66,12 +53,14 @@ pub struct ShapeTerm {
     pub min_stretch: f64,
 }
 
+/// The outer product a bᵀ.
 #[inline]
 pub fn outer(a: DVec3, b: DVec3) -> DMat3 {
     DMat3::from_cols(a * b.x, a * b.y, a * b.z)
 }
 
 impl ShapeTerm {
+    /// The unweighted term of the printed E_shape, without a stretch floor.
     pub fn new(source: &[DVec3], triangles: &[[u32; 3]]) -> ShapeTerm {
         let mut gradients = Vec::with_capacity(triangles.len());
         let mut basis = Vec::with_capacity(triangles.len());
@@ -107,6 +96,19 @@ impl ShapeTerm {
         }
         let weight_sqrt = vec![1.0; triangles.len()];
         ShapeTerm { gradients, basis, normal, degenerate, weight_sqrt, min_stretch: 0.0 }
+    }
+
+    /// The shape term of a layer with its options: area weights, and the stretch floor
+    /// against the proportional scaling `p_hat`'s overall scale.
+    pub fn for_layer(source: &[DVec3], triangles: &[[u32; 3]], p_hat: &[DVec3], area_weights: bool, min_stretch: f64) -> ShapeTerm {
+        let mut shape = ShapeTerm::new(source, triangles);
+        if area_weights {
+            shape.weight_by_area(source, triangles);
+        }
+        if min_stretch > 0.0 {
+            shape.set_min_stretch(min_stretch * grading_scale(source, p_hat, triangles));
+        }
+        shape
     }
 
     /// Weights every triangle's term by its source area over the mean area (see the module

@@ -364,44 +364,6 @@ fn a_collision_band_takes_fewer_steps_and_ends_outside_the_body() {
     assert!((nb - np).abs() < 0.25, "{np} vs {nb}");
 }
 
-#[test]
-#[ignore = "exploration: prints variants"]
-fn explore_collision_variants() {
-    let big = std::env::var("REGRADE_BIG").is_ok();
-    let g = if big { a_line_skirt(&source_params(), 60, 72, 0.005, 1.5, 0.30) } else { skirt() };
-    let target = pregnant_params().character();
-    for (label, f) in [
-        ("fraction0.1", Box::new(|o: &mut TransferOptions| o.collisions.batch_fraction = 0.1) as Box<dyn Fn(&mut TransferOptions)>),
-        ("fraction0.25", Box::new(|o: &mut TransferOptions| o.collisions.batch_fraction = 0.25)),
-        ("default", Box::new(|_: &mut TransferOptions| {}) as Box<dyn Fn(&mut TransferOptions)>),
-        ("paper", Box::new(|o: &mut TransferOptions| o.collisions.constraint = collisions::CollisionConstraint::HighestTriangle)),
-        ("batch1", Box::new(|o: &mut TransferOptions| o.collisions.batch_size = 1)),
-        ("batch4", Box::new(|o: &mut TransferOptions| o.collisions.batch_size = 4)),
-        ("batch8", Box::new(|o: &mut TransferOptions| o.collisions.batch_size = 8)),
-        ("margin0.15", Box::new(|o: &mut TransferOptions| { o.collisions.auto_margin = false; o.collisions.margin_cm = 0.15 })),
-        ("margin0.3", Box::new(|o: &mut TransferOptions| o.collisions.auto_margin = false)),
-        ("nocoll", Box::new(|o: &mut TransferOptions| o.collisions.enabled = false)),
-        ("tie1", Box::new(|o: &mut TransferOptions| o.references.tie_ratio = 1.0)),
-        ("at_current", Box::new(|o: &mut TransferOptions| o.collisions.constraint = collisions::CollisionConstraint::HighestTriangleAtCurrent)),
-        ("vertex_only", Box::new(|o: &mut TransferOptions| o.collisions.constraint = collisions::CollisionConstraint::VertexOnly)),
-        ("vertex_only_b8", Box::new(|o: &mut TransferOptions| { o.collisions.constraint = collisions::CollisionConstraint::VertexOnly; o.collisions.batch_size = 8 })),
-    ] {
-        let mut o = TransferOptions::default();
-        f(&mut o);
-        let t0 = std::time::Instant::now();
-        let r = run(&target, &[g.clone()], &o);
-        let elapsed = t0.elapsed().as_secs_f64();
-        let l = &r.layers[0];
-        let rep = deviation_report(&target, &g, l);
-        let inside = penetrating_vertices(&target.body.positions, &target.body.triangles, &l.positions);
-        let nd = normal_deviation(&g.mesh.positions, &l.positions, &g.mesh.triangles, &l.tight_initial);
-        eprintln!(
-            "{label}: loose mean {:.2} p95 {:.2} all {:.2} (scaling {:.2}); steps {} resolved {} left {} inside {} iters {} time {elapsed:.2}s",
-            rep.method_loose, nd.loose.p95, nd.all.mean, rep.scaling_loose, l.collision_steps, l.collisions_resolved, l.collisions_left, inside.len(), l.iterations
-        );
-    }
-}
-
 /// A skirt of about 8k triangles (the paper's dress size) on the low-belly target: prints
 /// the time per phase (the 1 s budget is for release builds; the test profile is opt-level 2).
 #[test]

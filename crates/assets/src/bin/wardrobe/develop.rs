@@ -85,15 +85,7 @@ fn cotangent_weights(q: [DVec2; 3]) -> [f64; 3] {
 /// Unit normals of the merged vertices (`count` of them, `merged` of an open vertex),
 /// area-weighted; only their line matters.
 fn vertex_normals(open: &[DVec3], triangles: &[[u32; 3]], count: usize, merged: &dyn Fn(u32) -> usize) -> Vec<DVec3> {
-    let mut normals = vec![DVec3::ZERO; count];
-    for t in triangles {
-        let [a, b, c] = t.map(|v| open[v as usize]);
-        let n = (b - a).cross(c - a);
-        for &v in t {
-            normals[merged(v)] += n;
-        }
-    }
-    normals.into_iter().map(|n| n.normalize_or_zero()).collect()
+    regrade_core::mesh::normal_sums(open, triangles, count, merged).into_iter().map(|n| n.normalize_or_zero()).collect()
 }
 
 /// Relaxes `grid` in place; `keep_clear` runs after every round.

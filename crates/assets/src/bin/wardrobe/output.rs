@@ -15,16 +15,12 @@ use crate::garments::{Garment, Layer};
 use crate::glb::LayerGlb;
 use crate::panels::SplitMesh;
 
+/// Smooth normals over the seams: vertices with the same key (one 3D point) share one.
 fn smooth_normals(mesh: &SplitMesh) -> Vec<DVec3> {
-    let mut sum: BTreeMap<(usize, usize), DVec3> = BTreeMap::new();
-    for t in &mesh.triangles {
-        let p = t.map(|v| mesh.positions[v as usize]);
-        let n = (p[1] - p[0]).cross(p[2] - p[0]);
-        for &v in t {
-            *sum.entry(mesh.keys[v as usize]).or_insert(DVec3::ZERO) += n;
-        }
-    }
-    mesh.keys.iter().map(|k| sum.get(k).copied().unwrap_or(DVec3::Y).normalize_or(DVec3::Y)).collect()
+    let mut group: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+    let groups: Vec<usize> = mesh.keys.iter().map(|k| { let next = group.len(); *group.entry(*k).or_insert(next) }).collect();
+    let sums = regrade_core::mesh::normal_sums(&mesh.positions, &mesh.triangles, group.len(), |v| groups[v as usize]);
+    groups.iter().map(|&g| sums[g].normalize_or(DVec3::Y)).collect()
 }
 
 pub fn layer_mesh(garment: &Garment, index: usize, layer: &Layer, mesh: &SplitMesh, flat: &Flattened) -> LayerGlb {

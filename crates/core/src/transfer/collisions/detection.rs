@@ -1,124 +1,26 @@
-//! Collision handling (paper §5.3): detection along bone rays and the top-to-bottom active
-//! set of equality constraints.
-//!
-//! Detection (Eq. 5 in ray form): for vertex p̃ with primary target bone point p̂_b, cast the
-//! ray from p̂_b through p̃ against the target surface (body, then finished inner layers).
-//! Along the ray, the body winding starts at 1 (bones are inside) and changes by ∓1 at each
-//! exit/entry crossing; p̃ collides with the body when the winding is
-//! still positive at distance D − ε (D = |p̃ − p̂_b|), i.e. p̃ is inside or less than ε outside. It collides
-//! with an inner layer when that layer crosses the ray at h > D − ε before the ray re-enters
-//! the body. The skin distance h_s is the first body exit beyond D (or the farthest inner-
-//! layer crossing), and the resolved target is p̂ = p̂_b + (h_s + 2ε)·unit(p̃ − p̂_b): 2ε so
-//! a vertex that lands near its new p̂ is not detected again.
+//! Collision detection (paper §5.3, Eq. 5 in ray form): for vertex p̃ with primary target
+//! bone point p̂_b, the ray from p̂_b through p̃ is cast against the target surface (body, then
+//! finished inner layers). Along the ray the body winding starts at 1 (bones are inside) and
+//! changes by ∓1 at each exit/entry crossing; p̃ collides with the body when the winding is
+//! still positive at distance D − ε (D = |p̃ − p̂_b|), i.e. p̃ is inside or less than ε
+//! outside. It collides with an inner layer when that layer crosses the ray at h > D − ε
+//! before the ray re-enters the body. The skin distance h_s is the first body exit beyond D
+//! (or the farthest inner-layer crossing), and the resolved target is
+//! p̂ = p̂_b + (h_s + 2ε)·unit(p̃ − p̂_b): 2ε so that a vertex that lands near its new p̂ is not
+//! detected again.
 //!
 //! Beyond the paper: a vertex inside another part of the body than its bone's (the ray left
-//! the bone's own lobe and entered another one before p̃, as between the arm and the torso
-//! of a heavy target) goes 2ε out of its closest skin point instead. Going on along the ray
-//! crosses the whole other part: on the tunic onto the fat man, armhole vertices whose
-//! primary bone is the upper arm were sent through the torso to its far side (80 cm away, at
-//! thigh height), and the neighbours held at their current positions by each new tight
-//! triangle dragged the armhole down the torso step after step.
-//!
-//! Active set: after each converged optimisation the `batch_size` (2, for the symmetric
-//! pair) highest colliding vertices get the new p̂, the highest triangle adjacent to each
-//! joins F (fit + strong relative location), and the optimisation is repeated. Constraints
-//! are added, never removed. The loop stops when nothing collides, after `max_steps`, or
-//! when the number of collisions has not reached a new minimum for `stall_steps` steps
-//! (oscillation check); the remaining count is reported. Before giving up on a stall the
-//! batch is multiplied by 4 (`escalate_on_stall`, while smaller than the collision front):
-//! on MakeHuman's straight trousers the loose legs (a cylinder's radius is free under the
-//! 2D-only shape term and the d_q-free relative location) sank into the man's thighs, 3.5k
-//! vertices deep, and two at a time never shrank that front (stopped with 3543 left); the
-//! escalation resolves it to 0 inside.
-//!
-//! Speed option `iterations_per_step` (0 = off, the default): after each step only that many
-//! local/global iterations run before the next detection; once detection finds nothing, the
-//! optimisation runs on to the tolerance and detection looks again, so the result is
-//! converged and outside. Measured on the 64 shipped pairs with 1: the mean loose normal
-//! deviation over the 77 layer-pairs 4.90° → 4.88° (worst change +0.06°, tunic → man −0.34°),
-//! the same 0 inside, 1.2× faster (BENCHMARKS.md, session 7).
-//!
-//! Speed option `batch_band_cm` (0 = off, the default): each step also takes every
-//! colliding vertex within that many centimetres below the highest one, so the front is
-//! resolved band by band, still top to bottom. `batch_fraction` takes a share of all colliding
-//! vertices instead, which on a wide front reaches far down the garment in one step: on the
-//! 64 shipped pairs with 0.2 (and one iteration per step) the overall and the trousers lost
-//! 1.0–1.7° on the men. With a 0.5 cm band and one iteration per step: mean loose normal
-//! deviation over the 77 layer-pairs 4.90° → 4.88°, the largest rise +0.30° (trousers → heavy
-//! man), the same 0 inside and 8 panels above L² 1.003; the dress onto the man 5.8 → 2.1 s,
-//! the t-shirt onto the fat man 17.4 → 3.6 s (BENCHMARKS.md, session 8).
-//!
-//! Margin ε: automatic by default, 0.4 × the garment's own 5 % garment–body distance (its
-//! skin-tight offset, the same statistic as the tight threshold), clamped to [0.5, 3] mm.
-//! ε must stay below the offset of the tight regions, or the fit term's targets count as
-//! collisions and get pushed out: with a fixed 3 mm, MakeHuman's helper-skirt (modelled
-//! ≈ 3.7 mm off the body) lost 0.1–0.4° of normal deviation against 1.5 mm (pregnant 1.95 →
-//! 1.77°, man 8.04 → 7.88°, fat man 11.30 → 11.11°; tights man 10.20 → 9.83°), and 6 mm
-//! doubled it on the pregnant woman (3.89°); 0 vertices inside in all cases.
-//! `auto_margin = false` uses `margin_cm`.
-//!
-//! Default constraint: [`CollisionConstraint::HighestTriangleAtCurrent`]. The paper's
-//! literal reading ([`CollisionConstraint::HighestTriangle`]) pins the new tight triangle's
-//! other two vertices to their proportional-scaling p̂, which on a loose region is the
-//! offset surface of the *target* body: on the synthetic low-belly target that pulled the
-//! fabric back onto the body and cost 2.94° mean loose normal deviation, against 2.43° when
-//! those vertices are held where the optimisation put them (or just outside the skin if they
-//! collide as well); both leave 0 vertices inside (test `explore_collision_variants`).
+//! the bone's own lobe and entered another one before p̃, as between the arm and the torso of
+//! a heavy target) goes 2ε out of its closest skin point instead; going on along the ray
+//! would cross the whole other part. A winding-number backstop on the body alone, and one
+//! behind the inner layers, catch what the ray misses
+//! (docs/decisions/0015-collision-detection-and-resolution-beyond-the-paper.md).
 //!
 //! Notation: `bone_points[v]` ≙ p̂_b of v's primary reference; `height` ≙ ⟨p̃, up⟩.
 
 use glam::DVec3;
 
 use crate::spatial::{Bvh, SegmentHit};
-
-/// What a resolved collision constrains.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CollisionConstraint {
-    /// The paper: the vertex's p̂ moves outside the skin and the highest adjacent triangle
-    /// joins F (its other vertices keep their p̂ from the proportional scaling).
-    HighestTriangle,
-    /// As the paper, but the other vertices of the new tight triangle are held where they
-    /// are (their p̂ becomes their current position), not pulled back to the scaling.
-    HighestTriangleAtCurrent,
-    /// Only the colliding vertex is constrained (fit + strong relative location to its new
-    /// p̂); no triangle leaves the shape term.
-    VertexOnly,
-}
-
-/// Options of §5.3.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CollisionOptions {
-    pub constraint: CollisionConstraint,
-    pub enabled: bool,
-    /// Constraints added per step (2 in the paper).
-    pub batch_size: usize,
-    /// Speed option: add max(`batch_size`, ⌈`batch_fraction` × colliding⌉) per step, so a
-    /// large initial collision front takes fewer re-factorisations. 0 = the paper's fixed
-    /// batch (default).
-    pub batch_fraction: f64,
-    /// Speed option: also add every colliding vertex within this many centimetres below
-    /// the highest one (the order stays top to bottom, band by band). 0 = off (default).
-    pub batch_band_cm: f64,
-    /// ε in centimetres when `auto_margin` is off.
-    pub margin_cm: f64,
-    /// ε from the garment itself: 0.4 × its 5 % garment–body distance, within [0.05, 0.3] cm.
-    pub auto_margin: bool,
-    pub max_steps: usize,
-    pub stall_steps: usize,
-    /// On a stall, multiply the batch by 4 (while it is smaller than the collision front)
-    /// instead of stopping.
-    pub escalate_on_stall: bool,
-    /// Speed option: local/global iterations after each step before detecting again; the
-    /// last step's optimisation then runs to the tolerance before the final detection.
-    /// 0 = until the tolerance after every step (the paper; default).
-    pub iterations_per_step: usize,
-}
-
-impl Default for CollisionOptions {
-    fn default() -> Self {
-        Self { constraint: CollisionConstraint::HighestTriangleAtCurrent, enabled: true, batch_size: 2, batch_fraction: 0.0, batch_band_cm: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 1000, stall_steps: 40, escalate_on_stall: true, iterations_per_step: 0 }
-    }
-}
 
 /// A colliding vertex and where its p̂ goes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -232,10 +134,10 @@ fn layer_only(
 /// All colliding vertices, highest first.
 ///
 /// Backstop beyond the paper: the bone ray only sees the skin in its own direction ("in
-/// theory the garment can intersect other areas on the skin", §5.3); on MakeHuman's tights
-/// one vertex between the legs of the tall woman entered the other thigh unseen. When the
-/// rays find nothing, vertices whose body winding number exceeds ½ are collisions too,
-/// resolved to their closest body point pushed 2ε out along that triangle's outward normal.
+/// theory the garment can intersect other areas on the skin", §5.3), so a vertex between the
+/// legs can enter the other thigh unseen. When the rays find nothing, vertices whose body
+/// winding number exceeds ½ are collisions too, resolved to their closest body point pushed
+/// 2ε out along that triangle's outward normal.
 pub fn detect(x: &[DVec3], bone_points: &[DVec3], surface: &CollisionSurface<'_>, margin: f64, up: DVec3) -> Vec<Collision> {
     let mut hits = Vec::new();
     let mut out: Vec<Collision> = x
@@ -329,10 +231,8 @@ mod tests {
     use super::*;
     use crate::test_support::uv_sphere;
 
-    /// Regression (MakeHuman tights, tall woman): a vertex just inside the *other* thigh is
-    /// invisible to its own bone ray; the winding-number backstop of `detect` catches it.
-    /// (Resolving such vertices along the ray instead, backing out before the other part,
-    /// oscillated in the crotch of the men's tights and left vertices inside.)
+    /// A vertex just inside the *other* thigh is invisible to its own bone ray; the
+    /// winding-number backstop of `detect` catches it.
     #[test]
     fn vertex_just_inside_another_body_part_is_caught_by_the_backstop() {
         let (p, t) = uv_sphere(5.0, 32, 24);
@@ -354,8 +254,8 @@ mod tests {
         assert!(!bvh.contains(found[0].resolved), "resolved outside: {}", found[0].resolved);
     }
 
-    /// Regression (tunic onto the fat man): a vertex deep inside another body part than its
-    /// bone's lobe goes to the near skin of that part, not along the ray through it.
+    /// A vertex deep inside another body part than its bone's lobe (an armhole inside a heavy
+    /// torso) goes to the near skin of that part, not along the ray through it.
     #[test]
     fn vertex_inside_another_body_part_goes_to_its_near_skin() {
         let (p, t) = uv_sphere(5.0, 32, 24);
@@ -376,8 +276,8 @@ mod tests {
         assert!(resolved.distance(x) < 3.0, "near skin, not the far side (x = 41): {resolved}");
     }
 
-    /// Regression (flamenco tiers on the fat man): an outer-tier vertex behind the middle tier
-    /// that its bone ray did not see; the inner-layer backstop puts it in front.
+    /// An outer-layer vertex behind an inner layer that its bone ray does not see; the
+    /// inner-layer backstop puts it in front.
     #[test]
     fn vertex_behind_an_inner_layer_is_put_in_front_of_it() {
         let (p, t) = uv_sphere(20.0, 32, 24);

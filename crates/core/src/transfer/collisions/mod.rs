@@ -1,0 +1,215 @@
+//! Collision handling (paper §5.3): the top-to-bottom active set of equality constraints, over
+//! the detection of [`detection`].
+//!
+//! After each optimisation the `batch_size` (2, for the symmetric pair) highest colliding
+//! vertices get their resolved p̂, and the highest triangle adjacent to each joins F (fit and
+//! strong relative location); its other vertices are held where the optimisation put them (or
+//! just outside the skin if they collide too), not pulled back to their proportional scaling
+//! as the paper's literal reading does
+//! (docs/decisions/0015-collision-detection-and-resolution-beyond-the-paper.md). Then the
+//! optimisation runs again. Constraints are added, never removed, so within one step the
+//! energy never rises. The loop stops when nothing collides, after `max_steps`, or when the
+//! number of collisions has not reached a new minimum for `stall_steps` steps; before giving
+//! up on a stall the batch is multiplied by 4 (`escalate_on_stall`, while smaller than the
+//! collision front).
+//!
+//! Speed options: `iterations_per_step` runs only that many iterations after each step (once
+//! nothing collides the optimisation runs on to the tolerance and detection looks again);
+//! `batch_band_cm` takes every colliding vertex within that height below the highest one per
+//! step (still top to bottom); `batch_fraction` takes a share of all colliding vertices
+//! (docs/decisions/0013-collisions-two-at-a-time-fraction-and-band-as-speed-options.md,
+//! docs/decisions/0014-collision-step-iterations-as-a-speed-option.md).
+//!
+//! Margin ε: 0.4 × the garment's own 5 % garment–body distance (its skin-tight offset), within
+//! [0.5, 3] mm, so that the tight regions' fit targets do not count as collisions; or
+//! `margin_cm` when `auto_margin` is off.
+
+pub mod detection;
+
+use std::ops::ControlFlow;
+
+use glam::DVec3;
+
+pub use detection::{detect, highest_adjacent_triangle, test_vertex, Collision, CollisionSurface};
+
+use super::problem::{optimise, refresh_frames, EnergyTerms, OptimiseStop, Problem};
+use super::{EnergyRecord, Phase, TransferOptions};
+
+/// Options of §5.3.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CollisionOptions {
+    pub enabled: bool,
+    /// Constraints added per step (2 in the paper).
+    pub batch_size: usize,
+    /// Speed option: add max(`batch_size`, ⌈`batch_fraction` × colliding⌉) per step. 0 = off.
+    pub batch_fraction: f64,
+    /// Speed option: also add every colliding vertex within this many centimetres below
+    /// the highest one. 0 = off.
+    pub batch_band_cm: f64,
+    /// ε in centimetres when `auto_margin` is off.
+    pub margin_cm: f64,
+    /// ε from the garment itself: 0.4 × its 5 % garment–body distance, within [0.05, 0.3] cm.
+    pub auto_margin: bool,
+    pub max_steps: usize,
+    pub stall_steps: usize,
+    /// On a stall, multiply the batch by 4 (while it is smaller than the collision front)
+    /// instead of stopping.
+    pub escalate_on_stall: bool,
+    /// Speed option: local/global iterations after each step before detecting again; the
+    /// last step's optimisation then runs to the tolerance. 0 = to the tolerance every step.
+    pub iterations_per_step: usize,
+}
+
+impl Default for CollisionOptions {
+    fn default() -> Self {
+        Self { enabled: true, batch_size: 2, batch_fraction: 0.0, batch_band_cm: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 1000, stall_steps: 40, escalate_on_stall: true, iterations_per_step: 0 }
+    }
+}
+
+impl CollisionOptions {
+    /// ε for a garment whose vertices are `distances` (cm) from the source body.
+    pub fn margin(&self, distances: &[f64]) -> f64 {
+        if self.auto_margin {
+            (0.4 * super::fit::quantile(distances, 0.05)).clamp(0.05, 0.3)
+        } else {
+            self.margin_cm
+        }
+    }
+}
+
+/// A layer's progress: phase, iteration, collision step, positions (internal units), energy
+/// and the collisions left.
+pub(super) type LayerProgress<'a> = dyn FnMut(Phase, usize, usize, &[DVec3], EnergyTerms, usize) -> ControlFlow<()> + 'a;
+
+/// What the active set did.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct CollisionOutcome {
+    pub steps: usize,
+    pub resolved: usize,
+    /// Colliding vertices at the last detection.
+    pub left: usize,
+    pub iterations: usize,
+}
+
+/// Where the active set is now: its constraint batch and the stall check.
+struct ActiveSet {
+    best: usize,
+    since_best: usize,
+    escalation: usize,
+}
+
+impl ActiveSet {
+    /// Whether to go on with `found` collisions, escalating the batch on a stall.
+    fn keep_going(&mut self, found: usize, options: &CollisionOptions) -> bool {
+        if found < self.best {
+            self.best = found;
+            self.since_best = 0;
+            return true;
+        }
+        self.since_best += 1;
+        if self.since_best <= options.stall_steps {
+            return true;
+        }
+        // Stalled: a wide collision front that two at a time does not shrink.
+        let current = options.batch_size.max(1) * self.escalation;
+        if options.escalate_on_stall && current < found {
+            self.escalation *= 4;
+            self.since_best = 0;
+            self.best = found;
+            true
+        } else {
+            false
+        }
+    }
+
+    /// How many of `found` (highest first) to constrain in this step.
+    fn batch(&self, found: &[Collision], options: &CollisionOptions) -> usize {
+        let band = match options.batch_band_cm {
+            band if band > 0.0 => found.iter().take_while(|c| c.height >= found[0].height - band).count(),
+            _ => 0,
+        };
+        (options.batch_size.max(1) * self.escalation).max((options.batch_fraction * found.len() as f64).ceil() as usize).max(band)
+    }
+}
+
+/// Constrains one collision: its p̂ goes outside, and its highest adjacent triangle joins F
+/// with its other vertices held where they are (or just outside, if they collide too).
+fn constrain(problem: &mut Problem, c: &Collision, found: &[Collision], vertex_triangles: &[Vec<u32>], up: DVec3) {
+    problem.p_hat[c.vertex] = c.resolved;
+    refresh_frames(&mut problem.frames[c.vertex], c.resolved);
+    let Some(t) = highest_adjacent_triangle(c.vertex, vertex_triangles, &problem.triangles, &problem.x, &problem.tight, up) else {
+        return;
+    };
+    let tight_v = problem.tight_vertices();
+    for &v in &problem.triangles[t].clone() {
+        let v = v as usize;
+        if v != c.vertex && !tight_v[v] {
+            let ph = found.iter().find(|o| o.vertex == v).map(|o| o.resolved).unwrap_or(problem.x[v]);
+            problem.p_hat[v] = ph;
+            refresh_frames(&mut problem.frames[v], ph);
+        }
+    }
+    problem.tight[t] = true;
+}
+
+/// The §5.3 loop on an optimised `problem`: detect, constrain a batch, optimise, until nothing
+/// collides (or a limit). `history` gets every iteration's energy.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn resolve_collisions(
+    problem: &mut Problem,
+    surface: &CollisionSurface<'_>,
+    vertex_triangles: &[Vec<u32>],
+    margin: f64,
+    up: DVec3,
+    options: &TransferOptions,
+    history: &mut Vec<EnergyRecord>,
+    report: &mut LayerProgress<'_>,
+) -> Result<CollisionOutcome, OptimiseStop> {
+    let o = &options.collisions;
+    let mut out = CollisionOutcome::default();
+    let mut active = ActiveSet { best: usize::MAX, since_best: 0, escalation: 1 };
+    // Whether the last optimisation ran to its tolerance (see `iterations_per_step`).
+    let mut converged = true;
+    loop {
+        let bone_points: Vec<DVec3> = problem
+            .frames
+            .iter()
+            .map(|f| f.iter().max_by(|a, b| a.weight.total_cmp(&b.weight)).map(|f| f.bone_point).unwrap_or(DVec3::ZERO))
+            .collect();
+        let found = detect(&problem.x, &bone_points, surface, margin, up);
+        out.left = found.len();
+        let (steps, left) = (out.steps, out.left);
+        let energy = problem.energy();
+        if report(Phase::Collisions, 0, steps, &problem.x, energy, left).is_break() {
+            return Err(OptimiseStop::Cancelled);
+        }
+        if found.is_empty() && !converged && steps < o.max_steps {
+            // The last step's optimisation was cut short: finish it (its iterations numbered on
+            // from the step's), then look again.
+            let first = history.iter().rev().take_while(|r| r.collision_step == steps).count();
+            let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
+            out.iterations += optimise(problem, options, usize::MAX, steps, first, history, &mut cb)?.0;
+            converged = true;
+            continue;
+        }
+        if found.is_empty() || steps >= o.max_steps || !active.keep_going(found.len(), o) {
+            break;
+        }
+        for c in found.iter().take(active.batch(&found, o)) {
+            constrain(problem, c, &found, vertex_triangles, up);
+            out.resolved += 1;
+        }
+        problem.invalidate();
+        out.steps += 1;
+        let steps = out.steps;
+        let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
+        let cap = match o.iterations_per_step {
+            0 => usize::MAX,
+            c => c,
+        };
+        let (done, finished) = optimise(problem, options, cap, steps, 0, history, &mut cb)?;
+        out.iterations += done;
+        converged = finished;
+    }
+    Ok(out)
+}
