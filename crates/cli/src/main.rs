@@ -147,7 +147,7 @@ fn transfer(args: &[String]) -> Result<(), Failure> {
     })
     .map_err(|e| fail(format!("{e} [{}]", e.code())))?;
     // Repairs of the input (dropped triangles, open bodies, units): shown even with --quiet.
-    for warning in output.report["warnings"].as_array().into_iter().flatten().filter_map(|w| w.as_str()) {
+    for warning in &output.report.warnings {
         eprintln!("regrade: warning: {warning}");
     }
     write(out_path, &output.glb, "output")?;
@@ -162,18 +162,13 @@ fn transfer(args: &[String]) -> Result<(), Failure> {
         write(path, text.as_bytes(), "report")?;
     }
     if !quiet {
-        for g in output.report["garments"].as_array().into_iter().flatten() {
+        for g in &output.report.garments {
             eprintln!(
                 "regrade: {}: {} triangles, {} iterations, {} collisions resolved, {} inside the body, normal deviation {:.2}° (mean)",
-                g["name"].as_str().unwrap_or("?"),
-                g["triangles"],
-                g["iterations"],
-                g["collisions_resolved"],
-                g["penetrating_vertices"],
-                g["normal_deviation_deg"]["mean"].as_f64().unwrap_or(f64::NAN),
+                g.name, g.triangles, g.iterations, g.collisions_resolved, g.metrics.penetrating_vertices, g.metrics.normal_deviation_deg.mean,
             );
         }
-        eprintln!("regrade: wrote {} ({:.0} ms)", out_path.display(), output.report["timings_ms"]["total"].as_f64().unwrap_or(0.0));
+        eprintln!("regrade: wrote {} ({:.0} ms)", out_path.display(), output.report.timings_ms.total.unwrap_or(0.0));
     }
     Ok(())
 }

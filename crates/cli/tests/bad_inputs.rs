@@ -79,10 +79,10 @@ fn the_rust_api_gives_each_case_its_error_variant_or_its_repair() {
             }
             None => {
                 let output = result.unwrap_or_else(|e| panic!("{file}: {e} [{}]", e.code()));
-                let garment = &output.report["garments"][0];
-                assert_eq!(garment["triangles"], case["triangles"], "{file}");
-                assert_eq!(garment["penetrating_vertices"], 0, "{file}");
-                let warnings: Vec<&str> = output.report["warnings"].as_array().unwrap().iter().filter_map(Value::as_str).collect();
+                let garment = &output.report.garments[0];
+                assert_eq!(Some(garment.triangles as u64), case["triangles"].as_u64(), "{file}");
+                assert_eq!(garment.metrics.penetrating_vertices, 0, "{file}");
+                let warnings: Vec<&str> = output.report.warnings.iter().map(String::as_str).collect();
                 if let Some(expected) = case["warning"].as_str() {
                     assert!(warnings.iter().any(|w| w.contains(expected)), "{file}: warnings {warnings:?}");
                 }
@@ -155,7 +155,7 @@ fn the_time_budget_stops_the_job_with_time_limit() {
 #[test]
 fn the_iteration_cap_bounds_the_optimisation() {
     let output = run(&valid_job(), &options(serde_json::json!({ "max_iterations": 2, "max_collision_steps": 0 }))).expect("runs");
-    let iterations = output.report["garments"][0]["iterations"].as_u64().unwrap();
+    let iterations = output.report.garments[0].iterations;
     assert!((1..=2).contains(&iterations), "{iterations} iterations");
 }
 
@@ -169,8 +169,8 @@ fn size_limits_are_options_and_reject_before_the_transfer() {
         assert_eq!(JobOptions::from_json(&bad).err().map(|e| e.code()), Some("bad_option"), "{bad}");
     }
     let report = run(&valid_job(), &JobOptions::default()).unwrap().report;
-    assert_eq!(report["options"]["limits"]["time_limit_s"], 600.0);
-    assert_eq!(report["warnings"], serde_json::json!([]));
+    assert_eq!(report.options["time_limit_s"], 600.0);
+    assert!(report.warnings.is_empty());
 }
 
 /// Characters from flat arrays (the wasm `transferMeshes` path) skip the glTF reader, so
@@ -185,7 +185,8 @@ fn characters_with_a_parent_cycle_or_unknown_skin_joints_are_bad_input() {
     let mut unknown = read("tiny/dressed.glb");
     unknown.character.skin_weights.as_mut().unwrap()[5][0] = (99, 1.0);
     for (what, source) in [("a parent cycle", cyclic), ("skin joint 99", unknown)] {
-        let error = regrade_job::run_job_on_characters(source, read("tiny/target.glb"), &JobOptions::default(), &mut |_| ControlFlow::Continue(()))
+        let garments = regrade_job::garments_of(&source);
+        let error = regrade_job::run_job_on_characters(source, garments, read("tiny/target.glb"), &JobOptions::default(), &mut |_| ControlFlow::Continue(()))
             .err()
             .unwrap_or_else(|| panic!("{what} passed"));
         assert_eq!(error.code(), "bad_input", "{what}: {error}");

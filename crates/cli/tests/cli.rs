@@ -37,7 +37,7 @@ fn transfer_writes_the_graded_glb_and_a_report_with_every_field() {
     for baseline in ["proportional", "skinning", "axis"] {
         assert!(g["baselines"][baseline]["normal_deviation_deg"]["mean"].is_number());
     }
-    for phase in ["init", "scaling", "optimize", "collisions", "total"] {
+    for phase in ["init", "scaling", "optimisation", "collisions", "total"] {
         assert!(g["timings_ms"][phase].as_f64().is_some_and(|t| t >= 0.0), "timings_ms.{phase}");
     }
     assert!(report["timings_ms"]["total"].as_f64().is_some_and(|t| t > 0.0));

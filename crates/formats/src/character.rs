@@ -9,7 +9,7 @@
 //! their split vertices, which the transfer reads as seams.
 
 use regrade_core::mesh::weld;
-use regrade_core::{Character, Garment, Joint, Skeleton};
+use regrade_core::{Character, Joint, Skeleton};
 
 use crate::gltf_read::{read_gltf, GltfMesh, GltfScene};
 use crate::FormatError;
@@ -23,8 +23,7 @@ pub struct DressedCharacter {
     pub character: Character,
     /// Name of the body mesh.
     pub body_name: String,
-    pub garments: Vec<Garment>,
-    /// The garments' glTF meshes (material names, extras), in the order of `garments`.
+    /// The garments' glTF meshes (with their material names and extras).
     pub garment_meshes: Vec<GltfMesh>,
     /// The body's `extras` (the shipped characters keep their measurements there).
     pub body_extras: Option<serde_json::Value>,
@@ -35,16 +34,15 @@ pub fn read_character(bytes: &[u8]) -> Result<DressedCharacter, FormatError> {
     character_from_scene(read_gltf(bytes)?)
 }
 
+/// Which mesh of a scene is the character's body: the skinned mesh with the most triangles
+/// (the first of equals).
+pub fn body_mesh_index(meshes: &[GltfMesh]) -> Option<usize> {
+    meshes.iter().enumerate().filter(|(_, m)| m.skinned()).max_by_key(|(i, m)| (m.mesh.triangle_count(), std::cmp::Reverse(*i))).map(|(i, _)| i)
+}
+
 /// Splits a read scene into the character and its garments.
 pub fn character_from_scene(scene: GltfScene) -> Result<DressedCharacter, FormatError> {
-    let Some(body_index) = scene
-        .meshes
-        .iter()
-        .enumerate()
-        .filter(|(_, m)| m.skinned())
-        .max_by_key(|(i, m)| (m.mesh.triangle_count(), std::cmp::Reverse(*i)))
-        .map(|(i, _)| i)
-    else {
+    let Some(body_index) = body_mesh_index(&scene.meshes) else {
         return Err(match scene.morph_target_meshes.first() {
             Some(name) => FormatError::Unsupported(format!(
                 "mesh '{name}' has morph targets but no skin: Regrade needs a body skinned to a skeleton, not shape keys alone"
@@ -80,15 +78,5 @@ pub fn character_from_scene(scene: GltfScene) -> Result<DressedCharacter, Format
         }
         kept
     });
-    let garments = meshes
-        .iter()
-        .map(|m| {
-            let garment = Garment::new(m.name.clone(), m.mesh.clone());
-            match &m.uv {
-                Some(uv) => garment.with_uv(uv.clone()),
-                None => garment,
-            }
-        })
-        .collect();
-    Ok(DressedCharacter { character, body_name: body.name, garments, garment_meshes: meshes, body_extras: body.extras })
+    Ok(DressedCharacter { character, body_name: body.name, garment_meshes: meshes, body_extras: body.extras })
 }

@@ -619,20 +619,6 @@ mod tests {
         assert_eq!(read.meshes[0].mesh.triangles[21_999], [65_997, 65_998, 65_999]);
     }
 
-    /// With `GLTF_WRITE_DUMP_DIR` set, writes the test scenes there for the Khronos validator
-    /// (`validator.validateBytes` in node); otherwise does nothing.
-    #[test]
-    fn dump_for_the_validator() {
-        let Some(dir) = std::env::var_os("GLTF_WRITE_DUMP_DIR") else { return };
-        let dir = std::path::PathBuf::from(dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(dir.join("skinned-cube.glb"), write_glb(&skinned_cube()).unwrap()).unwrap();
-        let mut unskinned = skinned_cube();
-        unskinned.skeleton = None;
-        unskinned.meshes[0].skin = None;
-        std::fs::write(dir.join("cube.glb"), write_glb(&unskinned).unwrap()).unwrap();
-    }
-
     #[test]
     fn output_is_deterministic() {
         assert_eq!(write_glb(&skinned_cube()).unwrap(), write_glb(&skinned_cube()).unwrap());

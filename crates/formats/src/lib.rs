@@ -1,4 +1,4 @@
-//! File formats for Regrade: glTF 2.0 in and out, and (later) SVG sewing patterns.
+//! File formats for Regrade: glTF 2.0 in and out, and SVG sewing patterns.
 //!
 //! Everything here turns bytes into `regrade-core` types and back; no algorithm lives here.
 
@@ -9,7 +9,7 @@ pub mod gltf_write;
 pub mod svg;
 pub mod validate;
 
-pub use character::{character_from_scene, read_character, DressedCharacter};
+pub use character::{body_mesh_index, character_from_scene, read_character, DressedCharacter};
 pub use error::FormatError;
 pub use gltf_read::{read_gltf, GltfMesh, GltfScene, GltfSkin};
 pub use gltf_write::{write_glb, GlbJoint, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights, GltfWriteError};

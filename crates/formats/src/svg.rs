@@ -138,8 +138,8 @@ fn cutting_line(sewing: &[DVec2], allowance: f64) -> Vec<DVec2> {
 
 /// The points as the path data prints them (0.01 mm), without consecutive repeats, so the
 /// crossings removed are the crossings of the printed line: a reflex corner's offset can put
-/// two points 0.01 mm apart, and rounding them made a crossing that the unrounded polygon did
-/// not have (the t-shirt's front on the pregnant woman).
+/// two points within 0.01 mm, and rounding them can make a crossing that the unrounded
+/// polygon does not have.
 fn as_printed(points: Vec<DVec2>) -> Vec<DVec2> {
     let mut out: Vec<DVec2> = Vec::with_capacity(points.len());
     for p in points {
@@ -434,10 +434,9 @@ mod tests {
         assert!((low + 10.0).abs() < 1e-9 && (high - 70.0).abs() < 1e-9, "{low} {high}");
     }
 
-    /// Two offset points 0.0003 mm apart at a reflex corner (the t-shirt's front on the
-    /// pregnant woman): the unrounded line is simple, but printed at 0.01 mm the two points
-    /// split apart onto the neighbouring edge and the line crosses itself. The cutting line
-    /// is cleaned as printed.
+    /// Two offset points 0.0003 mm apart at a reflex corner: the unrounded line is simple,
+    /// but printed at 0.01 mm the two points split apart onto the neighbouring edge and the
+    /// line crosses itself. The cutting line is cleaned as printed.
     #[test]
     fn the_printed_cutting_line_does_not_cross_itself() {
         let line = [(300.0, 250.0), (300.0, 303.32), (239.52, 303.32), (234.2349, 303.3901), (234.2351, 303.3899), (232.24, 295.15), (232.24, 250.0)]

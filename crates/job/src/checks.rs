@@ -19,7 +19,7 @@ use regrade_core::mesh::{topology, weld, Aabb};
 use regrade_core::spatial::Bvh;
 use regrade_core::{Character, TransferError, TriMesh};
 
-use crate::layers::SourceGarment;
+use crate::JobGarment;
 use crate::JobError;
 
 /// Body size ratio beyond which two characters are taken to be in different units.
@@ -147,7 +147,7 @@ fn check_closed(which: &str, character: &Character, warnings: &mut Vec<String>) 
 }
 
 /// Drops degenerate and duplicate triangles of a garment (on its welded vertices).
-pub(crate) fn repair_garment(garment: &mut SourceGarment, weld_tolerance: f32, warnings: &mut Vec<String>) {
+pub(crate) fn repair_garment(garment: &mut JobGarment, weld_tolerance: f32, warnings: &mut Vec<String>) {
     let mesh = &garment.garment.mesh;
     let welded = weld(mesh, None, weld_tolerance).welded_from;
     let mut seen = std::collections::HashSet::with_capacity(mesh.triangles.len());
@@ -183,7 +183,7 @@ pub(crate) fn repair_garment(garment: &mut SourceGarment, weld_tolerance: f32, w
 }
 
 /// A garment's size and placement against the source body, and its triangle count.
-pub(crate) fn check_garment(garment: &SourceGarment, body: &TriMesh, body_bvh: &Bvh, max_triangles: usize) -> Result<(), JobError> {
+pub(crate) fn check_garment(garment: &JobGarment, body: &TriMesh, body_bvh: &Bvh, max_triangles: usize) -> Result<(), JobError> {
     let name = &garment.garment.name;
     let mesh = &garment.garment.mesh;
     if mesh.triangle_count() > max_triangles {

@@ -7,18 +7,25 @@ use regrade_core::spatial::Bvh;
 use regrade_core::{Garment, TriMesh};
 use regrade_formats::{DressedCharacter, GltfMesh, GltfScene};
 
-/// One source garment with what the output keeps of its glTF mesh.
+/// One source garment with what the output keeps of its glTF mesh (material, extras).
 #[derive(Clone, Debug)]
-pub(crate) struct SourceGarment {
+pub struct JobGarment {
     pub garment: Garment,
     pub material: Option<String>,
     pub material_color: Option<[f32; 4]>,
     pub extras: Option<serde_json::Value>,
 }
 
-fn from_mesh(mesh: &GltfMesh) -> SourceGarment {
+impl JobGarment {
+    /// A garment without material or extras.
+    pub fn new(garment: Garment) -> JobGarment {
+        JobGarment { garment, material: None, material_color: None, extras: None }
+    }
+}
+
+fn from_mesh(mesh: &GltfMesh) -> JobGarment {
     let garment = Garment::new(mesh.name.clone(), mesh.mesh.clone());
-    SourceGarment {
+    JobGarment {
         garment: match &mesh.uv {
             Some(uv) => garment.with_uv(uv.clone()),
             None => garment,
@@ -29,16 +36,17 @@ fn from_mesh(mesh: &GltfMesh) -> SourceGarment {
     }
 }
 
-pub(crate) fn garments_of(dressed: &DressedCharacter) -> Vec<SourceGarment> {
+/// The garments a dressed source character wears.
+pub fn garments_of(dressed: &DressedCharacter) -> Vec<JobGarment> {
     dressed.garment_meshes.iter().map(from_mesh).collect()
 }
 
 /// Every mesh of a garment file is a garment (skinned or not).
-pub(crate) fn garments_of_scene(scene: GltfScene) -> Vec<SourceGarment> {
+pub(crate) fn garments_of_scene(scene: GltfScene) -> Vec<JobGarment> {
     scene.meshes.iter().filter(|m| m.mesh.triangle_count() > 0).map(from_mesh).collect()
 }
 
-fn declared_layer(g: &SourceGarment) -> Option<f64> {
+fn declared_layer(g: &JobGarment) -> Option<f64> {
     g.extras.as_ref()?.get("layer")?.as_f64()
 }
 
@@ -54,7 +62,7 @@ fn mean_distance(bvh: &Bvh, mesh: &TriMesh) -> f64 {
 }
 
 /// Sorts inner to outer: declared layers first by their number, then by distance.
-pub(crate) fn order_inner_to_outer(garments: &mut [SourceGarment], body: &TriMesh) {
+pub(crate) fn order_inner_to_outer(garments: &mut [JobGarment], body: &TriMesh) {
     let bvh = Bvh::new(body.positions.iter().map(|p| p.as_dvec3()).collect::<Vec<DVec3>>(), body.triangles.clone());
     let mut keyed: Vec<(f64, f64, usize)> = garments
         .iter()
@@ -62,6 +70,6 @@ pub(crate) fn order_inner_to_outer(garments: &mut [SourceGarment], body: &TriMes
         .map(|(i, g)| (declared_layer(g).unwrap_or(f64::INFINITY), mean_distance(&bvh, &g.garment.mesh), i))
         .collect();
     keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
-    let sorted: Vec<SourceGarment> = keyed.iter().map(|&(_, _, i)| garments[i].clone()).collect();
+    let sorted: Vec<JobGarment> = keyed.iter().map(|&(_, _, i)| garments[i].clone()).collect();
     garments.clone_from_slice(&sorted);
 }

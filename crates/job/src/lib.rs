@@ -10,21 +10,26 @@ mod layers;
 mod limits;
 mod options;
 mod output;
-mod report;
+pub mod report;
+pub mod schema;
 
 use std::ops::ControlFlow;
 
 use glam::Vec3;
 use regrade_core::patterns::{grade_patterns_from_source, GradedPatterns};
 use regrade_core::transfer::{transfer, Progress, TransferResult};
-use regrade_core::mesh::weld;
 use regrade_core::Garment;
 use regrade_formats::validate::{read_character_checked, read_gltf_checked};
 use regrade_formats::DressedCharacter;
 
 pub use error::JobError;
+pub use layers::{garments_of, JobGarment};
 pub use limits::JobLimits;
-pub use options::{JobOptions, Method};
+pub use options::{AnySpec, JobOptions, Method};
+pub use report::{
+    Baselines, BoneMatch, BoneMatchingReport, CharacterReport, GarmentReport, JobTimings, LayerTimings, MeanMax, MeanP95, Metrics, PanelReport,
+    PatternsReport, Report, RestPoseReport, SeamReport, Stats,
+};
 pub use regrade_core::transfer::Phase;
 
 /// The inputs of one job, as glTF bytes.
@@ -46,9 +51,28 @@ pub struct JobOutput {
     /// The graded patterns, SVG at true scale (mm); `None` when patterns were not asked for.
     pub svg: Option<String>,
     /// The report (`regrade transfer --report`).
-    pub report: serde_json::Value,
-    /// Each garment's name and result positions (its own vertex order), inner to outer.
-    pub garments: Vec<(String, Vec<Vec3>)>,
+    pub report: Report,
+    /// Each garment's result, inner to outer.
+    pub garments: Vec<OutputGarment>,
+}
+
+/// One garment of a job's output, positions in metres in the garment's own vertex order (the
+/// order of its glTF mesh).
+#[derive(Clone, Debug)]
+pub struct OutputGarment {
+    pub name: String,
+    /// The result of the job's method.
+    pub positions: Vec<Vec3>,
+    /// The baselines' results, when they were measured (`baselines`).
+    pub baselines: Option<BaselineGarment>,
+}
+
+/// One garment dressed by each baseline.
+#[derive(Clone, Debug)]
+pub struct BaselineGarment {
+    pub proportional: Vec<Vec3>,
+    pub skinning: Vec<Vec3>,
+    pub axis: Vec<Vec3>,
 }
 
 /// Progress of a job: the transfer's own progress, then one step per graded garment.
@@ -71,7 +95,7 @@ pub fn run_job(
     let limits = &options.limits.input;
     let source = read_character_checked(input.source, limits).map_err(|e| JobError::input("source", e))?;
     let target = read_character_checked(input.target, limits).map_err(|e| JobError::input("target", e))?;
-    let mut garments: Vec<layers::SourceGarment> = layers::garments_of(&source);
+    let mut garments: Vec<JobGarment> = layers::garments_of(&source);
     for (index, bytes) in input.garments.iter().enumerate() {
         let scene = read_gltf_checked(bytes, limits).map_err(|e| JobError::input(&format!("garment file {}", index + 1), e))?;
         garments.extend(layers::garments_of_scene(scene));
@@ -79,16 +103,17 @@ pub fn run_job(
     run_prepared(source, target, garments, started, options, progress)
 }
 
-/// Runs one job on characters the caller already holds as meshes (for example from flat
-/// arrays): `source.garment_meshes` are the garments. Same output as [`run_job`].
+/// Runs one job on characters and garments the caller already holds as meshes (for example
+/// from flat arrays); the source's own `garment_meshes` are not read. Same output as
+/// [`run_job`].
 pub fn run_job_on_characters(
     source: DressedCharacter,
+    garments: Vec<JobGarment>,
     target: DressedCharacter,
     options: &JobOptions,
     progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
 ) -> Result<JobOutput, JobError> {
     let started = options.transfer.clock.map(|c| c());
-    let garments = layers::garments_of(&source);
     run_prepared(source, target, garments, started, options, progress)
 }
 
@@ -97,7 +122,7 @@ pub fn run_job_on_characters(
 /// `{ kind: "by_name" | "humanoid", source_convention?, target_convention?, bones: [names],
 /// source_joints, target_joints }`. Fails as the job would: `skeleton_mismatch` naming the
 /// essential bones one side lacks, `no_bones` when nothing matches.
-pub fn match_bones(source: &[u8], target: &[u8], options: &JobOptions) -> Result<serde_json::Value, JobError> {
+pub fn match_bones(source: &[u8], target: &[u8], options: &JobOptions) -> Result<BoneMatch, JobError> {
     use regrade_core::skeleton::matched_bones;
     let limits = &options.limits.input;
     let source = read_character_checked(source, limits).map_err(|e| JobError::input("source", e))?;
@@ -107,18 +132,19 @@ pub fn match_bones(source: &[u8], target: &[u8], options: &JobOptions) -> Result
     if matched.source.is_empty() {
         return Err(regrade_core::TransferError::NoBones.into());
     }
-    let mut value = report::bone_matching_json(&matched.matching);
-    value["bones"] = serde_json::json!(matched.source.bones.iter().map(|b| b.name.as_str()).collect::<Vec<_>>());
-    value["source_joints"] = serde_json::json!(s.joints.len());
-    value["target_joints"] = serde_json::json!(t.joints.len());
-    Ok(value)
+    Ok(BoneMatch {
+        matching: (&matched.matching).into(),
+        bones: matched.source.bones.iter().map(|b| b.name.clone()).collect(),
+        source_joints: s.joints.len(),
+        target_joints: t.joints.len(),
+    })
 }
 
 /// Checks the inputs (`checks`), then runs the job within its time budget (`limits`).
 fn run_prepared(
     source: DressedCharacter,
     target: DressedCharacter,
-    mut garments: Vec<layers::SourceGarment>,
+    mut garments: Vec<JobGarment>,
     started: Option<f64>,
     options: &JobOptions,
     progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
@@ -144,16 +170,14 @@ fn run_prepared(
         progress(p)
     })
     .map_err(|e| budget.explain(e))?;
-    if let Some(report) = output.report.as_object_mut() {
-        report.insert("warnings".into(), serde_json::json!(warnings));
-    }
+    output.report.warnings = warnings;
     Ok(output)
 }
 
 fn run_checked(
     source: DressedCharacter,
     target: DressedCharacter,
-    mut garments: Vec<layers::SourceGarment>,
+    mut garments: Vec<JobGarment>,
     started: Option<f64>,
     options: &JobOptions,
     progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
@@ -161,18 +185,16 @@ fn run_checked(
     let clock = options.transfer.clock;
     layers::order_inner_to_outer(&mut garments, &source.character.body);
     let layer_inputs: Vec<Garment> = garments.iter().map(|g| g.garment.clone()).collect();
-    // The same welding as the transfer's, to hand out positions in each garment's own order.
-    let weld_maps: Vec<Vec<u32>> =
-        layer_inputs.iter().map(|g| weld(&g.mesh, g.uv.as_deref(), options.transfer.weld_tolerance).welded_from).collect();
     let mut display: Vec<Vec3> = Vec::new();
 
     let result: TransferResult = {
         let mut transfer_options = options.transfer.clone();
         transfer_options.optimise = options.method == Method::Regrade;
         transfer(&source.character, &target.character, &layer_inputs, &transfer_options, &mut |p| {
+            // The layer's positions in the garment's own vertex order, to display.
             display.clear();
-            if let Some(map) = weld_maps.get(p.layer).filter(|m| m.iter().all(|&w| (w as usize) < p.positions.len())) {
-                display.extend(map.iter().map(|&w| p.positions[w as usize]));
+            if p.welded_from.iter().all(|&w| (w as usize) < p.positions.len()) {
+                display.extend(p.welded_from.iter().map(|&w| p.positions[w as usize]));
             }
             let garment_name = layer_inputs.get(p.layer).map_or("", |g| g.name.as_str());
             progress(&JobProgress::Transfer { progress: p, garment_name, garment_positions: &display })
@@ -240,6 +262,19 @@ fn run_checked(
         total_ms,
         patterns_ms,
     });
-    let garments = garments.iter().zip(chosen).map(|(g, p)| (g.garment.name.clone(), p)).collect();
+    let garments = garments
+        .iter()
+        .zip(chosen)
+        .enumerate()
+        .map(|(index, (g, positions))| OutputGarment {
+            name: g.garment.name.clone(),
+            positions,
+            baselines: baselines.as_ref().map(|b| BaselineGarment {
+                proportional: b.proportional[index].clone(),
+                skinning: b.skinning[index].clone(),
+                axis: b.axis[index].clone(),
+            }),
+        })
+        .collect();
     Ok(JobOutput { glb, svg, report, garments })
 }

@@ -13,7 +13,6 @@ use std::cell::Cell;
 use std::ops::ControlFlow;
 
 use regrade_formats::validate::Limits;
-use serde_json::{json, Value};
 
 use crate::JobError;
 
@@ -30,46 +29,8 @@ pub struct JobLimits {
 
 impl Default for JobLimits {
     fn default() -> Self {
-        // 10 minutes: the slowest shipped case (the dress on the man) takes about 36 s in
-        // wasm on this machine (BENCHMARKS.md).
+        // 10 minutes: far above what the shipped pairs need, so only a runaway job meets it.
         Self { input: Limits::default(), max_garment_triangles: 200_000, time_limit_s: Some(600.0) }
-    }
-}
-
-fn positive(value: &Value, key: &str) -> Result<f64, JobError> {
-    value.as_f64().filter(|v| v.is_finite() && *v > 0.0).ok_or_else(|| JobError::BadOption(format!("'{key}' must be a positive number")))
-}
-
-impl JobLimits {
-    /// The option keys read by [`JobLimits::set`].
-    pub const KEYS: [&'static str; 5] = ["time_limit_s", "max_input_vertices", "max_input_triangles", "max_input_mb", "max_garment_triangles"];
-
-    /// Sets one limit from its JSON option (`time_limit_s: null` removes the budget).
-    pub fn set(&mut self, key: &str, value: &Value) -> Result<(), JobError> {
-        match key {
-            "time_limit_s" => self.time_limit_s = if value.is_null() { None } else { Some(positive(value, key)?) },
-            "max_input_vertices" => self.input.max_vertices = positive(value, key)? as u64,
-            "max_input_triangles" => self.input.max_triangles = positive(value, key)? as u64,
-            "max_input_mb" => {
-                let bytes = positive(value, key)? * (1u64 << 20) as f64;
-                self.input.max_decoded_bytes = bytes as u64;
-                self.input.max_file_bytes = bytes.min(usize::MAX as f64) as usize;
-            }
-            "max_garment_triangles" => self.max_garment_triangles = positive(value, key)? as usize,
-            other => return Err(JobError::BadOption(format!("unknown limit '{other}'"))),
-        }
-        Ok(())
-    }
-
-    /// The limits as used, for the report.
-    pub fn to_json(&self) -> Value {
-        json!({
-            "time_limit_s": self.time_limit_s,
-            "max_input_vertices": self.input.max_vertices,
-            "max_input_triangles": self.input.max_triangles,
-            "max_input_mb": self.input.max_decoded_bytes as f64 / (1u64 << 20) as f64,
-            "max_garment_triangles": self.max_garment_triangles,
-        })
     }
 }
 

@@ -1,8 +1,10 @@
-//! Job options, with defaults, readable from JSON (the wasm API and `regrade --options`).
+//! Job options: the job's own keys in the option schema ([`regrade_core::options`]) beside
+//! the transfer's and the grading's, read from and written to JSON (the wasm API and
+//! `regrade --options`).
 
-use regrade_core::patterns::{GradeOptions, PatternRest, PatternStart};
-use regrade_core::skeleton::{HumanBone, HumanoidMap};
-use regrade_core::transfer::{CorrespondenceKind, ReferenceBlend, SolverKind, TightThreshold, TransferOptions};
+use regrade_core::options::{describe, OptionKind, OptionSpec, OptionValue, Stage, Unit};
+use regrade_core::patterns::GradeOptions;
+use regrade_core::transfer::TransferOptions;
 use serde_json::{json, Value};
 
 use crate::{JobError, JobLimits};
@@ -81,257 +83,256 @@ impl Default for JobOptions {
     }
 }
 
-fn number(value: &Value, key: &str) -> Result<f64, JobError> {
-    value.as_f64().filter(|v| v.is_finite()).ok_or_else(|| JobError::BadOption(format!("'{key}' must be a finite number")))
+use OptionValue::Bool;
+
+const fn job_spec(
+    key: &'static str,
+    label: &'static str,
+    stage: Stage,
+    unit: Unit,
+    kind: OptionKind,
+    doc: &'static str,
+    get: fn(&JobOptions) -> OptionValue,
+    set: fn(&mut JobOptions, &OptionValue) -> Result<(), String>,
+) -> OptionSpec<JobOptions> {
+    OptionSpec { key, label, stage, unit, kind, doc, get, set }
 }
 
-/// `bone_map`: `{ "joint name": "canonical bone" }` (VRM's names, e.g. "leftUpperArm").
-fn bone_map(value: &Value) -> Result<HumanoidMap, JobError> {
-    let object = value.as_object().ok_or_else(|| JobError::BadOption("'bone_map' must be an object { joint name: humanoid bone }".into()))?;
-    let mut joints = Vec::with_capacity(object.len());
-    for (joint, bone) in object {
-        let bone = bone.as_str().and_then(HumanBone::parse).ok_or_else(|| {
-            let names: Vec<&str> = HumanBone::ALL.iter().map(|h| h.name()).collect();
-            JobError::BadOption(format!("'bone_map': {bone} for joint '{joint}' is not a humanoid bone ({})", names.join(", ")))
-        })?;
-        joints.push((joint.clone(), bone));
+
+const MEBIBYTE: f64 = (1u64 << 20) as f64;
+
+/// One option of any of the job's three schemas.
+#[derive(Clone, Copy)]
+pub enum AnySpec {
+    Job(&'static OptionSpec<JobOptions>),
+    Transfer(&'static OptionSpec<TransferOptions>),
+    Grade(&'static OptionSpec<GradeOptions>),
+}
+
+macro_rules! each_spec {
+    ($self:expr, $spec:ident => $body:expr) => {
+        match $self {
+            AnySpec::Job($spec) => $body,
+            AnySpec::Transfer($spec) => $body,
+            AnySpec::Grade($spec) => $body,
+        }
+    };
+}
+
+impl AnySpec {
+    pub fn key(&self) -> &'static str {
+        each_spec!(self, s => s.key)
     }
-    Ok(HumanoidMap { joints })
+    pub fn label(&self) -> &'static str {
+        each_spec!(self, s => s.label)
+    }
+    pub fn stage(&self) -> Stage {
+        each_spec!(self, s => s.stage)
+    }
+    pub fn unit(&self) -> Unit {
+        each_spec!(self, s => s.unit)
+    }
+    pub fn kind(&self) -> OptionKind {
+        each_spec!(self, s => s.kind)
+    }
+    pub fn doc(&self) -> &'static str {
+        each_spec!(self, s => s.doc)
+    }
+
+    /// The value in `options`.
+    pub fn get(&self, options: &JobOptions) -> OptionValue {
+        match self {
+            AnySpec::Job(s) => (s.get)(options),
+            AnySpec::Transfer(s) => (s.get)(&options.transfer),
+            AnySpec::Grade(s) => (s.get)(&options.grade),
+        }
+    }
+
+    /// The value in `options` as JSON (an integer option's as an integer).
+    pub fn json(&self, options: &JobOptions) -> Value {
+        match (self.kind(), self.get(options)) {
+            (OptionKind::Number { integer: true, .. }, OptionValue::Number(n)) => json!(n as u64),
+            (_, value) => json_value(&value),
+        }
+    }
+
+    /// Checks `value` against the option's kind and sets it.
+    pub fn set(&self, options: &mut JobOptions, value: &OptionValue) -> Result<(), String> {
+        match self {
+            AnySpec::Job(s) => s.check(value).and_then(|()| (s.set)(options, value)),
+            AnySpec::Transfer(s) => s.check(value).and_then(|()| (s.set)(&mut options.transfer, value)),
+            AnySpec::Grade(s) => s.check(value).and_then(|()| (s.set)(&mut options.grade, value)),
+        }
+    }
 }
 
-fn boolean(value: &Value, key: &str) -> Result<bool, JobError> {
-    value.as_bool().ok_or_else(|| JobError::BadOption(format!("'{key}' must be true or false")))
+/// A JSON value as an option value; `None` for what no option takes (arrays, nested objects).
+pub fn option_value(value: &Value) -> Option<OptionValue> {
+    Some(match value {
+        Value::Null => OptionValue::Null,
+        Value::Bool(b) => OptionValue::Bool(*b),
+        Value::Number(n) => OptionValue::Number(n.as_f64()?),
+        Value::String(s) => OptionValue::Text(s.clone()),
+        Value::Object(map) => OptionValue::Map(map.iter().map(|(k, v)| Some((k.clone(), v.as_str()?.to_owned()))).collect::<Option<_>>()?),
+        Value::Array(_) => return None,
+    })
+}
+
+/// An option value as JSON (whole numbers as integers).
+pub fn json_value(value: &OptionValue) -> Value {
+    match value {
+        OptionValue::Null => Value::Null,
+        OptionValue::Bool(b) => json!(b),
+        OptionValue::Number(n) => json!(n),
+        OptionValue::Text(t) => json!(t),
+        OptionValue::Map(pairs) => Value::Object(pairs.iter().map(|(k, v)| (k.clone(), json!(v))).collect()),
+    }
 }
 
 impl JobOptions {
-    /// Reads options from a JSON object; unknown keys are an error (a typo must not pass
-    /// silently). Keys: method, solver ("cholesky" | "cg"), tight_threshold_cm (number or
-    /// "auto"), tight_min_up, tight_min_island_cm2 (0 = keep every piece), tight_target_smoothing_cm (0 = off), shape_area_weights, shape_min_stretch (0 = off), alpha_loose, alpha_strong, beta, frame_smoothing_cm (0 = off), max_iterations, relative_tolerance,
-    /// collision_batch, collision_batch_fraction, collision_batch_band_cm (0 = off), max_collision_steps, collision_step_iterations (0 = to the tolerance), low_rank_max_dofs (0 = refactorise on every change), level_hem, patterns, pattern_start ("best" | "source" | "lscm"),
-    /// pattern_rest ("source" | "garment"), pattern_stretch_limit (null = off),
-    /// pattern_held_run_mm (0 = hold every boundary edge),
-    /// baselines, seam_allowance_mm, svg_source_overlay, include_body, vertex_flags,
-    /// bone_map (`{ joint name: humanoid bone }` for rigs no built-in convention names),
-    /// correspondence ("auto" | "same_topology" | "skeleton_driven"), match_rest_pose
-    /// (default true), and the limits (`JobLimits::KEYS`).
+    /// The keys of the job itself: what it outputs, and its limits.
+    pub const SCHEMA: &'static [OptionSpec<JobOptions>] = &[
+        job_spec("method", "Method", Stage::Method, Unit::None, OptionKind::Choice(&["regrade", "proportional", "skinning", "axis"]),
+            "Which transfer makes the output garment: the paper's method, or one of the baselines (proportional scaling, skinning, axis-aligned scaling).",
+            |o| OptionValue::Text(o.method.name().into()),
+            |o, v| { o.method = Method::parse(v.text()).map_err(|e| e.to_string())?; Ok(()) }),
+        job_spec("patterns", "Grade patterns", Stage::Output, Unit::None, OptionKind::Bool,
+            "Grade the sewing patterns (§5.5) of garments that have source patterns (UVs) and write the SVG.",
+            |o| Bool(o.patterns), |o, v| { o.patterns = v.boolean(); Ok(()) }),
+        job_spec("baselines", "Baselines", Stage::Output, Unit::None, OptionKind::Bool,
+            "Measure the baselines (proportional scaling, skinning, axis-aligned scaling) beside the result.",
+            |o| Bool(o.baselines), |o, v| { o.baselines = v.boolean(); Ok(()) }),
+        job_spec("seam_allowance_mm", "Seam allowance", Stage::Output, Unit::Millimetres, OptionKind::NON_NEGATIVE,
+            "Seam allowance drawn around each SVG panel as its cutting line; 0 = none.",
+            |o| OptionValue::Number(o.seam_allowance_mm), |o, v| { o.seam_allowance_mm = v.number(); Ok(()) }),
+        job_spec("svg_source_overlay", "Source overlay", Stage::Output, Unit::None, OptionKind::Bool,
+            "Draw the source panels (dashed) under the graded ones in the SVG.",
+            |o| Bool(o.svg_source_overlay), |o, v| { o.svg_source_overlay = v.boolean(); Ok(()) }),
+        job_spec("include_body", "Include body", Stage::Output, Unit::None, OptionKind::Bool,
+            "Write the target body into the output glTF too.",
+            |o| Bool(o.include_body), |o, v| { o.include_body = v.boolean(); Ok(()) }),
+        job_spec("vertex_flags", "Vertex flags", Stage::Output, Unit::None, OptionKind::Bool,
+            "List per garment, in its own vertex order, the tight vertices and those the collision handling constrained (`tight_vertices`, `collision_vertices`).",
+            |o| Bool(o.vertex_flags), |o, v| { o.vertex_flags = v.boolean(); Ok(()) }),
+        job_spec("time_limit_s", "Time limit", Stage::Limits, Unit::Seconds,
+            OptionKind::Number { min: f64::MIN_POSITIVE, max: f64::INFINITY, integer: false, word: None, nullable: true },
+            "Wall-clock budget of the whole job; null = none.",
+            |o| o.limits.time_limit_s.map_or(OptionValue::Null, OptionValue::Number),
+            |o, v| { o.limits.time_limit_s = if v.is_null() { None } else { Some(v.number()) }; Ok(()) }),
+        job_spec("max_input_vertices", "Input vertices", Stage::Limits, Unit::None, OptionKind::count(1.0),
+            "Vertices a file may declare.",
+            |o| OptionValue::Number(o.limits.input.max_vertices as f64), |o, v| { o.limits.input.max_vertices = v.number() as u64; Ok(()) }),
+        job_spec("max_input_triangles", "Input triangles", Stage::Limits, Unit::None, OptionKind::count(1.0),
+            "Triangles a file may declare.",
+            |o| OptionValue::Number(o.limits.input.max_triangles as f64), |o, v| { o.limits.input.max_triangles = v.number() as u64; Ok(()) }),
+        job_spec("max_input_mb", "Input size", Stage::Limits, Unit::Mebibytes, OptionKind::POSITIVE,
+            "Bytes a file may hold and decode to.",
+            |o| OptionValue::Number(o.limits.input.max_decoded_bytes as f64 / MEBIBYTE),
+            |o, v| {
+                let bytes = v.number() * MEBIBYTE;
+                o.limits.input.max_decoded_bytes = bytes as u64;
+                o.limits.input.max_file_bytes = bytes.min(usize::MAX as f64) as usize;
+                Ok(())
+            }),
+        job_spec("max_garment_triangles", "Garment triangles", Stage::Limits, Unit::None, OptionKind::count(1.0),
+            "Triangles of one garment layer.",
+            |o| OptionValue::Number(o.limits.max_garment_triangles as f64), |o, v| { o.limits.max_garment_triangles = v.number() as usize; Ok(()) }),
+    ];
+
+    /// Every option a job takes, by stage, in the schema's order within a stage.
+    pub fn schema() -> Vec<AnySpec> {
+        let mut all: Vec<AnySpec> = JobOptions::SCHEMA.iter().map(AnySpec::Job).collect();
+        all.extend(TransferOptions::SCHEMA.iter().map(AnySpec::Transfer));
+        all.extend(GradeOptions::SCHEMA.iter().map(AnySpec::Grade));
+        all.sort_by_key(|s| s.stage());
+        all
+    }
+
+    /// Reads options from a JSON object; unknown keys and values outside an option's range
+    /// are errors (a typo must not pass silently). The keys: [`JobOptions::schema`].
     pub fn from_json(value: &Value) -> Result<JobOptions, JobError> {
-        let mut options = JobOptions::default();
         let Some(object) = value.as_object() else {
             return Err(JobError::BadOption("options must be a JSON object".into()));
         };
+        let schema = JobOptions::schema();
+        let mut options = JobOptions::default();
         for (key, v) in object {
-            let t = &mut options.transfer;
-            match key.as_str() {
-                "method" => options.method = Method::parse(v.as_str().unwrap_or(""))?,
-                "solver" => {
-                    t.solver = match v.as_str() {
-                        Some("cholesky") => SolverKind::Cholesky,
-                        Some("cg") => SolverKind::ConjugateGradient { relative_tolerance: 1e-8, max_iterations: 2000 },
-                        _ => return Err(JobError::BadOption("'solver' must be \"cholesky\" or \"cg\"".into())),
-                    }
-                }
-                "tight_threshold_cm" => {
-                    t.tight_threshold = match v.as_str() {
-                        Some("auto") => TightThreshold::default(),
-                        _ => TightThreshold::Fixed { cm: number(v, key)? },
-                    }
-                }
-                "tight_min_up" => t.tight_min_up = number(v, key)?.clamp(-1.0, 1.0),
-                "shape_area_weights" => t.shape_area_weights = boolean(v, key)?,
-                "shape_min_stretch" => t.shape_min_stretch = number(v, key)?.clamp(0.0, 1.0),
-                "tight_target_smoothing_cm" => t.tight_target_smoothing_cm = number(v, key)?.max(0.0),
-                "tight_min_island_cm2" => t.tight_min_island_cm2 = number(v, key)?.max(0.0),
-                "alpha_loose" => t.alpha_loose = number(v, key)?,
-                "alpha_strong" => t.alpha_strong = number(v, key)?,
-                "beta" => t.beta = number(v, key)?,
-                "frame_smoothing_cm" => t.frame_smoothing_cm = number(v, key)?.max(0.0),
-                "max_iterations" => t.max_iterations = number(v, key)?.max(0.0) as usize,
-                "relative_tolerance" => t.relative_tolerance = number(v, key)?,
-                "collision_batch" => t.collisions.batch_size = number(v, key)?.max(1.0) as usize,
-                "collision_batch_fraction" => t.collisions.batch_fraction = number(v, key)?.clamp(0.0, 1.0),
-                "collision_batch_band_cm" => t.collisions.batch_band_cm = number(v, key)?.max(0.0),
-                "max_collision_steps" => t.collisions.max_steps = number(v, key)?.max(0.0) as usize,
-                "collision_step_iterations" => t.collisions.iterations_per_step = number(v, key)?.max(0.0) as usize,
-                "low_rank_max_dofs" => t.low_rank_max_dofs = Some(number(v, key)?.max(0.0) as usize),
-                "level_hem" => t.hem.enabled = boolean(v, key)?,
-                "reference_blend" => {
-                    t.references.blend = match v.as_str() {
-                        Some("scores") => ReferenceBlend::Scores,
-                        Some("pair") => ReferenceBlend::Pair,
-                        _ => return Err(JobError::BadOption("'reference_blend' must be \"scores\" or \"pair\"".into())),
-                    }
-                }
-                "tie_ratio" => t.references.tie_ratio = number(v, key)?.max(1.0),
-                "patterns" => options.patterns = boolean(v, key)?,
-                "pattern_start" => {
-                    options.grade.start = match v.as_str() {
-                        Some("source") => PatternStart::Source,
-                        Some("lscm") => PatternStart::Lscm,
-                        Some("best") => PatternStart::Best,
-                        _ => return Err(JobError::BadOption("'pattern_start' must be \"best\", \"source\" or \"lscm\"".into())),
-                    }
-                }
-                "pattern_rest" => {
-                    options.grade.rest = match v.as_str() {
-                        Some("source") => PatternRest::Source,
-                        Some("garment") => PatternRest::Garment,
-                        _ => return Err(JobError::BadOption("'pattern_rest' must be \"source\" or \"garment\"".into())),
-                    }
-                }
-                "pattern_held_run_mm" => options.grade.held_run_length = number(v, key)?.max(0.0) / 1000.0,
-                "pattern_stretch_limit" => {
-                    // null: never refine for least stretch; a number ≥ 1 (1 = every panel).
-                    options.grade.stretch_limit = if v.is_null() { f64::INFINITY } else { number(v, key)?.max(1.0) };
-                }
-                "baselines" => options.baselines = boolean(v, key)?,
-                "seam_allowance_mm" => options.seam_allowance_mm = number(v, key)?.max(0.0),
-                "svg_source_overlay" => options.svg_source_overlay = boolean(v, key)?,
-                "include_body" => options.include_body = boolean(v, key)?,
-                "bone_map" => t.bones.humanoid = bone_map(v)?,
-                "match_rest_pose" => t.bones.match_rest_pose = boolean(v, key)?,
-                "correspondence" => {
-                    t.correspondence = match v.as_str() {
-                        Some("auto") => CorrespondenceKind::Auto,
-                        Some("same_topology") => CorrespondenceKind::SameTopology,
-                        Some("skeleton_driven") => CorrespondenceKind::SkeletonDriven,
-                        _ => return Err(JobError::BadOption("'correspondence' must be \"auto\", \"same_topology\" or \"skeleton_driven\"".into())),
-                    }
-                }
-                "vertex_flags" => options.vertex_flags = boolean(v, key)?,
-                limit if JobLimits::KEYS.contains(&limit) => options.limits.set(limit, v)?,
-                other => return Err(JobError::BadOption(format!("unknown option '{other}'"))),
-            }
+            let spec = schema.iter().find(|s| s.key() == key).ok_or_else(|| JobError::BadOption(format!("unknown option '{key}'")))?;
+            let value = option_value(v).ok_or_else(|| JobError::BadOption(format!("'{key}' must be {}", describe(&spec.kind()))))?;
+            spec.set(&mut options, &value).map_err(JobError::BadOption)?;
         }
         Ok(options)
     }
 
-    /// The options as they were used, for the report.
+    /// The options as they were used, every key, for the report.
     pub fn to_json(&self) -> Value {
-        let t = &self.transfer;
-        json!({
-            "method": self.method.name(),
-            "solver": match t.solver { SolverKind::Cholesky => "cholesky", SolverKind::ConjugateGradient { .. } => "cg" },
-            "tight_threshold_cm": match t.tight_threshold { TightThreshold::Fixed { cm } => json!(cm), TightThreshold::Auto { .. } => json!("auto") },
-            "tight_min_up": t.tight_min_up,
-            "shape_area_weights": t.shape_area_weights,
-            "shape_min_stretch": t.shape_min_stretch,
-            "tight_target_smoothing_cm": t.tight_target_smoothing_cm,
-            "tight_min_island_cm2": t.tight_min_island_cm2,
-            "alpha_loose": t.alpha_loose,
-            "alpha_strong": t.alpha_strong,
-            "beta": t.beta,
-            "frame_smoothing_cm": t.frame_smoothing_cm,
-            "max_iterations": t.max_iterations,
-            "relative_tolerance": t.relative_tolerance,
-            "collision_batch": t.collisions.batch_size,
-            "collision_batch_fraction": t.collisions.batch_fraction,
-            "collision_batch_band_cm": t.collisions.batch_band_cm,
-            "max_collision_steps": t.collisions.max_steps,
-            "collision_step_iterations": t.collisions.iterations_per_step,
-            "low_rank_max_dofs": t.low_rank_max_dofs.map_or(json!("auto"), |d| json!(d)),
-            "level_hem": t.hem.enabled,
-            "reference_blend": match t.references.blend { ReferenceBlend::Scores => "scores", ReferenceBlend::Pair => "pair" },
-            "tie_ratio": t.references.tie_ratio,
-            "patterns": self.patterns,
-            "pattern_start": match self.grade.start { PatternStart::Source => "source", PatternStart::Lscm => "lscm", PatternStart::Best => "best" },
-            "pattern_rest": match self.grade.rest { PatternRest::Source => "source", PatternRest::Garment => "garment" },
-            "pattern_held_run_mm": self.grade.held_run_length * 1000.0,
-            "pattern_stretch_limit": if self.grade.stretch_limit.is_finite() { json!(self.grade.stretch_limit) } else { Value::Null },
-            "baselines": self.baselines,
-            "seam_allowance_mm": self.seam_allowance_mm,
-            "svg_source_overlay": self.svg_source_overlay,
-            "include_body": self.include_body,
-            "correspondence": match t.correspondence {
-                CorrespondenceKind::Auto => "auto",
-                CorrespondenceKind::SameTopology => "same_topology",
-                CorrespondenceKind::SkeletonDriven => "skeleton_driven",
-            },
-            "match_rest_pose": t.bones.match_rest_pose,
-            "bone_map": t.bones.humanoid.joints.iter().map(|(joint, bone)| (joint.clone(), json!(bone.name()))).collect::<serde_json::Map<_, _>>(),
-            "vertex_flags": self.vertex_flags,
-            "limits": self.limits.to_json(),
-            "length_unit_internal": "cm",
-        })
+        Value::Object(JobOptions::schema().iter().map(|s| (s.key().to_owned(), s.json(self))).collect())
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use regrade_core::transfer::{SolverKind, TightThreshold};
 
-    /// `frame_smoothing_cm` reaches the transfer options, is echoed in the report's options,
-    /// clamps below at 0 (off) and rejects a non-number.
+    /// Every key of the schema: its default is accepted, and what is set reads back.
     #[test]
-    fn frame_smoothing_is_an_option() {
-        assert_eq!(JobOptions::default().transfer.frame_smoothing_cm, 4.0);
-        let off = JobOptions::from_json(&json!({ "frame_smoothing_cm": 0 })).unwrap();
-        assert_eq!(off.transfer.frame_smoothing_cm, 0.0);
-        assert_eq!(off.to_json()["frame_smoothing_cm"], json!(0.0));
-        assert_eq!(JobOptions::from_json(&json!({ "frame_smoothing_cm": -2 })).unwrap().transfer.frame_smoothing_cm, 0.0);
-        assert!(JobOptions::from_json(&json!({ "frame_smoothing_cm": "wide" })).is_err());
+    fn every_option_round_trips_through_json() {
+        let defaults = JobOptions::default().to_json();
+        let schema = JobOptions::schema();
+        assert_eq!(defaults.as_object().map(|o| o.len()), Some(schema.len()), "one entry per key");
+        let again = JobOptions::from_json(&defaults).expect("the defaults are valid options");
+        assert_eq!(again.to_json(), defaults);
+        let keys: std::collections::BTreeSet<&str> = schema.iter().map(|s| s.key()).collect();
+        assert_eq!(keys.len(), schema.len(), "no key in two schemas");
     }
 
     #[test]
-    fn collision_batch_band_is_an_option() {
-        assert_eq!(JobOptions::default().transfer.collisions.batch_band_cm, 0.0);
-        let half = JobOptions::from_json(&json!({ "collision_batch_band_cm": 0.5 })).unwrap();
-        assert_eq!(half.transfer.collisions.batch_band_cm, 0.5);
-        assert_eq!(half.to_json()["collision_batch_band_cm"], json!(0.5));
-        assert_eq!(JobOptions::from_json(&json!({ "collision_batch_band_cm": -1 })).unwrap().transfer.collisions.batch_band_cm, 0.0);
-        assert!(JobOptions::from_json(&json!({ "collision_batch_band_cm": "wide" })).is_err());
+    fn options_reach_the_stage_they_tune() {
+        let o = JobOptions::from_json(&json!({
+            "frame_smoothing_cm": 0, "collision_batch_band_cm": 0.5, "collision_step_iterations": 1,
+            "pattern_stretch_limit": null, "pattern_held_run_mm": 50, "tight_min_up": 0.2,
+            "shape_area_weights": false, "tight_threshold_cm": 1.2, "solver": "cg", "time_limit_s": null,
+            "max_input_mb": 2, "bone_map": { "bone_3": "leftUpperLeg" }, "method": "axis",
+        }))
+        .expect("valid options");
+        let t = &o.transfer;
+        assert_eq!((t.frame_smoothing_cm, t.collisions.batch_band_cm, t.collisions.iterations_per_step), (0.0, 0.5, 1));
+        assert_eq!((o.grade.stretch_limit, o.grade.held_run_length, t.tight_min_up), (f64::INFINITY, 0.05, 0.2));
+        assert!(!t.shape_area_weights);
+        assert_eq!(t.tight_threshold, TightThreshold::Fixed { cm: 1.2 });
+        assert!(matches!(t.solver, SolverKind::ConjugateGradient { .. }));
+        assert_eq!((o.limits.time_limit_s, o.limits.input.max_decoded_bytes), (None, 2 << 20));
+        assert_eq!(t.bones.humanoid.joints.len(), 1);
+        assert_eq!(o.method, Method::Axis);
+        let echoed = o.to_json();
+        assert_eq!(echoed["pattern_stretch_limit"], Value::Null);
+        assert_eq!(echoed["collision_step_iterations"], json!(1));
+        assert_eq!(echoed["tight_threshold_cm"], json!(1.2));
+        assert_eq!(echoed["bone_map"], json!({ "bone_3": "leftUpperLeg" }));
+        assert_eq!(JobOptions::default().to_json()["tight_threshold_cm"], json!("auto"));
     }
 
+    /// Out of range, mistyped and unknown: refused with the key in the message.
     #[test]
-    fn collision_step_iterations_is_an_option() {
-        assert_eq!(JobOptions::default().transfer.collisions.iterations_per_step, 0);
-        let one = JobOptions::from_json(&json!({ "collision_step_iterations": 1 })).unwrap();
-        assert_eq!(one.transfer.collisions.iterations_per_step, 1);
-        assert_eq!(one.to_json()["collision_step_iterations"], json!(1));
-        assert_eq!(JobOptions::from_json(&json!({ "collision_step_iterations": -3 })).unwrap().transfer.collisions.iterations_per_step, 0);
-        assert!(JobOptions::from_json(&json!({ "collision_step_iterations": "few" })).is_err());
-    }
-
-    #[test]
-    fn the_pattern_stretch_limit_is_an_option() {
-        assert_eq!(JobOptions::default().grade.stretch_limit, 1.003);
-        assert_eq!(JobOptions::default().to_json()["pattern_stretch_limit"], json!(1.003));
-        let off = JobOptions::from_json(&json!({ "pattern_stretch_limit": null })).unwrap();
-        assert_eq!(off.grade.stretch_limit, f64::INFINITY);
-        assert_eq!(off.to_json()["pattern_stretch_limit"], Value::Null);
-        assert_eq!(JobOptions::from_json(&json!({ "pattern_stretch_limit": 0.5 })).unwrap().grade.stretch_limit, 1.0);
-        assert!(JobOptions::from_json(&json!({ "pattern_stretch_limit": "low" })).is_err());
-    }
-
-    #[test]
-    fn pattern_held_runs_the_tight_normal_and_area_weights_are_options() {
-        assert_eq!(JobOptions::default().grade.held_run_length, 0.2);
-        assert_eq!(JobOptions::default().to_json()["pattern_held_run_mm"], json!(200.0));
-        let edges = JobOptions::from_json(&json!({ "pattern_held_run_mm": 0 })).unwrap();
-        assert_eq!(edges.grade.held_run_length, 0.0);
-        assert_eq!(JobOptions::from_json(&json!({ "pattern_held_run_mm": 50 })).unwrap().grade.held_run_length, 0.05);
-        assert!(JobOptions::from_json(&json!({ "pattern_held_run_mm": "long" })).is_err());
-        assert_eq!(JobOptions::default().transfer.tight_min_up, 0.0);
-        let sideways = JobOptions::from_json(&json!({ "tight_min_up": 0.2 })).unwrap();
-        assert_eq!(sideways.transfer.tight_min_up, 0.2);
-        assert_eq!(sideways.to_json()["tight_min_up"], json!(0.2));
-        assert_eq!(JobOptions::from_json(&json!({ "tight_min_up": 3 })).unwrap().transfer.tight_min_up, 1.0);
-        assert!(JobOptions::default().transfer.shape_area_weights);
-        let printed = JobOptions::from_json(&json!({ "shape_area_weights": false })).unwrap();
-        assert!(!printed.transfer.shape_area_weights);
-        assert_eq!(printed.to_json()["shape_area_weights"], json!(false));
-        assert_eq!(JobOptions::default().transfer.tight_target_smoothing_cm, 1.0);
-        let unsmoothed = JobOptions::from_json(&json!({ "tight_target_smoothing_cm": 0 })).unwrap();
-        assert_eq!(unsmoothed.transfer.tight_target_smoothing_cm, 0.0);
-        assert_eq!(unsmoothed.to_json()["tight_target_smoothing_cm"], json!(0.0));
-        assert_eq!(JobOptions::default().transfer.shape_min_stretch, 0.5);
-        let paper = JobOptions::from_json(&json!({ "shape_min_stretch": 0 })).unwrap();
-        assert_eq!(paper.transfer.shape_min_stretch, 0.0);
-        assert_eq!(paper.to_json()["shape_min_stretch"], json!(0.0));
-        assert_eq!(JobOptions::from_json(&json!({ "shape_min_stretch": 2 })).unwrap().transfer.shape_min_stretch, 1.0);
-        assert_eq!(JobOptions::default().transfer.tight_min_island_cm2, 2.0);
-        let every_piece = JobOptions::from_json(&json!({ "tight_min_island_cm2": 0 })).unwrap();
-        assert_eq!(every_piece.transfer.tight_min_island_cm2, 0.0);
-        assert_eq!(every_piece.to_json()["tight_min_island_cm2"], json!(0.0));
-        assert_eq!(JobOptions::from_json(&json!({ "tight_min_island_cm2": -3 })).unwrap().transfer.tight_min_island_cm2, 0.0);
+    fn bad_values_are_refused_naming_the_key() {
+        for (key, value) in [
+            ("frame_smoothing_cm", json!(-2)),
+            ("collision_batch_band_cm", json!("wide")),
+            ("collision_step_iterations", json!(-3)),
+            ("pattern_stretch_limit", json!(0.5)),
+            ("tight_min_up", json!(3)),
+            ("shape_min_stretch", json!(2)),
+            ("tight_min_island_cm2", json!(-3)),
+            ("method", json!("magic")),
+            ("max_input_mb", json!(0)),
+            ("bone_map", json!({ "bone_3": 4 })),
+            ("patterns", json!([true])),
+            ("no_such_option", json!(1)),
+        ] {
+            let error = JobOptions::from_json(&json!({ key: value })).expect_err(key);
+            assert_eq!(error.code(), "bad_option");
+            assert!(error.to_string().contains(key), "{key}: {error}");
+        }
     }
 }

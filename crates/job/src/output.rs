@@ -10,21 +10,15 @@ use regrade_formats::svg::{write_patterns_svg, SvgOptions, SvgPanel, SvgSeam};
 use regrade_formats::{write_glb, DressedCharacter, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights};
 use serde_json::json;
 
-use crate::layers::SourceGarment;
+use crate::JobGarment;
 use crate::{JobError, JobOptions};
 
 /// Smooth vertex normals of a split mesh, computed on its welded form so seams do not
 /// show as creases.
 fn welded_normals(positions: &[Vec3], triangles: &[[u32; 3]], welded_from: &[u32]) -> Vec<Vec3> {
     let welded_count = welded_from.iter().map(|&w| w as usize + 1).max().unwrap_or(0);
-    let mut sums = vec![DVec3::ZERO; welded_count];
-    for t in triangles {
-        let [a, b, c] = t.map(|v| positions[v as usize].as_dvec3());
-        let n = (b - a).cross(c - a); // area-weighted
-        for &v in t {
-            sums[welded_from[v as usize] as usize] += n;
-        }
-    }
+    let positions: Vec<DVec3> = positions.iter().map(|p| p.as_dvec3()).collect();
+    let sums = regrade_core::mesh::normal_sums(&positions, triangles, welded_count, |v| welded_from[v as usize] as usize);
     welded_from.iter().map(|&w| sums[w as usize].normalize_or(DVec3::Y).as_vec3()).collect()
 }
 
@@ -44,7 +38,7 @@ fn target_skeleton(target: &DressedCharacter) -> GlbSkeleton {
 }
 
 pub(crate) fn graded_glb(
-    garments: &[SourceGarment],
+    garments: &[JobGarment],
     positions: &[Vec<Vec3>],
     patterns: &[Option<GradedPatterns>],
     target: &DressedCharacter,
@@ -104,7 +98,7 @@ pub(crate) fn graded_glb(
     Ok(write_glb(&scene)?)
 }
 
-fn panel_name(garment: &SourceGarment, index: usize) -> String {
+fn panel_name(garment: &JobGarment, index: usize) -> String {
     garment
         .extras
         .as_ref()
@@ -115,7 +109,7 @@ fn panel_name(garment: &SourceGarment, index: usize) -> String {
         .unwrap_or_else(|| format!("{} panel {}", garment.garment.name, index + 1))
 }
 
-pub(crate) fn patterns_svg(garments: &[SourceGarment], patterns: &[Option<GradedPatterns>], options: &JobOptions) -> String {
+pub(crate) fn patterns_svg(garments: &[JobGarment], patterns: &[Option<GradedPatterns>], options: &JobOptions) -> String {
     let mut panels = Vec::new();
     let mut seams = Vec::new();
     for (g, (garment, graded)) in garments.iter().zip(patterns).enumerate() {

@@ -14,7 +14,7 @@ use regrade_core::character::SkinWeights;
 use regrade_core::skeleton::{match_rest_pose, posed_character, HumanoidMap};
 use regrade_core::{Skeleton, TriMesh};
 use regrade_formats::{read_character, write_glb, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights};
-use regrade_job::{run_job, JobInput, JobOptions, JobOutput};
+use regrade_job::{run_job, BoneMatchingReport, JobInput, JobOptions, JobOutput};
 use serde_json::{json, Value};
 
 fn public(file: &str) -> Vec<u8> {
@@ -157,15 +157,8 @@ fn remesh(body: &TriMesh, weights: &[SkinWeights], seed: u64) -> (TriMesh, Vec<S
 }
 
 fn vertex_normals(mesh: &TriMesh) -> Vec<Vec3> {
-    let mut n = vec![Vec3::ZERO; mesh.vertex_count()];
-    for t in &mesh.triangles {
-        let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
-        let face = (b - a).cross(c - a);
-        for &i in t {
-            n[i as usize] += face;
-        }
-    }
-    n.iter().map(|v| v.normalize_or(Vec3::Y)).collect()
+    let positions: Vec<glam::DVec3> = mesh.positions.iter().map(|p| p.as_dvec3()).collect();
+    regrade_core::mesh::vertex_normals(&positions, &mesh.triangles, glam::DVec3::Y).iter().map(|n| n.as_vec3()).collect()
 }
 
 /// A character as a `.glb`: its body skinned to its skeleton (joints renamed by `rename`).
@@ -273,7 +266,7 @@ fn job_output(target: &[u8], garment: &str, options: Value) -> JobOutput {
 
 fn job(target: &[u8], garment: &str, options: Value) -> (Value, Vec<u8>) {
     let out = job_output(target, garment, options);
-    (out.report, out.glb)
+    (serde_json::to_value(&out.report).expect("the report as JSON"), out.glb)
 }
 
 #[test]
@@ -281,17 +274,18 @@ fn a_line_skirt_onto_a_remeshed_mixamo_man_matches_the_same_topology_transfer() 
     let options = json!({ "patterns": false, "baselines": false });
     let man = public("characters/man.glb");
     let identity_output = job_output(&man, "garments/a-line-skirt.glb", options.clone());
-    let identity = identity_output.report.clone();
+    let identity = serde_json::to_value(&identity_output.report).expect("the report as JSON");
     let (driven, _) = job(&man, "garments/a-line-skirt.glb", json!({ "patterns": false, "baselines": false, "correspondence": "skeleton_driven" }));
     // The same man as a VRM 0.x avatar facing −Z: the file's humanoid extension names the
     // bones, the rigid placement turns him, and the result is the original one turned.
     let vrm_output = job_output(&vrm0_man(), "garments/a-line-skirt.glb", options.clone());
     let vrm = &vrm_output.report;
-    assert_eq!(vrm["bone_matching"], json!({ "kind": "humanoid", "source_convention": "ue_mannequin", "target_convention": "vrm" }));
-    assert_eq!(vrm["rest_pose"]["reposed"], false, "turned as a whole is the same pose");
-    assert_eq!(vrm["garments"][0]["penetrating_vertices"], 0);
-    let turned_back: Vec<Vec3> = vrm_output.garments[0].1.iter().map(|p| Vec3::new(-p.x, p.y, -p.z)).collect();
-    let gap = mean_distance(&turned_back, &identity_output.garments[0].1) * 1000.0;
+    let humanoid = BoneMatchingReport::Humanoid { source_convention: "ue_mannequin".into(), target_convention: "vrm".into() };
+    assert_eq!(vrm.bone_matching, humanoid);
+    assert!(!vrm.rest_pose.reposed, "turned as a whole is the same pose");
+    assert_eq!(vrm.garments[0].metrics.penetrating_vertices, 0);
+    let turned_back: Vec<Vec3> = vrm_output.garments[0].positions.iter().map(|p| Vec3::new(-p.x, p.y, -p.z)).collect();
+    let gap = mean_distance(&turned_back, &identity_output.garments[0].positions) * 1000.0;
     eprintln!("VRM 0.x man facing −Z: the result turned back is {gap:.3} mm from the original man's");
     assert!(gap < 1.0, "{gap} mm");
     let (remeshed_glb, vertices) = remeshed_mixamo_man();
@@ -354,24 +348,24 @@ fn a_t_posed_target_is_reposed_for_the_transfer_and_the_result_posed_back() {
     let a_pose = job_output(&public("characters/man.glb"), "garments/tunic.glb", options.clone());
     let reposed = job_output(&t_man, "garments/tunic.glb", options);
     let as_is = job_output(&t_man, "garments/tunic.glb", json!({ "patterns": false, "baselines": false, "match_rest_pose": false }));
-    let rest_pose = &reposed.report["rest_pose"];
-    assert_eq!(rest_pose["reposed"], true, "{rest_pose}");
-    assert_eq!(a_pose.report["rest_pose"]["reposed"], false);
-    assert_eq!(as_is.report["rest_pose"]["reposed"], false);
-    let degrees = rest_pose["upper_arm_degrees"][0].as_f64().unwrap();
+    let rest_pose = &reposed.report.rest_pose;
+    assert!(rest_pose.reposed, "{rest_pose:?}");
+    assert!(!a_pose.report.rest_pose.reposed);
+    assert!(!as_is.report.rest_pose.reposed);
+    let degrees = rest_pose.upper_arm_degrees.expect("the arm angles")[0];
     assert!((degrees - raised).abs() < 10.0, "{degrees}° measured, arms raised by {raised}°");
-    let with = mean_distance(&reposed.garments[0].1, &a_pose.garments[0].1) * 1000.0;
-    let without = mean_distance(&as_is.garments[0].1, &a_pose.garments[0].1) * 1000.0;
-    let deviation = |o: &JobOutput| o.report["garments"][0]["normal_deviation_deg"]["mean"].as_f64().unwrap();
+    let with = mean_distance(&reposed.garments[0].positions, &a_pose.garments[0].positions) * 1000.0;
+    let without = mean_distance(&as_is.garments[0].positions, &a_pose.garments[0].positions) * 1000.0;
+    let deviation = |o: &JobOutput| o.report.garments[0].metrics.normal_deviation_deg.mean;
     eprintln!(
         "tunic onto the man T-posed (arms up {raised:.1}°): re-posed {with:.2} mm from the A-pose result ({:.3}° vs {:.3}°, {} inside); not re-posed {without:.2} mm ({:.3}°, {} inside)",
         deviation(&reposed),
         deviation(&a_pose),
-        reposed.report["garments"][0]["penetrating_vertices"],
+        reposed.report.garments[0].metrics.penetrating_vertices,
         deviation(&as_is),
-        as_is.report["garments"][0]["penetrating_vertices"]
+        as_is.report.garments[0].metrics.penetrating_vertices
     );
-    assert_eq!(reposed.report["garments"][0]["penetrating_vertices"], 0);
+    assert_eq!(reposed.report.garments[0].metrics.penetrating_vertices, 0);
     assert!(with < 3.0 && with < without, "re-posing brings the result back to the A-pose one: {with} vs {without} mm");
 }
 

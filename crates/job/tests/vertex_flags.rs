@@ -17,7 +17,7 @@ fn report(options: Value) -> Value {
     let garments: [&[u8]; 1] = [&skirt];
     let input = JobInput { source: &source, target: &target, garments: &garments };
     let options = JobOptions::from_json(&options).expect("valid options");
-    run_job(&input, &options, &mut |_| ControlFlow::Continue(())).expect("the job runs").report
+    serde_json::to_value(run_job(&input, &options, &mut |_| ControlFlow::Continue(())).expect("the job runs").report).expect("the report as JSON")
 }
 
 fn indices(garment: &Value, key: &str) -> Vec<u64> {

@@ -15,7 +15,7 @@ fn vec3(v: regrade_core::mesh::Aabb, max: bool) -> Array {
     [p.x, p.y, p.z].iter().map(|&c| JsValue::from_f64(c as f64)).collect()
 }
 
-/// Reads a `.glb`/`.gltf` and returns `{ meshes: [{ name, skinned, vertices, triangles,
+/// Reads a `.glb`/`.gltf` and returns `{ meshes: [{ name, skinned, body, vertices, triangles,
 /// area, signedVolume, min, max, positions: Float32Array, indices: Uint32Array }] }`.
 /// Areas in m², volumes in m³, positions in metres. Throws an `Error` with `code`
 /// (`bad_gltf`, `unsupported_gltf`) when the bytes cannot be read.
@@ -23,11 +23,13 @@ fn vec3(v: regrade_core::mesh::Aabb, max: bool) -> Array {
 pub fn inspect_gltf(bytes: &[u8]) -> Result<Object, JsValue> {
     let scene = regrade_formats::validate::read_gltf_checked(bytes, &Default::default()).map_err(|e| JsValue::from(CodedError::from(&e)))?;
     let meshes = Array::new();
-    for m in &scene.meshes {
+    let body = regrade_formats::body_mesh_index(&scene.meshes);
+    for (index, m) in scene.meshes.iter().enumerate() {
         let summary = m.mesh.summary();
         let entry = Object::new();
         set(&entry, "name", m.name.as_str());
         set(&entry, "skinned", m.skinned());
+        set(&entry, "body", body == Some(index));
         set(&entry, "vertices", summary.vertices as u32);
         set(&entry, "triangles", summary.triangles as u32);
         set(&entry, "area", summary.area);

@@ -3,8 +3,8 @@
 
 use js_sys::{Array, Float32Array, Function, Int32Array, Object, Reflect, Uint16Array, Uint32Array};
 use regrade_core::{Character, Garment};
-use regrade_formats::{DressedCharacter, GltfMesh};
-use regrade_job::{run_job_on_characters, JobOptions};
+use regrade_formats::DressedCharacter;
+use regrade_job::{run_job_on_characters, JobGarment, JobOptions};
 use wasm_bindgen::prelude::*;
 
 use crate::errors::coded_error;
@@ -58,26 +58,19 @@ fn character(object: &JsValue, what: &str) -> Result<Character, JsValue> {
     Ok(c)
 }
 
-fn dressed(character: Character, garments: Vec<GltfMesh>) -> DressedCharacter {
-    DressedCharacter {
-        garments: garments.iter().map(|m| Garment { name: m.name.clone(), mesh: m.mesh.clone(), uv: m.uv.clone(), seam_vertices: Vec::new() }).collect(),
-        character,
-        body_name: "body".into(),
-        garment_meshes: garments,
-        body_extras: None,
-    }
+fn dressed(character: Character) -> DressedCharacter {
+    DressedCharacter { character, body_name: "body".into(), garment_meshes: Vec::new(), body_extras: None }
 }
 
 /// Runs one transfer on flat arrays (metres, Y up). `source` and `target` are
 /// `{ positions: Float32Array, indices: Uint32Array, jointNames: string[], jointParents:
 /// Int32Array, jointPositions: Float32Array, skinJoints?: Uint16Array, skinWeights?:
 /// Float32Array }`; `source.garments` is `[{ name, positions, indices, uv?: Float32Array }]`
-/// (uv in metres: the source patterns). Returns what `transferGarment` returns plus
-/// `garments: [{ name, positions: Float32Array }]`, inner to outer.
+/// (uv in metres: the source patterns). Returns what `transferGarment` returns.
 #[wasm_bindgen(js_name = transferMeshes)]
 pub fn transfer_meshes(source: JsValue, target: JsValue, options: &str, on_progress: Option<Function>, clock: Option<Function>) -> Result<Object, JsValue> {
     let mut job_options: JobOptions = parse_options(options)?;
-    let garments: Vec<GltfMesh> = get(&source, "garments")
+    let garments: Vec<JobGarment> = get(&source, "garments")
         .dyn_into::<Array>()
         .map_err(|_| bad("source.garments must be an array"))?
         .iter()
@@ -89,22 +82,13 @@ pub fn transfer_meshes(source: JsValue, target: JsValue, options: &str, on_progr
             let uv = if uv.is_undefined() { None } else { Some(f32s(&g, "uv", &what)?) };
             let garment = Garment::from_flat(name, &f32s(&g, "positions", &what)?, &u32s(&g, "indices", &what)?, uv.as_deref())
                 .ok_or_else(|| bad(&format!("{what}: array lengths disagree or an index is out of range")))?;
-            Ok(GltfMesh {
-                name: garment.name,
-                mesh: garment.mesh,
-                uv: garment.uv,
-                skin: None,
-                influences: None,
-                material: None,
-                material_color: None,
-                extras: None,
-            })
+            Ok(JobGarment::new(garment))
         })
         .collect::<Result<_, JsValue>>()?;
-    let source = dressed(character(&source, "source")?, garments);
-    let target = dressed(character(&target, "target")?, Vec::new());
+    let source = dressed(character(&source, "source")?);
+    let target = dressed(character(&target, "target")?);
     with_clock(clock, &mut job_options, |job_options| {
-        let output = run_job_on_characters(source, target, job_options, &mut progress_callback(on_progress.as_ref()));
-        output.map(|o| job_output(o, true)).map_err(|e| coded_error(e.code(), &e.to_string()))
+        let output = run_job_on_characters(source, garments, target, job_options, &mut progress_callback(on_progress.as_ref()));
+        output.map(job_output).map_err(|e| coded_error(e.code(), &e.to_string()))
     })
 }

@@ -68,24 +68,30 @@ pub(crate) fn parse_options(options: &str) -> Result<JobOptions, JsValue> {
     JobOptions::from_json(&json).map_err(|e| coded_error(e.code(), &e.to_string()))
 }
 
-/// `{ glb, svg?, report (JSON text), garments? }` for JavaScript.
-pub(crate) fn job_output(output: JobOutput, with_positions: bool) -> Object {
+/// `{ glb, svg?, report (JSON text), garments: [{ name, positions, baselines? }] }` for
+/// JavaScript; `baselines` holds `{ proportional, skinning, axis }` positions when measured.
+pub(crate) fn job_output(output: JobOutput) -> Object {
     let o = Object::new();
     set(&o, "glb", Uint8Array::from(&output.glb[..]));
     if let Some(svg) = output.svg {
         set(&o, "svg", svg);
     }
-    set(&o, "report", output.report.to_string());
-    if with_positions {
-        let garments = Array::new();
-        for (name, positions) in &output.garments {
-            let g = Object::new();
-            set(&g, "name", name.as_str());
-            set(&g, "positions", flat(positions));
-            garments.push(&g);
+    set(&o, "report", serde_json::to_string(&output.report).unwrap_or_default());
+    let garments = Array::new();
+    for garment in &output.garments {
+        let g = Object::new();
+        set(&g, "name", garment.name.as_str());
+        set(&g, "positions", flat(&garment.positions));
+        if let Some(b) = &garment.baselines {
+            let baselines = Object::new();
+            set(&baselines, "proportional", flat(&b.proportional));
+            set(&baselines, "skinning", flat(&b.skinning));
+            set(&baselines, "axis", flat(&b.axis));
+            set(&g, "baselines", baselines);
         }
-        set(&o, "garments", garments);
+        garments.push(&g);
     }
+    set(&o, "garments", garments);
     o
 }
 
@@ -133,7 +139,7 @@ pub fn transfer_garment(
     let input = JobInput { source, target, garments: &garment_refs };
     with_clock(clock, &mut job_options, |job_options| {
         let output = run_job(&input, job_options, &mut progress_callback(on_progress.as_ref()));
-        output.map(|o| job_output(o, false)).map_err(|e| coded_error(e.code(), &e.to_string()))
+        output.map(job_output).map_err(|e| coded_error(e.code(), &e.to_string()))
     })
 }
 
@@ -144,5 +150,5 @@ pub fn transfer_garment(
 #[wasm_bindgen(js_name = matchBones)]
 pub fn match_bones(source: &[u8], target: &[u8], options: &str) -> Result<String, JsValue> {
     let job_options = parse_options(options)?;
-    regrade_job::match_bones(source, target, &job_options).map(|v| v.to_string()).map_err(|e| coded_error(e.code(), &e.to_string()))
+    regrade_job::match_bones(source, target, &job_options).map(|v| serde_json::to_string(&v).unwrap_or_default()).map_err(|e| coded_error(e.code(), &e.to_string()))
 }
