@@ -8,9 +8,10 @@
 // and prints a table like the paper's Table 1 (triangles, total and init time, iterations,
 // collisions) with the paper's own figures beside it, the CG/Cholesky and wasm/native time
 // ratios (wall clock, and CPU time where GNU time is present), and the peak wasm memory.
-// Each measurement follows one warm-up run of the same job.
+// Each measurement follows one warm-up run of the same job. Everything printed also goes into
+// BENCHMARKS.md, with the command that printed it.
 import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -84,11 +85,18 @@ async function wasm(garment, target) {
 }
 
 const rows = [];
+const printed = [];
+const print = (line = '') => {
+  console.log(line);
+  printed.push(line);
+};
 const fmt = (x, d = 0) => (x === undefined || x === null ? '–' : Number(x).toFixed(d));
-console.log(`\nRegrade benchmark: source ${source.id}; ${garments.length} garments × ${targets.length} targets; machine: ${process.arch}, node ${process.version}\n`);
-const header = '| garment | target | triangles | native total ms | init ms | iterations | collisions | inside | factorisations | refactorising ms | low-rank speed-up | CG ms | CG/Cholesky | wasm ms | wasm/native | wasm/native CPU | paper (Table 1) |';
-console.log(header);
-console.log(header.replace(/[^|]/g, '-'));
+const cpuName = /model name\s*:\s*(.*)/.exec(existsSync('/proc/cpuinfo') ? readFileSync('/proc/cpuinfo', 'utf8') : '')?.[1] ?? process.arch;
+print(`Source ${source.id}; ${garments.length} garments × ${targets.length} targets; ${cpuName}, node ${process.version}; ${new Date().toISOString().slice(0, 10)}.`);
+print();
+const header = '| garment | target | triangles | native total ms | init ms | iterations | collisions | inside | normal deviation ° | folded edges | factorisations | refactorising ms | low-rank speed-up | CG ms | CG/Cholesky | wasm ms | wasm/native | wasm/native CPU | paper (Table 1) |';
+print(header);
+print(header.replace(/[^|]/g, '-'));
 for (const garment of garments) {
   for (const target of targets) {
     const cholesky = native(garment, target, 'cholesky');
@@ -107,6 +115,8 @@ for (const garment of garments) {
       iterations: sum('iterations'),
       collisions: sum('collisions_resolved'),
       inside: sum('penetrating_vertices'),
+      deviation: g.map((x) => x.normal_deviation_deg.mean.toFixed(2)).join('/'),
+      folds: sum('folded_edges'),
       factorisations: `${sum('factorisations')}${refactor ? ` (${refactor.garments.reduce((n, x) => n + x.factorisations, 0)})` : ''}`,
       refactor: refactor?.timings_ms.total,
       cg: cg?.timings_ms.total,
@@ -114,17 +124,39 @@ for (const garment of garments) {
       cpuRatio: w?.cpu_s && cholesky.cpu_s ? w.cpu_s / cholesky.cpu_s : undefined,
     };
     rows.push(row);
-    console.log(
-      `| ${row.garment} | ${row.target} | ${row.triangles} | ${fmt(total)} | ${fmt(row.init)} | ${row.iterations} | ${row.collisions} | ${row.inside} | ${row.factorisations} | ${fmt(row.refactor)} | ${row.refactor ? fmt(row.refactor / total, 2) : '–'} | ${fmt(row.cg)} | ${row.cg ? fmt(row.cg / total, 2) : '–'} | ${fmt(row.wasm)} | ${row.wasm ? fmt(row.wasm / total, 2) : '–'} | ${fmt(row.cpuRatio, 2)} | ${paper[`${garment.id}:${target.id}`] ?? ''} |`,
+    print(
+      `| ${row.garment} | ${row.target} | ${row.triangles} | ${fmt(total)} | ${fmt(row.init)} | ${row.iterations} | ${row.collisions} | ${row.inside} | ${row.deviation} | ${row.folds} | ${row.factorisations} | ${fmt(row.refactor)} | ${row.refactor ? fmt(row.refactor / total, 2) : '–'} | ${fmt(row.cg)} | ${row.cg ? fmt(row.cg / total, 2) : '–'} | ${fmt(row.wasm)} | ${row.wasm ? fmt(row.wasm / total, 2) : '–'} | ${fmt(row.cpuRatio, 2)} | ${paper[`${garment.id}:${target.id}`] ?? ''} |`,
     );
   }
 }
-if (!args.includes('--skip-wasm')) console.log(`\npeak wasm memory over the run: ${(wasmMemoryBytes() / 2 ** 20).toFixed(1)} MiB`);
+print();
+if (!args.includes('--skip-wasm')) print(`peak wasm memory over the run: ${(wasmMemoryBytes() / 2 ** 20).toFixed(1)} MiB`);
 const ratios = rows.filter((r) => r.wasm).map((r) => r.wasm / r.total);
-if (ratios.length) console.log(`wasm/native time ratio: median ${fmt(ratios.sort((a, b) => a - b)[Math.floor(ratios.length / 2)], 2)}, max ${fmt(Math.max(...ratios), 2)}`);
+if (ratios.length) print(`wasm/native time ratio: median ${fmt(ratios.sort((a, b) => a - b)[Math.floor(ratios.length / 2)], 2)}, max ${fmt(Math.max(...ratios), 2)}`);
 const cpuRatios = rows.filter((r) => r.cpuRatio).map((r) => r.cpuRatio);
-if (cpuRatios.length) console.log(`wasm/native CPU-time ratio (the job's process time; wasm includes V8's compile threads): median ${fmt(cpuRatios.sort((a, b) => a - b)[Math.floor(cpuRatios.length / 2)], 2)}, max ${fmt(Math.max(...cpuRatios), 2)}`);
+if (cpuRatios.length) print(`wasm/native CPU-time ratio (the job's process time; wasm includes V8's compile threads): median ${fmt(cpuRatios.sort((a, b) => a - b)[Math.floor(cpuRatios.length / 2)], 2)}, max ${fmt(Math.max(...cpuRatios), 2)}`);
 const cgRatios = rows.filter((r) => r.cg).map((r) => r.cg / r.total);
-if (cgRatios.length) console.log(`CG/Cholesky time ratio: median ${fmt(cgRatios.sort((a, b) => a - b)[Math.floor(cgRatios.length / 2)], 2)}`);
+if (cgRatios.length) print(`CG/Cholesky time ratio: median ${fmt(cgRatios.sort((a, b) => a - b)[Math.floor(cgRatios.length / 2)], 2)}`);
 const lowRank = rows.filter((r) => r.refactor).map((r) => r.refactor / r.total);
-if (lowRank.length) console.log(`refactorising/low-rank time ratio: median ${fmt(lowRank.sort((a, b) => a - b)[Math.floor(lowRank.length / 2)], 2)}, max ${fmt(Math.max(...lowRank), 2)}`);
+if (lowRank.length) print(`refactorising/low-rank time ratio: median ${fmt(lowRank.sort((a, b) => a - b)[Math.floor(lowRank.length / 2)], 2)}, max ${fmt(Math.max(...lowRank), 2)}`);
+
+const command = `npm run bench${args.length ? ` -- ${args.join(' ')}` : ''}`;
+writeFileSync(
+  join(root, 'BENCHMARKS.md'),
+  [
+    '# Benchmarks',
+    '',
+    'The current figures, written by the command below (`scripts/bench.mjs`): each job is the whole job (read glTF, transfer, grade the',
+    'patterns, write glTF and SVG) without the baselines, measured after one warm-up run, natively (release build) and through the wasm',
+    'core in node. Absolute times move 2–3× between machines of one kind: compare the ratios, measured side by side in this one run.',
+    'Why each default is what it is: [docs/decisions](docs/decisions/README.md).',
+    '',
+    '```sh',
+    command,
+    '```',
+    '',
+    ...printed,
+    '',
+  ].join('\n'),
+);
+console.log('\nwritten to BENCHMARKS.md');

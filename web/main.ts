@@ -13,7 +13,8 @@ import { showPatterns } from './app/patterns-view';
 import { cornerColors, heatGradientCss, heatMaxDegrees, normalDeviationDegrees } from './app/views';
 import { SolverClient } from './solver/client';
 import type { RegradeError } from './solver/errors';
-import type { BoneMatch, Inspection, MeshInfo, TransferOutput, TransferProgress } from './solver/protocol';
+import type { BoneMatch, Inspection, JobOptions, MeshInfo, TransferOutput, TransferProgress } from './solver/protocol';
+import type { GarmentReport, Metrics } from './lib/report.generated';
 
 interface ManifestCharacter {
   id: string;
@@ -44,24 +45,6 @@ interface Loaded {
   inspection: Inspection;
 }
 
-/** The measures the report gives per garment and per baseline. */
-interface Metrics {
-  normal_deviation_deg: { mean: number };
-  penetrating_vertices: number;
-  folded_edges: number;
-}
-type ReportGarment = Metrics & {
-  name: string;
-  iterations: number;
-  tight_triangles: number;
-  collisions_resolved: number;
-  tight_vertices?: number[];
-  collision_vertices?: number[];
-  baselines?: Record<string, Metrics>;
-};
-
-const reportGarments = (report: TransferOutput['report']) => report.garments as unknown as ReportGarment[];
-
 /** The baselines shown beside the result, left to right, by their job `method`. */
 const comparisonMethods = [
   ['proportional', 'Proportional scaling'],
@@ -90,15 +73,16 @@ let shippedSource: Loaded | null = null;
 let sourceGarments: Loaded[] = [];
 let target: Loaded | null = null;
 let running: AbortController | null = null;
-let comparing: AbortController | null = null;
 let downloads: string[] = [];
 let result: { report: TransferOutput['report']; svg?: string } | null = null;
 let viewMode: ViewMode = 'scene';
+/** The last transfer's output (its baselines fill the comparison). */
+let lastOutput: TransferOutput | null = null;
 
 // Exposed for the browser tests: the current garment fingerprint on a stage.
-(window as unknown as { regrade: unknown }).regrade = {
-  garmentChecksum: (name: string, stage = 'target') => viewer.garmentChecksum(stage, name),
-};
+Object.assign(window, {
+  regrade: { garmentChecksum: (name: string, stage = 'target') => viewer.garmentChecksum(stage, name) },
+});
 
 function showError(message: string | null): void {
   errorBox.textContent = message ?? '';
@@ -112,8 +96,7 @@ async function load(name: string, bytes: ArrayBuffer): Promise<Loaded> {
   return { name, bytes, inspection: await solver.inspect(copyBytes(bytes)) };
 }
 
-const bodyOf = (l: Loaded): MeshInfo | undefined =>
-  l.inspection.meshes.filter((m) => m.skinned).sort((a, b) => b.triangles - a.triangles)[0];
+const bodyOf = (l: Loaded): MeshInfo | undefined => l.inspection.meshes.find((m) => m.body);
 const garmentsOf = (l: Loaded): MeshInfo[] => {
   const body = bodyOf(l);
   return l.inspection.meshes.filter((m) => m !== body);
@@ -180,7 +163,7 @@ async function checkBones(): Promise<void> {
     return;
   }
   const check = ++boneCheck;
-  let options: Record<string, unknown> = {};
+  let options: JobOptions = {};
   try {
     options = parametersPanel.values();
   } catch {
@@ -235,9 +218,8 @@ function updateButtons(): void {
  * on the new ones). */
 function clearResult(): void {
   running?.abort();
-  comparing?.abort();
-  comparing = null;
   result = null;
+  lastOutput = null;
   delete document.body.dataset.comparison;
   for (const toggle of Object.values(viewToggles)) toggle.checked = false;
   $('results').hidden = true;
@@ -316,7 +298,7 @@ function showResult(output: TransferOutput): void {
   setDownload('download-svg', output.svg ?? null, 'image/svg+xml');
   setDownload('download-report', JSON.stringify(output.report, null, 2), 'application/json');
   const rows: [string, Metrics, boolean][] = [];
-  for (const g of reportGarments(output.report)) {
+  for (const g of output.report.garments) {
     rows.push([`${g.name} · Regrade`, g, true]);
     for (const [method, m] of Object.entries(g.baselines ?? {})) rows.push([`${g.name} · ${methodLabel(method)}`, m, false]);
   }
@@ -328,18 +310,13 @@ function showResult(output: TransferOutput): void {
       return row;
     }),
   );
-  const garments = reportGarments(output.report);
-  const { bone_matching: bones, source: s, target: t, rest_pose: pose } = output.report as {
-    bone_matching?: { kind: string; source_convention?: string; target_convention?: string };
-    source?: { joints: number };
-    target?: { joints: number };
-    rest_pose?: { reposed: boolean };
-  };
-  const matching = bones?.kind === 'humanoid' ? `through the humanoid skeleton (${bones.source_convention} → ${bones.target_convention})` : 'by name';
+  const garments = output.report.garments;
+  const { bone_matching: bones, source: s, target: t, rest_pose: pose } = output.report;
+  const matching = bones.kind === 'humanoid' ? `through the humanoid skeleton (${bones.source_convention} → ${bones.target_convention})` : 'by name';
   $('result-summary').textContent = [
     ...garments.map((g) => `${g.name}: ${g.iterations} iterations, ${g.tight_triangles} tight triangles, ${g.collisions_resolved} collisions resolved.`),
-    bones && s && t ? `Bones matched ${matching}: ${s.joints} source and ${t.joints} target joints.` : '',
-    pose?.reposed ? 'The target was re-posed to the source’s arm pose for the transfer.' : '',
+    `Bones matched ${matching}: ${s.joints} source and ${t.joints} target joints.`,
+    pose.reposed ? 'The target was re-posed to the source’s arm pose for the transfer.' : '',
   ]
     .filter(Boolean)
     .join(' ');
@@ -351,7 +328,7 @@ function showResult(output: TransferOutput): void {
 
 /** Repaints every shown garment for the checked views (the fabric colour when none). */
 function applyViews(): void {
-  const garments = result ? reportGarments(result.report) : [];
+  const garments = result ? result.report.garments : [];
   const stages = viewMode === 'comparison' ? ['target', ...comparisonMethods.map(([m]) => m)] : ['target'];
   const any = viewToggles.tight.checked || viewToggles.collisions.checked || viewToggles.heat.checked;
   for (const stage of stages) {
@@ -390,8 +367,8 @@ function applyViews(): void {
 /** Captions under each shown stage: what it is and, in the comparison, its metrics. */
 function renderCaptions(): void {
   const captions = $('captions');
-  const garments = result ? reportGarments(result.report) : [];
-  const metrics = (method: string): string =>
+  const garments = result ? result.report.garments : [];
+  const metrics = (method: 'regrade' | (typeof comparisonMethods)[number][0]): string =>
     garments
       .map((g) => {
         const m = method === 'regrade' ? g : g.baselines?.[method];
@@ -444,31 +421,23 @@ function setViewMode(mode: ViewMode): void {
   if (result) applyViews();
 }
 
-/** Dresses the target with each baseline (the same job, `method` = the baseline) for the
- * comparison, reading the garments back from the job's own GLB. */
-async function runComparison(signal: AbortSignal): Promise<void> {
+/** Dresses the target with each baseline for the comparison: the job measured them beside
+ * the result and returned their positions. */
+function showComparison(output: TransferOutput): void {
   const body = bodyOf(target!) ?? target!.inspection.meshes[0];
   for (const [method] of comparisonMethods) {
-    const output = await solver.transfer(
-      {
-        source: copyBytes(source!.bytes),
-        target: copyBytes(target!.bytes),
-        garments: sourceGarments.map((g) => copyBytes(g.bytes)),
-        options: { method, patterns: false, baselines: false },
-        positionsIntervalMs: 1e9,
-      },
-      { signal },
-    );
-    const dressed = await solver.inspect(output.glb.buffer as ArrayBuffer, signal);
     viewer.showCharacter(method, body ? view(body) : null, []);
-    for (const mesh of dressed.meshes) showGarment(method, mesh.name, mesh.positions);
+    for (const garment of output.garments) {
+      const positions = garment.baselines?.[method];
+      if (positions) showGarment(method, garment.name, positions);
+    }
   }
 }
 
 async function runTransfer(): Promise<void> {
   if (!source || !target || running || loading > 0) return;
   showError(null);
-  let options: Record<string, unknown>;
+  let options: JobOptions;
   try {
     options = { ...parametersPanel.values(), vertex_flags: true };
   } catch (error) {
@@ -494,8 +463,9 @@ async function runTransfer(): Promise<void> {
       { signal: running.signal, onProgress },
     );
     showResult(output);
+    lastOutput = output;
     progressBar.value = 1;
-    const garments = reportGarments(output.report);
+    const garments = output.report.garments;
     progressText.textContent = `Done: ${garments.map((g) => `${g.name}, ${g.iterations} iterations`).join('; ')}.`;
     document.body.dataset.state = 'done';
   } catch (error) {
@@ -516,21 +486,10 @@ async function runTransfer(): Promise<void> {
   }
   if (document.body.dataset.state !== 'done') return;
   renderCaptions();
-  const controller = (comparing = new AbortController());
-  document.body.dataset.comparison = 'running';
-  try {
-    await runComparison(controller.signal);
-    if (comparing !== controller) return;
-    document.body.dataset.comparison = 'ready';
-    if (viewMode === 'comparison') setViewMode('comparison');
-  } catch (error) {
-    const e = error as RegradeError;
-    if (e.code === 'cancelled' || comparing !== controller) return;
-    document.body.dataset.comparison = 'failed';
-    showError(`The baselines for the comparison failed: ${describeError(e)}`);
-  } finally {
-    updateButtons();
-  }
+  showComparison(lastOutput!);
+  document.body.dataset.comparison = 'ready';
+  if (viewMode === 'comparison') setViewMode('comparison');
+  updateButtons();
 }
 
 /**

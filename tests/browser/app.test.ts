@@ -199,7 +199,9 @@ describe('the app: parameters, views, comparison, patterns', () => {
 
   it('shows the target dressed by proportional scaling, skinning and Regrade side by side, with their metrics', async () => {
     const { page } = browser;
-    await page.waitForSelector('body[data-comparison="ready"]', { timeout: 60_000 });
+    // The job measured the baselines beside the result and returned their positions: the
+    // comparison is ready as soon as the transfer is done, with no second job.
+    expect(await page.evaluate(() => [document.body.dataset.state, document.body.dataset.comparison])).toEqual(['done', 'ready']);
     await page.click('[data-testid="tab-comparison"]');
     await page.waitForSelector('body[data-view="comparison"]');
     const garment = (await downloadedReport(page)).garments[0].name;

@@ -39,7 +39,8 @@ describe('matchBones (wasm in node)', () => {
     // The job itself reports the same matching.
     const garment = publicFile(manifest().garments.find((g: { id: string }) => g.id === 'a-line-skirt').file);
     const { report } = await transferGarment({ source: file('woman'), target, garments: [garment], options: { patterns: false, baselines: false }, wasm: wasmBytes() });
-    expect(report.bone_matching).toEqual({ kind: 'humanoid', source_convention: m.source_convention, target_convention: 'mixamo' });
+    expect(m.kind).toBe('humanoid');
+    expect(report.bone_matching).toEqual({ kind: 'humanoid', source_convention: m.kind === 'humanoid' ? m.source_convention : '', target_convention: 'mixamo' });
   });
 
   it('names the missing essential bones with the code skeleton_mismatch', async () => {

@@ -5,7 +5,7 @@ import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { transferGarment, RegradeError } from '../../web/lib/index';
+import { transferGarment, RegradeError, type JobOptions } from '../../web/lib/index';
 import { wasmMemoryBytes } from '../../web/solver/raw';
 import { parseGlb, readVec3 } from '../support/glb';
 import { publicFile, repoRoot, wasmBytes } from '../support/wasm';
@@ -141,7 +141,9 @@ describe('transferGarment (wasm in node)', () => {
     expect(noGarment.code).toBe('no_garment');
     const noBody = await transferGarment({ source: skirt, target: source, garments: [skirt], wasm }).catch((e) => e);
     expect(noBody.code).toBe('no_body');
-    const badOption = await transferGarment({ source, target: source, garments: [skirt], options: { bogus: 1 }, wasm }).catch((e) => e);
+    // An unknown key is refused at run time (the type would not let it through).
+    const bogus = JSON.parse('{ "bogus": 1 }') as JobOptions;
+    const badOption = await transferGarment({ source, target: source, garments: [skirt], options: bogus, wasm }).catch((e) => e);
     expect(badOption.code).toBe('bad_option');
   });
 });

@@ -1,120 +1,35 @@
-// The parameters panel: the method's tunables with the core's defaults (crates/core
-// `TransferOptions::default`), each explained in a tooltip, read into the job options
-// (keys of `JobOptions::from_json` in crates/job/src/options.rs).
+// The parameters panel: the job options the app shows, built from the option schema
+// (`OPTIONS`, generated from crates/core and crates/job): each field's label, tooltip,
+// default and range come from there; this file only lists which keys the panel shows.
 
-interface NumberParameter {
-  kind: 'number';
-  key: 'alpha_loose' | 'alpha_strong' | 'beta' | 'collision_batch';
-  label: string;
-  defaultValue: number;
-  min: number;
-  step: number;
-  integer?: boolean;
-  tip: string;
-}
-interface ChoiceParameter {
-  kind: 'choice';
-  key: 'solver';
-  label: string;
-  choices: [string, string][];
-  defaultValue: string;
-  tip: string;
-}
-interface ThresholdParameter {
-  kind: 'threshold';
-  key: 'tight_threshold_cm';
-  label: string;
-  defaultCm: number;
-  tip: string;
-}
-/** A choice that sets several job options at once (an empty set: the core's defaults). */
-interface PresetParameter {
-  kind: 'preset';
-  key: 'collision_steps';
-  label: string;
-  choices: [string, string, JobParameterValues][];
-  defaultValue: string;
-  tip: string;
-}
-type Parameter = NumberParameter | ChoiceParameter | ThresholdParameter | PresetParameter;
+import { OPTIONS, type JobOptions, type OptionInfo, type OptionKey } from '../lib/options.generated';
 
-const parameters: Parameter[] = [
-  {
-    kind: 'threshold',
-    key: 'tight_threshold_cm',
-    label: 'Tight-region threshold',
-    defaultCm: 1.5,
-    tip:
-      'Garment triangles closer than this to the source body form the tight regions (§5.2): they keep their distance to the skin on the target. ' +
-      'Auto picks twice the 5th percentile of the garment–body distances plus 0.5 cm (at most 3 cm).',
-  },
-  {
-    kind: 'number',
-    key: 'alpha_loose',
-    label: 'Relative location α, loose',
-    defaultValue: 0.5,
-    min: 0,
-    step: 0.1,
-    tip:
-      'Weight of the relative-location term (Eq. 2) on loose regions: how strongly each vertex keeps its place along and around its bone after the proportional scaling (its distance to the bone stays free). ' +
-      'Lower lets the shape term keep the design’s surface more; higher follows the proportional scaling more.',
-  },
-  {
-    kind: 'number',
-    key: 'alpha_strong',
-    label: 'Relative location α, strong',
-    defaultValue: 1000,
-    min: 0,
-    step: 10,
-    tip: 'Weight of the relative-location term on boundaries, seams and tight regions: hems and seams stay at the same place on the body, as the paper keeps them.',
-  },
-  {
-    kind: 'number',
-    key: 'beta',
-    label: 'Fit weight β',
-    defaultValue: 1000,
-    min: 0,
-    step: 10,
-    tip: 'Weight of the fit term (Eq. 3): how strongly tight regions keep their source distance to the skin.',
-  },
-  {
-    kind: 'choice',
-    key: 'solver',
-    label: 'Linear solver',
-    choices: [
-      ['cholesky', 'Cholesky (direct)'],
-      ['cg', 'Conjugate gradient'],
-    ],
-    defaultValue: 'cholesky',
-    tip: 'How each iteration’s sparse linear system is solved: a Cholesky factorisation reused across iterations, or preconditioned conjugate gradients (less memory, iterative).',
-  },
-  {
-    kind: 'number',
-    key: 'collision_batch',
-    label: 'Collision batch',
-    defaultValue: 2,
-    min: 1,
-    step: 1,
-    integer: true,
-    tip: 'Colliding vertices constrained per collision step (§5.3; 2 in the paper). Larger batches take fewer re-solves; a stalled front escalates it automatically.',
-  },
-  {
-    kind: 'preset',
-    key: 'collision_steps',
-    label: 'Collision steps',
-    choices: [
-      ['paper', 'Two at a time (the paper)', {}],
-      ['fast', 'Band by band (faster)', { collision_batch_band_cm: 0.5, collision_step_iterations: 1 }],
-    ],
-    defaultValue: 'paper',
-    tip:
-      'How the collisions are resolved, top to bottom (§5.3). The paper: the batch above per step, each step optimised to convergence. ' +
-      'Band by band: every colliding vertex within 0.5 cm below the highest per step, one iteration per step; 1.2–5× faster, ' +
-      'about the same mean normal deviation over the shipped garments (4.45° against 4.43°; up to 0.15° more on some).',
-  },
-];
+/** The options the panel shows, in order. */
+const shownKeys: OptionKey[] = ['tight_threshold_cm', 'alpha_loose', 'alpha_strong', 'beta', 'solver', 'collision_batch'];
 
-export type JobParameterValues = Record<string, number | string>;
+/** A choice that sets several job options at once (an empty set: the schema's defaults). */
+const collisionSteps = {
+  key: 'collision_steps',
+  label: 'Collision steps',
+  choices: [
+    ['paper', 'Two at a time (the paper)', {}],
+    ['fast', 'Band by band (faster)', { collision_batch_band_cm: 0.5, collision_step_iterations: 1 }],
+  ] as [string, string, JobOptions][],
+  tip:
+    'How the collisions are resolved, top to bottom (§5.3). The paper: the collision batch per step, each step optimised to convergence. ' +
+    'Band by band: every colliding vertex in a thin band below the highest per step, one iteration per step; faster, at about the same quality (see BENCHMARKS.md).',
+};
+
+/** The fixed threshold offered when a field that also takes a word (`auto`) is switched to a number. */
+const fixedStartValue = (info: OptionInfo) => (info.key === 'tight_threshold_cm' ? 1.5 : 0);
+
+const schemaOf = (key: OptionKey): OptionInfo => {
+  const info = OPTIONS.find((o) => o.key === key);
+  if (!info) throw new Error(`parameters: no option '${key}' in the schema`);
+  return info;
+};
+
+const tipOf = (info: OptionInfo) => (info.unit ? `${info.doc} (${info.unit})` : info.doc);
 
 function row(id: string, label: string, tip: string, control: HTMLElement, extra?: HTMLElement): HTMLElement {
   const wrapper = document.createElement('div');
@@ -140,82 +55,100 @@ function row(id: string, label: string, tip: string, control: HTMLElement, extra
 /** The panel's form: builds its rows into `container` and reads them into job options. */
 export class ParametersPanel {
   private readonly inputs = new Map<string, HTMLInputElement | HTMLSelectElement>();
-  private thresholdCm!: HTMLInputElement;
+  /** The number beside a field that also takes a word (`auto`). */
+  private readonly fixedValues = new Map<string, HTMLInputElement>();
 
   constructor(container: HTMLElement, reset: HTMLButtonElement) {
-    for (const p of parameters) {
-      const id = `param-${p.key.replaceAll('_', '-')}`;
-      if (p.kind === 'number') {
-        const input = document.createElement('input');
-        input.type = 'number';
-        input.min = String(p.min);
-        input.step = String(p.step);
-        input.inputMode = p.integer ? 'numeric' : 'decimal';
-        this.inputs.set(p.key, input);
-        container.appendChild(row(id, p.label, p.tip, input));
-      } else if (p.kind === 'choice' || p.kind === 'preset') {
-        const select = document.createElement('select');
-        for (const [value, text] of p.choices) select.add(new Option(text, value));
-        this.inputs.set(p.key, select);
-        container.appendChild(row(id, p.label, p.tip, select));
-      } else {
-        const mode = document.createElement('select');
-        mode.add(new Option('auto', 'auto'));
-        mode.add(new Option('fixed', 'fixed'));
-        this.thresholdCm = document.createElement('input');
-        this.thresholdCm.type = 'number';
-        this.thresholdCm.min = '0';
-        this.thresholdCm.step = '0.1';
-        this.thresholdCm.inputMode = 'decimal';
-        this.thresholdCm.id = `${id}-value`;
-        this.thresholdCm.dataset.testid = `${id}-value`;
-        this.thresholdCm.setAttribute('aria-label', 'Tight-region threshold in cm');
-        const unit = document.createElement('span');
-        unit.className = 'unit';
-        unit.textContent = 'cm';
-        const fixed = document.createElement('span');
-        fixed.className = 'fixed-value';
-        fixed.append(this.thresholdCm, unit);
-        mode.addEventListener('change', () => (this.thresholdCm.disabled = mode.value === 'auto'));
-        this.inputs.set(p.key, mode);
-        container.appendChild(row(id, p.label, p.tip, mode, fixed));
-      }
-    }
+    for (const info of shownKeys.map(schemaOf)) container.appendChild(this.field(info));
+    const id = 'param-collision-steps';
+    const select = document.createElement('select');
+    for (const [value, text] of collisionSteps.choices) select.add(new Option(text, value));
+    this.inputs.set(collisionSteps.key, select);
+    container.appendChild(row(id, collisionSteps.label, collisionSteps.tip, select));
     reset.addEventListener('click', () => this.reset());
     this.reset();
   }
 
-  reset(): void {
-    for (const p of parameters) {
-      const input = this.inputs.get(p.key)!;
-      if (p.kind === 'threshold') {
-        input.value = 'auto';
-        this.thresholdCm.value = String(p.defaultCm);
-        this.thresholdCm.disabled = true;
-      } else input.value = String(p.defaultValue);
+  private field(info: OptionInfo): HTMLElement {
+    const id = `param-${info.key.replaceAll('_', '-')}`;
+    const kind = info.kind;
+    if (kind.type === 'choice' || kind.type === 'bool') {
+      const select = document.createElement('select');
+      for (const value of kind.type === 'choice' ? kind.choices : ['true', 'false']) select.add(new Option(value, value));
+      this.inputs.set(info.key, select);
+      return row(id, info.label, tipOf(info), select);
     }
+    if (kind.type !== 'number') throw new Error(`parameters: '${info.key}' cannot be a form field`);
+    const number = document.createElement('input');
+    number.type = 'number';
+    if (Number.isFinite(kind.min)) number.min = String(kind.min);
+    if (Number.isFinite(kind.max)) number.max = String(kind.max);
+    number.step = kind.integer ? '1' : 'any';
+    number.inputMode = kind.integer ? 'numeric' : 'decimal';
+    if (!kind.word) {
+      this.inputs.set(info.key, number);
+      return row(id, info.label, tipOf(info), number);
+    }
+    // A word or a number: a select (the word, or "fixed") and the number beside it.
+    const mode = document.createElement('select');
+    mode.add(new Option(kind.word, kind.word));
+    mode.add(new Option('fixed', 'fixed'));
+    number.id = `${id}-value`;
+    number.dataset.testid = `${id}-value`;
+    number.setAttribute('aria-label', `${info.label}${info.unit ? ` in ${info.unit}` : ''}`);
+    const unit = document.createElement('span');
+    unit.className = 'unit';
+    unit.textContent = info.unit;
+    const fixed = document.createElement('span');
+    fixed.className = 'fixed-value';
+    fixed.append(number, unit);
+    mode.addEventListener('change', () => (number.disabled = mode.value !== 'fixed'));
+    this.inputs.set(info.key, mode);
+    this.fixedValues.set(info.key, number);
+    return row(id, info.label, tipOf(info), mode, fixed);
+  }
+
+  reset(): void {
+    for (const info of shownKeys.map(schemaOf)) {
+      const input = this.inputs.get(info.key)!;
+      const fixed = this.fixedValues.get(info.key);
+      const value = info.defaultValue;
+      if (fixed) {
+        const isWord = typeof value === 'string';
+        input.value = isWord ? value : 'fixed';
+        fixed.value = String(isWord ? fixedStartValue(info) : value);
+        fixed.disabled = isWord;
+      } else input.value = String(value);
+    }
+    this.inputs.get(collisionSteps.key)!.value = collisionSteps.choices[0][0];
   }
 
   /** The job options for the current values; throws an Error naming a bad field. */
-  values(): JobParameterValues {
-    const out: JobParameterValues = {};
-    for (const p of parameters) {
-      const input = this.inputs.get(p.key)!;
-      if (p.kind === 'choice') out[p.key] = input.value;
-      else if (p.kind === 'preset') Object.assign(out, p.choices.find(([value]) => value === input.value)?.[2] ?? {});
-      else if (p.kind === 'threshold') {
-        if (input.value === 'auto') out[p.key] = 'auto';
-        else out[p.key] = this.number(this.thresholdCm.value, p.label, 0, false);
-      } else out[p.key] = this.number(input.value, p.label, p.min, !!p.integer);
+  values(): JobOptions {
+    const out: Record<string, unknown> = {};
+    for (const info of shownKeys.map(schemaOf)) {
+      const input = this.inputs.get(info.key)!;
+      const fixed = this.fixedValues.get(info.key);
+      if (info.kind.type === 'choice') out[info.key] = input.value;
+      else if (info.kind.type === 'bool') out[info.key] = input.value === 'true';
+      else if (info.kind.type === 'number') {
+        if (fixed && input.value !== 'fixed') out[info.key] = input.value;
+        else out[info.key] = number((fixed ?? input).value, info);
+      }
     }
-    return out;
+    Object.assign(out, collisionSteps.choices.find(([value]) => value === this.inputs.get(collisionSteps.key)!.value)?.[2] ?? {});
+    return out as JobOptions;
   }
+}
 
-  private number(text: string, label: string, min: number, integer: boolean): number {
-    const value = Number(text);
-    if (text.trim() === '' || !Number.isFinite(value) || value < min || (integer && !Number.isInteger(value))) {
-      throw new Error(`${label}: enter ${integer ? 'a whole number' : 'a number'} of at least ${min}.`);
-    }
-    return value;
+/** A field's number, checked against the option's range; throws an Error naming the field. */
+function number(text: string, info: OptionInfo): number {
+  if (info.kind.type !== 'number') throw new Error(`${info.label}: not a number field`);
+  const { min, max, integer } = info.kind;
+  const value = Number(text);
+  if (text.trim() === '' || !Number.isFinite(value) || value < min || value > max || (integer && !Number.isInteger(value))) {
+    const range = Number.isFinite(max) ? `from ${min} to ${max}` : `of at least ${min}`;
+    throw new Error(`${info.label}: enter ${integer ? 'a whole number' : 'a number'} ${range}.`);
   }
+  return value;
 }

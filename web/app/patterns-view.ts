@@ -11,11 +11,11 @@ export function showPatterns(container: HTMLElement, svg: string | undefined): n
   // Our own solver's output, parsed as SVG (not HTML) so nothing in it can run.
   const parsed = new DOMParser().parseFromString(svg, 'image/svg+xml');
   const root = parsed.documentElement;
-  if (root.nodeName !== 'svg') {
+  if (!(root instanceof SVGSVGElement)) {
     figure.textContent = 'The patterns could not be read.';
     return 0;
   }
-  const element = document.importNode(root, true) as unknown as SVGSVGElement;
+  const element = document.importNode(root, true);
   element.setAttribute('role', 'img');
   element.setAttribute('aria-label', 'Graded pattern panels over the source panels');
   element.removeAttribute('width');

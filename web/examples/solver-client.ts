@@ -56,9 +56,9 @@ document.getElementById('crash')!.addEventListener('click', () => {
   note('the next worker will crash');
 });
 
-(window as unknown as { solverClient: unknown }).solverClient = {
+Object.assign(window, { solverClient: {
   idleTimeoutMs,
   inspect,
   crashNextWorker: () => (crashNext = true),
   workers: () => ({ ...workers }),
-};
+} });

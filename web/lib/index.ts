@@ -9,11 +9,13 @@
 
 import { RegradeError } from '../solver/errors.js';
 import { SolverClient } from '../solver/client.js';
-import type { BoneMatch, TransferOutput, TransferProgress } from '../solver/protocol.js';
+import type { BoneMatch, JobOptions, TransferOutput, TransferProgress } from '../solver/protocol.js';
 
 export { RegradeError } from '../solver/errors.js';
 export type { RegradeErrorCode } from '../solver/errors.js';
-export type { BoneMatch, MeshCharacter, MeshGarment, TransferOutput, TransferProgress } from '../solver/protocol.js';
+export type { BoneMatch, JobOptions, MeshCharacter, MeshGarment, OutputGarment, Report, TransferOutput, TransferProgress } from '../solver/protocol.js';
+export type * from './report.generated.js';
+export { OPTIONS, type OptionInfo, type OptionKey, type OptionKind } from './options.generated.js';
 import type { MeshCharacter, MeshGarment } from '../solver/protocol.js';
 
 export type Bytes = ArrayBuffer | Uint8Array;
@@ -25,8 +27,8 @@ export interface TransferGarmentRequest {
   target: Bytes;
   /** Further garments on the source character, one `.glb` each. */
   garments?: Bytes[];
-  /** Job options (see the README: method, solver, tight_threshold_cm, …). */
-  options?: Record<string, unknown>;
+  /** Job options (the README's option table). */
+  options?: JobOptions;
   /** Called at every iteration (and phase change) with the current garment positions. */
   onIteration?: (progress: TransferProgress) => void;
   /** Cancels the job; the promise rejects with a RegradeError of code `cancelled`. */
@@ -85,7 +87,7 @@ export interface TransferMeshesRequest {
   /** The source character as flat arrays, with the garments it wears. */
   source: MeshCharacter & { garments: MeshGarment[] };
   target: MeshCharacter;
-  options?: Record<string, unknown>;
+  options?: JobOptions;
   onIteration?: (progress: TransferProgress) => void;
   signal?: AbortSignal;
   /** Node only: the wasm module's bytes, when not next to this file. */
@@ -112,7 +114,7 @@ export interface MatchBonesRequest {
   source: Bytes;
   target: Bytes;
   /** Job options; `bone_map` is the one that matters here. */
-  options?: Record<string, unknown>;
+  options?: JobOptions;
   /** Node only: the wasm module's bytes, when not next to this file. */
   wasm?: BufferSource | WebAssembly.Module;
 }

@@ -8,6 +8,7 @@ import {
   transferables,
   type BoneMatch,
   type Inspection,
+  type JobOptions,
   type SolverRequest,
   type SolverResponse,
   type TransferOutput,
@@ -49,7 +50,7 @@ export class SolverClient {
   }
 
   /** How a transfer with `options` would match the bones of `source` and `target` (GLB bytes, transferred). */
-  matchBones(source: ArrayBuffer, target: ArrayBuffer, options: Record<string, unknown> = {}, signal?: AbortSignal): Promise<BoneMatch> {
+  matchBones(source: ArrayBuffer, target: ArrayBuffer, options: JobOptions = {}, signal?: AbortSignal): Promise<BoneMatch> {
     return this.submit({ type: 'matchBones', id: this.nextId++, source, target, options }, signal).then((response) => {
       if (response.type !== 'bonesMatched') throw new RegradeError('internal', 'regrade: unexpected worker response');
       return response.result;

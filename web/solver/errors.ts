@@ -43,8 +43,9 @@ export class RegradeError extends Error {
  */
 export function toRegradeError(error: unknown, panicMessage?: () => string): RegradeError {
   if (error instanceof RegradeError) return error;
-  if (error instanceof Error && typeof (error as { code?: unknown }).code === 'string') {
-    return new RegradeError((error as unknown as { code: RegradeErrorCode }).code, error.message);
+  const code = error instanceof Error && 'code' in error ? error.code : undefined;
+  if (error instanceof Error && typeof code === 'string') {
+    return new RegradeError(code as RegradeErrorCode, error.message);
   }
   if (error instanceof WebAssembly.RuntimeError) {
     const detail = panicMessage?.() || error.message;

@@ -1,10 +1,16 @@
 // The typed message protocol between the page (client.ts) and the solver worker (worker.ts).
 
 import type { RegradeErrorCode } from './errors.js';
+import type { JobOptions } from '../lib/options.generated.js';
+import type { BoneMatch, Report } from '../lib/report.generated.js';
+
+export type { BoneMatch, JobOptions, Report };
 
 export interface MeshInfo {
   name: string;
   skinned: boolean;
+  /** The character's body: the mesh the transfer takes as the body (the core's rule). */
+  body: boolean;
   vertices: number;
   triangles: number;
   /** Surface area, m². */
@@ -37,23 +43,11 @@ export interface TransferProgress {
   positions?: Float32Array;
 }
 
-/** How a transfer would match the two skeletons (the report's `bone_matching`). */
-export interface BoneMatch {
-  kind: 'by_name' | 'humanoid';
-  source_convention?: string;
-  target_convention?: string;
-  /** The bones the method uses, by name (`parent>child` for the humanoid map). */
-  bones: string[];
-  source_joints: number;
-  target_joints: number;
-}
-
 export interface TransferRequestBody {
   source: ArrayBuffer;
   target: ArrayBuffer;
   garments: ArrayBuffer[];
-  /** JobOptions as JSON (see the README). */
-  options: Record<string, unknown>;
+  options: JobOptions;
   /** Minimum time between two progress reports that carry positions, ms (0: every one). */
   positionsIntervalMs: number;
 }
@@ -83,7 +77,7 @@ export interface MeshGarment {
 export interface TransferMeshesRequestBody {
   source: MeshCharacter & { garments: MeshGarment[] };
   target: MeshCharacter;
-  options: Record<string, unknown>;
+  options: JobOptions;
   positionsIntervalMs: number;
 }
 
@@ -91,14 +85,21 @@ export interface TransferOutput {
   glb: Uint8Array;
   svg?: string;
   /** The report, as `regrade transfer --report` writes it. */
-  report: Record<string, unknown> & { garments: Record<string, unknown>[] };
-  /** With `transferMeshes`: each garment's result positions, inner to outer. */
-  garments?: { name: string; positions: Float32Array }[];
+  report: Report;
+  /** Each garment's result, inner to outer (metres, the garment's own vertex order). */
+  garments: OutputGarment[];
+}
+
+/** One garment of a transfer: the result, and each baseline's when they were measured. */
+export interface OutputGarment {
+  name: string;
+  positions: Float32Array;
+  baselines?: { proportional: Float32Array; skinning: Float32Array; axis: Float32Array };
 }
 
 export type SolverRequest =
   | { type: 'inspect'; id: number; bytes: ArrayBuffer }
-  | { type: 'matchBones'; id: number; source: ArrayBuffer; target: ArrayBuffer; options: Record<string, unknown> }
+  | { type: 'matchBones'; id: number; source: ArrayBuffer; target: ArrayBuffer; options: JobOptions }
   | ({ type: 'transfer'; id: number } & TransferRequestBody)
   | ({ type: 'transferMeshes'; id: number } & TransferMeshesRequestBody);
 
@@ -117,7 +118,7 @@ export function transferables(message: SolverResponse | SolverRequest): Transfer
     case 'progress':
       return message.progress.positions ? [message.progress.positions.buffer] : [];
     case 'transferred':
-      return [message.result.glb.buffer, ...(message.result.garments ?? []).map((g) => g.positions.buffer)];
+      return [message.result.glb.buffer, ...message.result.garments.flatMap((g) => [g.positions.buffer, ...Object.values(g.baselines ?? {}).map((b) => b.buffer)])];
     case 'inspect':
       return [message.bytes];
     case 'matchBones':

@@ -7,6 +7,9 @@ import {
   transferables,
   type BoneMatch,
   type Inspection,
+  type JobOptions,
+  type OutputGarment,
+  type Report,
   type SolverRequest,
   type SolverResponse,
   type TransferOutput,
@@ -39,7 +42,7 @@ export async function inspect(bytes: ArrayBuffer | Uint8Array, wasmModule?: Wasm
 export async function matchBones(
   source: ArrayBuffer | Uint8Array,
   target: ArrayBuffer | Uint8Array,
-  options: Record<string, unknown> = {},
+  options: JobOptions = {},
   wasmModule?: WasmSource,
 ): Promise<BoneMatch> {
   const raw = await loadRaw(wasmModule);
@@ -49,6 +52,14 @@ export async function matchBones(
   } catch (error) {
     throw failure(error, raw);
   }
+}
+
+/** What the wasm core's transfers return: the report as JSON text. */
+interface RawOutput {
+  glb: Uint8Array;
+  svg?: string;
+  report: string;
+  garments: OutputGarment[];
 }
 
 /** Drops positions from reports closer than `intervalMs` to the last one that had them. */
@@ -84,8 +95,8 @@ export async function transfer(
       JSON.stringify(request.options ?? {}),
       callback,
       now,
-    ) as { glb: Uint8Array; svg?: string; report: string };
-    return { glb: result.glb, svg: result.svg, report: JSON.parse(result.report) };
+    ) as RawOutput;
+    return { glb: result.glb, svg: result.svg, report: JSON.parse(result.report) as Report, garments: result.garments };
   } catch (error) {
     throw failure(error, raw);
   }
@@ -99,13 +110,8 @@ export async function transferMeshes(
 ): Promise<TransferOutput> {
   const raw = await loadRaw(wasmModule);
   try {
-    const result = raw.transferMeshes(request.source, request.target, JSON.stringify(request.options ?? {}), throttle(request.positionsIntervalMs, onProgress), now) as {
-      glb: Uint8Array;
-      svg?: string;
-      report: string;
-      garments: { name: string; positions: Float32Array }[];
-    };
-    return { glb: result.glb, svg: result.svg, report: JSON.parse(result.report), garments: result.garments };
+    const result = raw.transferMeshes(request.source, request.target, JSON.stringify(request.options ?? {}), throttle(request.positionsIntervalMs, onProgress), now) as RawOutput;
+    return { glb: result.glb, svg: result.svg, report: JSON.parse(result.report) as Report, garments: result.garments };
   } catch (error) {
     throw failure(error, raw);
   }
@@ -149,9 +155,8 @@ export async function handle(request: SolverRequest, post: (response: SolverResp
   }
 }
 
-declare const WorkerGlobalScope: { new (): unknown } | undefined;
-if (typeof WorkerGlobalScope !== 'undefined' && self instanceof WorkerGlobalScope) {
-  const scope = self as unknown as DedicatedWorkerGlobalScope;
+if (typeof DedicatedWorkerGlobalScope !== 'undefined' && self instanceof DedicatedWorkerGlobalScope) {
+  const scope = self;
   scope.onmessage = (event: MessageEvent<SolverRequest>) => {
     void handle(event.data, (response) => scope.postMessage(response, transferables(response)));
   };

@@ -147,6 +147,21 @@ pub struct OptionSpec<T> {
 }
 
 impl<T> OptionSpec<T> {
+    /// A spec, in the order of the fields (for the schemas' tables).
+    #[allow(clippy::too_many_arguments)]
+    pub const fn new(
+        key: &'static str,
+        label: &'static str,
+        stage: Stage,
+        unit: Unit,
+        kind: OptionKind,
+        doc: &'static str,
+        get: fn(&T) -> OptionValue,
+        set: fn(&mut T, &OptionValue) -> Result<(), String>,
+    ) -> OptionSpec<T> {
+        OptionSpec { key, label, stage, unit, kind, doc, get, set }
+    }
+
     /// Checks a value against the option's kind, with a message naming the key.
     pub fn check(&self, value: &OptionValue) -> Result<(), String> {
         let key = self.key;

@@ -6,7 +6,6 @@
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
-use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use regrade_core::patterns::arap::ArapOptions;
@@ -14,23 +13,9 @@ use regrade_core::patterns::{grade_patterns, GradeOptions, PatternStart};
 use regrade_formats::read_gltf;
 use regrade_job::{run_job, JobInput, JobOptions};
 
-fn public() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../public")
-}
-
-fn stems(folder: &str) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(public().join(folder))
-        .expect("shipped folder")
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter_map(|n| n.strip_suffix(".glb").map(str::to_owned))
-        .collect();
-    names.sort();
-    names
-}
-
-fn read(folder: &str, stem: &str) -> Vec<u8> {
-    std::fs::read(public().join(folder).join(format!("{stem}.glb"))).expect("shipped file")
-}
+#[path = "../tests/support/shipped_files.rs"]
+mod shipped_files;
+use shipped_files::{read, stems};
 
 fn quantile(values: &[f64], q: f64) -> f64 {
     let mut v = values.to_vec();

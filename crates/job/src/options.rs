@@ -85,20 +85,6 @@ impl Default for JobOptions {
 
 use OptionValue::Bool;
 
-const fn job_spec(
-    key: &'static str,
-    label: &'static str,
-    stage: Stage,
-    unit: Unit,
-    kind: OptionKind,
-    doc: &'static str,
-    get: fn(&JobOptions) -> OptionValue,
-    set: fn(&mut JobOptions, &OptionValue) -> Result<(), String>,
-) -> OptionSpec<JobOptions> {
-    OptionSpec { key, label, stage, unit, kind, doc, get, set }
-}
-
-
 const MEBIBYTE: f64 = (1u64 << 20) as f64;
 
 /// One option of any of the job's three schemas.
@@ -192,40 +178,40 @@ pub fn json_value(value: &OptionValue) -> Value {
 impl JobOptions {
     /// The keys of the job itself: what it outputs, and its limits.
     pub const SCHEMA: &'static [OptionSpec<JobOptions>] = &[
-        job_spec("method", "Method", Stage::Method, Unit::None, OptionKind::Choice(&["regrade", "proportional", "skinning", "axis"]),
+        OptionSpec::new("method", "Method", Stage::Method, Unit::None, OptionKind::Choice(&["regrade", "proportional", "skinning", "axis"]),
             "Which transfer makes the output garment: the paper's method, or one of the baselines (proportional scaling, skinning, axis-aligned scaling).",
             |o| OptionValue::Text(o.method.name().into()),
             |o, v| { o.method = Method::parse(v.text()).map_err(|e| e.to_string())?; Ok(()) }),
-        job_spec("patterns", "Grade patterns", Stage::Output, Unit::None, OptionKind::Bool,
+        OptionSpec::new("patterns", "Grade patterns", Stage::Output, Unit::None, OptionKind::Bool,
             "Grade the sewing patterns (§5.5) of garments that have source patterns (UVs) and write the SVG.",
             |o| Bool(o.patterns), |o, v| { o.patterns = v.boolean(); Ok(()) }),
-        job_spec("baselines", "Baselines", Stage::Output, Unit::None, OptionKind::Bool,
+        OptionSpec::new("baselines", "Baselines", Stage::Output, Unit::None, OptionKind::Bool,
             "Measure the baselines (proportional scaling, skinning, axis-aligned scaling) beside the result.",
             |o| Bool(o.baselines), |o, v| { o.baselines = v.boolean(); Ok(()) }),
-        job_spec("seam_allowance_mm", "Seam allowance", Stage::Output, Unit::Millimetres, OptionKind::NON_NEGATIVE,
+        OptionSpec::new("seam_allowance_mm", "Seam allowance", Stage::Output, Unit::Millimetres, OptionKind::NON_NEGATIVE,
             "Seam allowance drawn around each SVG panel as its cutting line; 0 = none.",
             |o| OptionValue::Number(o.seam_allowance_mm), |o, v| { o.seam_allowance_mm = v.number(); Ok(()) }),
-        job_spec("svg_source_overlay", "Source overlay", Stage::Output, Unit::None, OptionKind::Bool,
+        OptionSpec::new("svg_source_overlay", "Source overlay", Stage::Output, Unit::None, OptionKind::Bool,
             "Draw the source panels (dashed) under the graded ones in the SVG.",
             |o| Bool(o.svg_source_overlay), |o, v| { o.svg_source_overlay = v.boolean(); Ok(()) }),
-        job_spec("include_body", "Include body", Stage::Output, Unit::None, OptionKind::Bool,
+        OptionSpec::new("include_body", "Include body", Stage::Output, Unit::None, OptionKind::Bool,
             "Write the target body into the output glTF too.",
             |o| Bool(o.include_body), |o, v| { o.include_body = v.boolean(); Ok(()) }),
-        job_spec("vertex_flags", "Vertex flags", Stage::Output, Unit::None, OptionKind::Bool,
+        OptionSpec::new("vertex_flags", "Vertex flags", Stage::Output, Unit::None, OptionKind::Bool,
             "List per garment, in its own vertex order, the tight vertices and those the collision handling constrained (`tight_vertices`, `collision_vertices`).",
             |o| Bool(o.vertex_flags), |o, v| { o.vertex_flags = v.boolean(); Ok(()) }),
-        job_spec("time_limit_s", "Time limit", Stage::Limits, Unit::Seconds,
+        OptionSpec::new("time_limit_s", "Time limit", Stage::Limits, Unit::Seconds,
             OptionKind::Number { min: f64::MIN_POSITIVE, max: f64::INFINITY, integer: false, word: None, nullable: true },
             "Wall-clock budget of the whole job; null = none.",
             |o| o.limits.time_limit_s.map_or(OptionValue::Null, OptionValue::Number),
             |o, v| { o.limits.time_limit_s = if v.is_null() { None } else { Some(v.number()) }; Ok(()) }),
-        job_spec("max_input_vertices", "Input vertices", Stage::Limits, Unit::None, OptionKind::count(1.0),
+        OptionSpec::new("max_input_vertices", "Input vertices", Stage::Limits, Unit::None, OptionKind::count(1.0),
             "Vertices a file may declare.",
             |o| OptionValue::Number(o.limits.input.max_vertices as f64), |o, v| { o.limits.input.max_vertices = v.number() as u64; Ok(()) }),
-        job_spec("max_input_triangles", "Input triangles", Stage::Limits, Unit::None, OptionKind::count(1.0),
+        OptionSpec::new("max_input_triangles", "Input triangles", Stage::Limits, Unit::None, OptionKind::count(1.0),
             "Triangles a file may declare.",
             |o| OptionValue::Number(o.limits.input.max_triangles as f64), |o, v| { o.limits.input.max_triangles = v.number() as u64; Ok(()) }),
-        job_spec("max_input_mb", "Input size", Stage::Limits, Unit::Mebibytes, OptionKind::POSITIVE,
+        OptionSpec::new("max_input_mb", "Input size", Stage::Limits, Unit::Mebibytes, OptionKind::POSITIVE,
             "Bytes a file may hold and decode to.",
             |o| OptionValue::Number(o.limits.input.max_decoded_bytes as f64 / MEBIBYTE),
             |o, v| {
@@ -234,7 +220,7 @@ impl JobOptions {
                 o.limits.input.max_file_bytes = bytes.min(usize::MAX as f64) as usize;
                 Ok(())
             }),
-        job_spec("max_garment_triangles", "Garment triangles", Stage::Limits, Unit::None, OptionKind::count(1.0),
+        OptionSpec::new("max_garment_triangles", "Garment triangles", Stage::Limits, Unit::None, OptionKind::count(1.0),
             "Triangles of one garment layer.",
             |o| OptionValue::Number(o.limits.max_garment_triangles as f64), |o, v| { o.limits.max_garment_triangles = v.number() as usize; Ok(()) }),
     ];

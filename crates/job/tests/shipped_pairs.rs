@@ -12,7 +12,7 @@
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Mutex, OnceLock};
 use std::time::Instant;
@@ -59,24 +59,9 @@ impl Pair {
     }
 }
 
-fn public_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../public")
-}
-
-/// The `.glb` stems of a folder of `public/`, sorted.
-fn stems(folder: &str) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(public_dir().join(folder))
-        .expect("shipped folder")
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter_map(|n| n.strip_suffix(".glb").map(str::to_owned))
-        .collect();
-    names.sort();
-    names
-}
-
-fn read(folder: &str, stem: &str) -> Vec<u8> {
-    std::fs::read(public_dir().join(folder).join(format!("{stem}.glb"))).expect("shipped file")
-}
+#[path = "support/shipped_files.rs"]
+mod shipped_files;
+use shipped_files::{read, stems};
 
 /// All shipped garment × target pairs, each run once (two threads), in a stable order.
 pub fn shipped_pairs() -> &'static [Pair] {
