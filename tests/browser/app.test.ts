@@ -206,7 +206,7 @@ describe('the app: parameters, views, comparison, patterns', () => {
     await page.waitForSelector('body[data-view="comparison"]');
     const garment = (await downloadedReport(page)).garments[0].name;
     const checksums = await page.evaluate(
-      (name) => ['proportional', 'skinning', 'target'].map((stage) => (window as unknown as { regrade: { garmentChecksum(n: string, s: string): number | null } }).regrade.garmentChecksum(name, stage)),
+      (name) => ['proportional', 'skinning', 'target'].map((stage) => window.regrade.garmentChecksum(name, stage)),
       garment,
     );
     expect(checksums.every((c) => c !== null)).toBe(true);

@@ -69,9 +69,9 @@ describe('the app in Chromium', () => {
     const garmentName = (await page.locator('[data-testid="mesh-summary"] tbody tr').nth(1).getAttribute('data-mesh'))!;
     await page.evaluate((name) => {
       const log: Log = [];
-      (window as unknown as { progressLog: Log }).progressLog = log;
+      window.progressLog = log;
       const target = document.querySelector('[data-testid="progress"]')!;
-      const api = (window as unknown as { regrade: { garmentChecksum(n: string): number | null } }).regrade;
+      const api = window.regrade;
       new MutationObserver(() => log.push({ text: target.textContent ?? '', checksum: api.garmentChecksum(name) })).observe(target, {
         childList: true,
         characterData: true,
@@ -83,7 +83,7 @@ describe('the app in Chromium', () => {
     await screenshot(page, 'transfer-running');
     await page.waitForSelector('body[data-state="done"]', { timeout: 120_000 });
     await screenshot(page, 'transfer-done');
-    const log = (await page.evaluate(() => (window as unknown as { progressLog: Log }).progressLog)) as Log;
+    const log = (await page.evaluate(() => window.progressLog)) as Log;
     const withIteration = log.filter((l) => /iteration \d+/.test(l.text));
     expect(withIteration.length).toBeGreaterThanOrEqual(3);
     const checksums = new Set(withIteration.map((l) => l.checksum).filter((c) => c !== null));

@@ -5,12 +5,7 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launchBrowser, screenshot, servePreview, type Browser, type Served } from '../support/browser';
 
-type Probe = {
-  idleTimeoutMs: number;
-  inspect(): Promise<{ meshes: number } | { code: string }>;
-  crashNextWorker(): void;
-  workers(): { started: number; stopped: number };
-};
+type Probe = Window['solverClient'];
 
 describe('the solver client in Chromium', () => {
   let served: Served;
@@ -36,7 +31,7 @@ describe('the solver client in Chromium', () => {
     expect(await probe((p) => Promise.all([p.inspect(), p.inspect()]))).toEqual([{ meshes: 1 }, { meshes: 1 }]);
     expect(await probe((p) => p.workers())).toEqual({ started: 1, stopped: 0 });
     const idle = await probe((p) => p.idleTimeoutMs);
-    await browser.page.waitForFunction(() => (window as unknown as { solverClient: Probe }).solverClient.workers().stopped === 1, undefined, {
+    await browser.page.waitForFunction(() => window.solverClient.workers().stopped === 1, undefined, {
       timeout: idle + 5000,
     });
     expect(await probe((p) => p.inspect())).toEqual({ meshes: 1 });
@@ -46,7 +41,7 @@ describe('the solver client in Chromium', () => {
   it('rejects the job of a crashed worker with worker_crashed and runs the next job on a fresh worker', async () => {
     const before = await probe((p) => p.workers());
     // Wait for the idle drop so the next job starts a new (crashing) worker.
-    await browser.page.waitForFunction((stopped) => (window as unknown as { solverClient: Probe }).solverClient.workers().stopped > stopped, before.stopped, {
+    await browser.page.waitForFunction((stopped) => window.solverClient.workers().stopped > stopped, before.stopped, {
       timeout: 10_000,
     });
     await probe((p) => p.crashNextWorker());
