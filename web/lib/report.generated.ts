@@ -79,6 +79,10 @@ penetrating_vertices: number,
  */
 behind_inner_layer_vertices: number, 
 /**
+ * Garment edges crossing the target body's surface (skin showing through between vertices).
+ */
+intersecting_edges: number, 
+/**
  * Angle between each triangle's source and result normals, area-weighted, loose triangles.
  */
 normal_deviation_deg: MeanP95, 
@@ -97,7 +101,15 @@ fit_error_mm: MeanMax,
 /**
  * Interior edges whose triangles' normals are more than 90° apart where the source's were within 30°.
  */
-folded_edges: number, };
+folded_edges: number, 
+/**
+ * The largest triangle stretch (σ₁ of its deformation) over the grading scale √`area_ratio`.
+ */
+stretch_max: number, 
+/**
+ * The garment's area over its source area.
+ */
+area_ratio: number, };
 
 /**
  * The metrics of one garment layer's positions: the result's or a baseline's.
@@ -112,6 +124,10 @@ penetrating_vertices: number,
  */
 behind_inner_layer_vertices: number, 
 /**
+ * Garment edges crossing the target body's surface (skin showing through between vertices).
+ */
+intersecting_edges: number, 
+/**
  * Angle between each triangle's source and result normals, area-weighted, loose triangles.
  */
 normal_deviation_deg: MeanP95, 
@@ -130,7 +146,15 @@ fit_error_mm: MeanMax,
 /**
  * Interior edges whose triangles' normals are more than 90° apart where the source's were within 30°.
  */
-folded_edges: number, };
+folded_edges: number, 
+/**
+ * The largest triangle stretch (σ₁ of its deformation) over the grading scale √`area_ratio`.
+ */
+stretch_max: number, 
+/**
+ * The garment's area over its source area.
+ */
+area_ratio: number, };
 
 export type MeanP95 = { mean: number, p95: number, };
 

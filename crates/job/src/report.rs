@@ -133,6 +133,8 @@ pub struct Metrics {
     pub penetrating_vertices: usize,
     /// Vertices behind an inner garment layer.
     pub behind_inner_layer_vertices: usize,
+    /// Garment edges crossing the target body's surface (skin showing through between vertices).
+    pub intersecting_edges: usize,
     /// Angle between each triangle's source and result normals, area-weighted, loose triangles.
     pub normal_deviation_deg: MeanP95,
     /// The same over every triangle.
@@ -145,6 +147,10 @@ pub struct Metrics {
     pub fit_error_mm: MeanMax,
     /// Interior edges whose triangles' normals are more than 90° apart where the source's were within 30°.
     pub folded_edges: usize,
+    /// The largest triangle stretch (σ₁ of its deformation) over the grading scale √`area_ratio`.
+    pub stretch_max: f64,
+    /// The garment's area over its source area.
+    pub area_ratio: f64,
 }
 
 impl From<&LayerMetrics> for Metrics {
@@ -153,6 +159,7 @@ impl From<&LayerMetrics> for Metrics {
         Metrics {
             penetrating_vertices: m.inside_body,
             behind_inner_layer_vertices: m.behind_inner_layers,
+            intersecting_edges: m.intersecting_edges,
             normal_deviation_deg: MeanP95 { mean: m.normal_deviation.loose.mean, p95: m.normal_deviation.loose.p95 },
             normal_deviation_all_deg: MeanP95 { mean: m.normal_deviation.all.mean, p95: m.normal_deviation.all.p95 },
             relative_location_error_mm: MeanMax { mean: rl.along_mm.mean + rl.around_mm.mean, max: rl.along_mm.max + rl.around_mm.max },
@@ -160,6 +167,8 @@ impl From<&LayerMetrics> for Metrics {
             relative_location_around_mm: (&rl.around_mm).into(),
             fit_error_mm: MeanMax { mean: m.fit.millimetres.mean, max: m.fit.millimetres.max },
             folded_edges: m.folded_edges,
+            stretch_max: m.stretch.max,
+            area_ratio: m.stretch.area_ratio,
         }
     }
 }

@@ -645,6 +645,26 @@ fn no_garment_vertex_is_inside_the_body() {
     assert_none("penetrations", failures);
 }
 
+/// No garment edge crosses the target body (skin showing through between garment vertices
+/// that are outside), on every pair; the baselines' counts are listed beside for reference.
+#[test]
+fn no_garment_edge_crosses_the_body() {
+    let mut failures = Vec::new();
+    let mut listed = Vec::new();
+    for pair in shipped_pairs() {
+        for g in garments_of(&pair.output().report) {
+            let edges = g["intersecting_edges"].as_u64().expect("intersecting_edges");
+            let b = &g["baselines"];
+            listed.push(format!("{} / {}: {edges} (proportional {}, skinning {}, axis {})", pair.name(), g["name"], b["proportional"]["intersecting_edges"], b["skinning"]["intersecting_edges"], b["axis"]["intersecting_edges"]));
+            if edges > 0 {
+                failures.push(format!("{} / {}: {edges} garment edges cross the body", pair.name(), g["name"]));
+            }
+        }
+    }
+    eprintln!("intersecting edges per layer-pair:\n{}", listed.join("\n"));
+    assert_none("intersecting edges", failures);
+}
+
 /// No vertex of an outer layer behind an inner one (§5.4).
 #[test]
 fn no_garment_vertex_is_behind_an_inner_layer() {

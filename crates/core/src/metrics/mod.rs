@@ -4,17 +4,21 @@
 
 mod fit_error;
 mod folds;
+mod intersections;
 mod normal_deviation;
 mod penetration;
 mod relative_location;
 mod report;
+mod stretch;
 
 pub use fit_error::{fit_error, FitError};
 pub use folds::folded_edges;
+pub use intersections::intersecting_edges;
 pub use normal_deviation::{normal_deviation, NormalDeviation};
 pub use penetration::{penetrating_layer_vertices, penetrating_vertices};
 pub use relative_location::{relative_location_error, RelativeLocationError};
 pub use report::{layer_metrics, LayerMetrics};
+pub use stretch::{garment_stretch, GarmentStretch};
 
 /// Area-weighted mean and 95th percentile of per-item values.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -1,12 +1,13 @@
 //! All metrics of one transferred layer in one call, for reports (CLI `report.json`, the
 //! app's quality panel). Baselines are measured by passing their positions as `positions`.
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 use super::{
-    fit_error, folded_edges, normal_deviation, penetrating_layer_vertices, penetrating_vertices, relative_location_error, FitError,
-    NormalDeviation, RelativeLocationError,
+    fit_error, folded_edges, garment_stretch, intersecting_edges, normal_deviation, penetrating_layer_vertices, relative_location_error, FitError,
+    GarmentStretch, NormalDeviation, RelativeLocationError,
 };
+use crate::spatial::Bvh;
 use crate::character::Character;
 use crate::transfer::{LayerResult, TransferOptions};
 
@@ -18,8 +19,12 @@ pub struct LayerMetrics {
     pub inside_body: usize,
     /// Vertices behind one of the inner layers.
     pub behind_inner_layers: usize,
+    /// Garment edges crossing the target body's surface ([`intersecting_edges`]).
+    pub intersecting_edges: usize,
     pub relative_location: RelativeLocationError,
     pub fit: FitError,
+    /// The largest triangle stretch against the grading scale, and the area ratio.
+    pub stretch: GarmentStretch,
     /// Interior edges folded sharply (normals > 90° apart) where the source was flat
     /// ([`folded_edges`]).
     pub folded_edges: usize,
@@ -37,7 +42,10 @@ pub fn layer_metrics(
 ) -> LayerMetrics {
     let result = positions.unwrap_or(&layer.welded_positions);
     let normal_deviation = normal_deviation(&layer.welded_source, result, &layer.welded_triangles, &layer.tight_initial);
-    let inside_body = penetrating_vertices(&target.body.positions, &target.body.triangles, result).len();
+    let body = Bvh::new(target.body.positions.iter().map(|p| p.as_dvec3()).collect(), target.body.triangles.clone());
+    let result_f64: Vec<DVec3> = result.iter().map(|p| p.as_dvec3()).collect();
+    let inside_body = result_f64.iter().filter(|&&p| body.contains(p)).count();
+    let intersecting_edges = intersecting_edges(&body, &result_f64, &layer.welded_triangles);
     let behind_inner_layers = inner
         .iter()
         .map(|l| {
@@ -62,5 +70,6 @@ pub fn layer_metrics(
         &layer.tight_initial,
     );
     let folded_edges = folded_edges(&layer.welded_source, result, &layer.welded_triangles);
-    LayerMetrics { normal_deviation, inside_body, behind_inner_layers, relative_location, fit, folded_edges }
+    let stretch = garment_stretch(&layer.welded_source, result, &layer.welded_triangles);
+    LayerMetrics { normal_deviation, inside_body, behind_inner_layers, intersecting_edges, relative_location, fit, folded_edges, stretch }
 }

@@ -138,7 +138,7 @@ fn layer_only(
 /// legs can enter the other thigh unseen. When the rays find nothing, vertices whose body
 /// winding number exceeds ½ are collisions too, resolved to their closest body point pushed
 /// 2ε out along that triangle's outward normal.
-pub fn detect(x: &[DVec3], bone_points: &[DVec3], surface: &CollisionSurface<'_>, margin: f64, up: DVec3) -> Vec<Collision> {
+pub fn detect(x: &[DVec3], bone_points: &[DVec3], edges: &[[u32; 2]], surface: &CollisionSurface<'_>, margin: f64, up: DVec3) -> Vec<Collision> {
     let mut hits = Vec::new();
     let mut out: Vec<Collision> = x
         .iter()
@@ -173,8 +173,42 @@ pub fn detect(x: &[DVec3], bone_points: &[DVec3], surface: &CollisionSurface<'_>
                 .collect();
         }
     }
+    // Last, the edges: the body poking through between two vertices that are both outside.
+    if out.is_empty() {
+        if let Some(body) = surface.body {
+            out = crossing_edges(x, edges, body, surface.body_sign, margin, up);
+        }
+    }
     out.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
     out
+}
+
+/// Edges crossing the body (beyond the paper): for each, the body's closest surface point c to
+/// the middle m of the part of the edge inside, with its outward normal n; both ends of the
+/// edge go out along n by the depth ⟨c − m, n⟩ plus 2ε, so the edge clears the surface there.
+/// A vertex on several such edges takes the largest push.
+fn crossing_edges(x: &[DVec3], edges: &[[u32; 2]], body: &Bvh, sign: f64, margin: f64, up: DVec3) -> Vec<Collision> {
+    let mut push: Vec<Option<DVec3>> = vec![None; x.len()];
+    let mut hits = Vec::new();
+    for &[a, b] in edges {
+        let (pa, pb) = (x[a as usize], x[b as usize]);
+        body.segment_hits_into(pa, pb, 1e-9, &mut hits);
+        let (Some(first), Some(last)) = (hits.first(), hits.last()) else { continue };
+        let m = pa + (pb - pa) * (0.5 * (first.s + last.s));
+        let Some(cp) = body.closest_point(m) else { continue };
+        let [t0, t1, t2] = body.corners(cp.triangle as usize);
+        let n = (t1 - t0).cross(t2 - t0).normalize_or_zero() * sign;
+        let shift = n * ((cp.point - m).dot(n).max(0.0) + 2.0 * margin);
+        for v in [a as usize, b as usize] {
+            if push[v].is_none_or(|p| p.length_squared() < shift.length_squared()) {
+                push[v] = Some(shift);
+            }
+        }
+    }
+    push.iter()
+        .enumerate()
+        .filter_map(|(v, shift)| shift.map(|shift| Collision { vertex: v, height: x[v].dot(up), resolved: x[v] + shift }))
+        .collect()
 }
 
 fn behind_layer(p: DVec3, layers: &Bvh, outward: &[bool], margin: f64) -> Option<DVec3> {
@@ -231,6 +265,28 @@ mod tests {
     use super::*;
     use crate::test_support::uv_sphere;
 
+    /// An edge through a sphere with both ends outside (a knee between two garment vertices):
+    /// nothing collides by the vertex tests, the edge pass moves both ends out, and the edge
+    /// between the resolved ends no longer crosses.
+    #[test]
+    fn an_edge_through_the_body_with_both_ends_outside_is_pushed_clear() {
+        let (p, t) = uv_sphere(5.0, 48, 32);
+        let n = t.len();
+        let bvh = Bvh::new(p, t);
+        let bone = DVec3::ZERO;
+        let x = [DVec3::new(-4.0, 4.0, 0.0), DVec3::new(4.0, 4.0, 0.0)];
+        assert!(!bvh.contains(x[0]) && !bvh.contains(x[1]) && !bvh.segment_hits(x[0], x[1], 1e-9).is_empty());
+        let surface = CollisionSurface { bvh: &bvh, body_triangles: n, body: Some(&bvh), body_sign: 1.0, layers: None };
+        let bones = [DVec3::new(-4.0, 0.0, 0.0), DVec3::new(4.0, 0.0, 0.0)];
+        assert!(detect(&x, &bones, &[], &surface, 0.1, DVec3::Y).is_empty(), "no vertex collides");
+        let found = detect(&x, &bones, &[[0, 1]], &surface, 0.1, DVec3::Y);
+        assert_eq!(found.len(), 2);
+        let resolved: Vec<DVec3> = [0, 1].map(|v| found.iter().find(|c| c.vertex == v).expect("both ends").resolved).to_vec();
+        assert!(bvh.segment_hits(resolved[0], resolved[1], 1e-9).is_empty(), "{resolved:?} still crosses");
+        assert!(resolved.iter().all(|r| r.y > 4.0), "pushed outward (up here): {resolved:?}");
+        let _ = bone;
+    }
+
     /// A vertex just inside the *other* thigh is invisible to its own bone ray; the
     /// winding-number backstop of `detect` catches it.
     #[test]
@@ -246,9 +302,9 @@ mod tests {
         let bone = DVec3::new(-6.0, 0.0, 0.0);
         let x = [DVec3::new(1.1, 0.01, 0.0), DVec3::new(0.0, 0.01, 0.0)];
         let rays_only = CollisionSurface { bvh: &bvh, body_triangles: n, body: None, body_sign: 1.0, layers: None };
-        assert!(detect(&x, &[bone, bone], &rays_only, 0.3, DVec3::Y).is_empty(), "the ray test alone misses it");
+        assert!(detect(&x, &[bone, bone], &[], &rays_only, 0.3, DVec3::Y).is_empty(), "the ray test alone misses it");
         let with_backstop = CollisionSurface { bvh: &bvh, body_triangles: n, body: Some(&bvh), body_sign: 1.0, layers: None };
-        let found = detect(&x, &[bone, bone], &with_backstop, 0.3, DVec3::Y);
+        let found = detect(&x, &[bone, bone], &[], &with_backstop, 0.3, DVec3::Y);
         assert_eq!(found.len(), 1);
         assert_eq!(found[0].vertex, 0);
         assert!(!bvh.contains(found[0].resolved), "resolved outside: {}", found[0].resolved);
@@ -298,9 +354,9 @@ mod tests {
         let bone = DVec3::new(-15.0, 0.0, 10.0);
         let x = [DVec3::new(2.9, 0.0, 24.9), DVec3::new(0.5, 0.2, 25.5)];
         let rays_only = CollisionSurface { bvh: &combined, body_triangles: n, body: Some(&body), body_sign: 1.0, layers: None };
-        assert!(detect(&x, &[bone, bone], &rays_only, 0.15, DVec3::Y).is_empty(), "the rays miss it");
+        assert!(detect(&x, &[bone, bone], &[], &rays_only, 0.15, DVec3::Y).is_empty(), "the rays miss it");
         let surface = CollisionSurface { bvh: &combined, body_triangles: n, body: Some(&body), body_sign: 1.0, layers: Some((&layer, &outward)) };
-        let found = detect(&x, &[bone, bone], &surface, 0.15, DVec3::Y);
+        let found = detect(&x, &[bone, bone], &[], &surface, 0.15, DVec3::Y);
         assert_eq!(found.len(), 1);
         assert_eq!(found[0].vertex, 0);
         assert!(found[0].resolved.z > 25.0, "{}", found[0].resolved);

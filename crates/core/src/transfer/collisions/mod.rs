@@ -168,6 +168,10 @@ pub(super) fn resolve_collisions(
     let o = &options.collisions;
     let mut out = CollisionOutcome::default();
     let mut active = ActiveSet { best: usize::MAX, since_best: 0, escalation: 1 };
+    let mut edges: Vec<[u32; 2]> =
+        problem.triangles.iter().flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]]).map(|[a, b]| [a.min(b), a.max(b)]).collect();
+    edges.sort_unstable();
+    edges.dedup();
     // Whether the last optimisation ran to its tolerance (see `iterations_per_step`).
     let mut converged = true;
     loop {
@@ -176,7 +180,7 @@ pub(super) fn resolve_collisions(
             .iter()
             .map(|f| f.iter().max_by(|a, b| a.weight.total_cmp(&b.weight)).map(|f| f.bone_point).unwrap_or(DVec3::ZERO))
             .collect();
-        let found = detect(&problem.x, &bone_points, surface, margin, up);
+        let found = detect(&problem.x, &bone_points, &edges, surface, margin, up);
         out.left = found.len();
         let (steps, left) = (out.steps, out.left);
         let energy = problem.energy();

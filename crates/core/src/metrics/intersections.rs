@@ -1,0 +1,50 @@
+//! Garment edges crossing the body surface: skin that shows through between garment
+//! vertices, which a count of the vertices inside misses (both ends of an edge can be outside
+//! while the edge passes through a knee or a hip). Each edge of the garment is tested against
+//! the body's triangles on a BVH (segment–triangle, edges of the triangles included, so a
+//! crossing through a shared edge is never missed and is counted once); hits that go opposite
+//! ways at the same point, a graze, cancel.
+
+use glam::DVec3;
+
+use crate::spatial::Bvh;
+
+/// Garment edges (each once, whatever the triangles) that cross `body` at least once.
+pub fn intersecting_edges(body: &Bvh, garment: &[DVec3], triangles: &[[u32; 3]]) -> usize {
+    let mut edges: Vec<[u32; 2]> = triangles.iter().flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]]).map(|[a, b]| [a.min(b), a.max(b)]).collect();
+    edges.sort_unstable();
+    edges.dedup();
+    let mut hits = Vec::new();
+    edges
+        .iter()
+        .filter(|&&[a, b]| {
+            body.segment_hits_into(garment[a as usize], garment[b as usize], 1e-9, &mut hits);
+            !hits.is_empty()
+        })
+        .count()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::uv_sphere;
+
+    /// A strip of two triangles over a unit sphere: outside, none; pushed so that one edge runs
+    /// through the sphere with both its ends outside, that edge (and only the edges that pass
+    /// through) counts; a vertex inside makes its edges count.
+    #[test]
+    fn edges_through_the_body_count_even_with_both_ends_outside() {
+        let (positions, sphere_triangles) = uv_sphere(1.0, 48, 24);
+        let body = Bvh::new(positions, sphere_triangles);
+        let triangles = [[0, 1, 2], [1, 3, 2]];
+        let outside = [DVec3::new(-2.0, 1.5, 0.0), DVec3::new(2.0, 1.5, 0.0), DVec3::new(-2.0, 2.5, 0.0), DVec3::new(2.0, 2.5, 0.0)];
+        assert_eq!(intersecting_edges(&body, &outside, &triangles), 0);
+        // The edge 0–1 now runs through the sphere's middle; its ends stay outside.
+        let through = [DVec3::new(-2.0, 0.0, 0.0), DVec3::new(2.0, 0.0, 0.0), DVec3::new(-2.0, 2.5, 0.0), DVec3::new(2.0, 2.5, 0.0)];
+        assert!(!body.contains(through[0]) && !body.contains(through[1]));
+        assert_eq!(intersecting_edges(&body, &through, &triangles), 1);
+        // Vertex 1 inside: its three edges (0–1, 1–2, 1–3) each cross the surface once.
+        let inside = [DVec3::new(-2.0, 0.0, 0.0), DVec3::new(0.2, 0.0, 0.0), DVec3::new(-2.0, 2.5, 0.0), DVec3::new(2.0, 2.5, 0.0)];
+        assert_eq!(intersecting_edges(&body, &inside, &triangles), 3);
+    }
+}
