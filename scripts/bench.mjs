@@ -11,7 +11,7 @@
 // Each measurement follows one warm-up run of the same job. Everything printed also goes into
 // BENCHMARKS.md, with the command that printed it.
 import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -84,7 +84,6 @@ async function wasm(garment, target) {
   return { ms: performance.now() - started, cpu_s: (used.user + used.system) / 1e6, report };
 }
 
-const rows = [];
 const printed = [];
 const print = (line = '') => {
   console.log(line);
@@ -92,11 +91,70 @@ const print = (line = '') => {
 };
 const fmt = (x, d = 0) => (x === undefined || x === null ? '–' : Number(x).toFixed(d));
 const cpuName = /model name\s*:\s*(.*)/.exec(existsSync('/proc/cpuinfo') ? readFileSync('/proc/cpuinfo', 'utf8') : '')?.[1] ?? process.arch;
+
+/** Replaces (or appends) the section `name` of BENCHMARKS.md with what this run printed. */
+function writeSection(name, title, text) {
+  const path = join(root, 'BENCHMARKS.md');
+  const intro = [
+    '# Benchmarks',
+    '',
+    'The current figures, each section written by the command in it (`scripts/bench.mjs`). Absolute times move 2–3× between',
+    'machines of one kind: compare the ratios, measured side by side in one run. Why each default is what it is:',
+    '[docs/decisions](docs/decisions/README.md).',
+    '',
+  ].join('\n');
+  let current = existsSync(path) ? readFileSync(path, 'utf8') : intro;
+  if (!current.includes('<!-- bench:')) current = intro;
+  const begin = `<!-- bench:${name} -->`;
+  const end = `<!-- /bench:${name} -->`;
+  const section = `${begin}\n## ${title}\n\n${text}\n${end}`;
+  const at = current.indexOf(begin);
+  const next = at >= 0 ? current.slice(0, at) + section + current.slice(current.indexOf(end) + end.length) : `${current.trimEnd()}\n\n${section}\n`;
+  writeFileSync(path, next);
+  console.log(`\nwritten to BENCHMARKS.md (section ${name})`);
+}
+
+const command = `npm run bench${args.length ? ` -- ${args.join(' ')}` : ''}`;
+const header = (what) => [`\`\`\`sh`, command, '```', '', `${what}; ${cpuName}, node ${process.version}; ${new Date().toISOString().slice(0, 10)}.`, ''].join('\n');
+
+// The peer's public cases (`--peer DIR`, e.g. ../shared/clothfit): each case's folder holds
+// source.glb, garment.glb, target.glb and case.json (with the peer's reported figures).
+if (option('--peer')) {
+  const dir = option('--peer');
+  const cases = readdirSync(dir).filter((name) => existsSync(join(dir, name, 'case.json'))).sort();
+  print('| case | method | vertices inside | intersecting edges | normal deviation ° (loose, mean) | folded edges | time s |');
+  print('|---|---|---|---|---|---|---|');
+  for (const name of cases) {
+    const at = (file) => join(dir, name, file);
+    const facts = JSON.parse(readFileSync(at('case.json'), 'utf8'));
+    const report = join(work, 'report.json');
+    const argv = ['transfer', '--quiet', '--source', at('source.glb'), '--garment', at('garment.glb'), '--target', at('target.glb'), '--out', join(work, 'out.glb'), '--report', report, '--options', JSON.stringify({ patterns: false })];
+    const started = performance.now();
+    const result = spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
+    const seconds = (performance.now() - started) / 1000;
+    if (result.status !== 0) {
+      print(`| ${name} | regrade | failed: ${result.stderr.trim().split('\n').pop()} | | | | ${fmt(seconds, 1)} |`);
+      continue;
+    }
+    const g = JSON.parse(readFileSync(report, 'utf8')).garments;
+    const sum = (pick) => g.reduce((n, x) => n + (pick(x) ?? 0), 0);
+    const row = (method, metrics, time) =>
+      print(`| ${name} | ${method} | ${sum((x) => metrics(x).penetrating_vertices)} | ${sum((x) => metrics(x).intersecting_edges)} | ${g.map((x) => metrics(x).normal_deviation_deg.mean.toFixed(1)).join('/')} | ${sum((x) => metrics(x).folded_edges)} | ${time} |`);
+    row('regrade', (x) => x, fmt(seconds, 1));
+    for (const method of ['proportional', 'skinning', 'axis']) row(method, (x) => x.baselines[method], '');
+    const peer = facts.peer_reported ?? {};
+    print(`| ${name} | peer (reported) | | ${peer.static_intersections ?? '–'} | | | ${peer.wall_s ?? '–'} (${peer.threads ?? '?'} threads) |`);
+  }
+  writeSection('peer', 'The peer\'s public cases (Intersection-free Garment Retargeting, SIGGRAPH 2025)', `${header(`${cases.length} cases from ${dir}; Regrade natively on one thread, the whole job without patterns`)}\n${printed.join('\n')}\n`);
+  process.exit(0);
+}
+
+const rows = [];
 print(`Source ${source.id}; ${garments.length} garments × ${targets.length} targets; ${cpuName}, node ${process.version}; ${new Date().toISOString().slice(0, 10)}.`);
 print();
-const header = '| garment | target | triangles | native total ms | init ms | iterations | collisions | inside | normal deviation ° | folded edges | factorisations | refactorising ms | low-rank speed-up | CG ms | CG/Cholesky | wasm ms | wasm/native | wasm/native CPU | paper (Table 1) |';
-print(header);
-print(header.replace(/[^|]/g, '-'));
+const tableHeader = '| garment | target | triangles | native total ms | init ms | iterations | collisions | inside | normal deviation ° | folded edges | factorisations | refactorising ms | low-rank speed-up | CG ms | CG/Cholesky | wasm ms | wasm/native | wasm/native CPU | paper (Table 1) |';
+print(tableHeader);
+print(tableHeader.replace(/[^|]/g, '-'));
 for (const garment of garments) {
   for (const target of targets) {
     const cholesky = native(garment, target, 'cholesky');
@@ -140,23 +198,4 @@ if (cgRatios.length) print(`CG/Cholesky time ratio: median ${fmt(cgRatios.sort((
 const lowRank = rows.filter((r) => r.refactor).map((r) => r.refactor / r.total);
 if (lowRank.length) print(`refactorising/low-rank time ratio: median ${fmt(lowRank.sort((a, b) => a - b)[Math.floor(lowRank.length / 2)], 2)}, max ${fmt(Math.max(...lowRank), 2)}`);
 
-const command = `npm run bench${args.length ? ` -- ${args.join(' ')}` : ''}`;
-writeFileSync(
-  join(root, 'BENCHMARKS.md'),
-  [
-    '# Benchmarks',
-    '',
-    'The current figures, written by the command below (`scripts/bench.mjs`): each job is the whole job (read glTF, transfer, grade the',
-    'patterns, write glTF and SVG) without the baselines, measured after one warm-up run, natively (release build) and through the wasm',
-    'core in node. Absolute times move 2–3× between machines of one kind: compare the ratios, measured side by side in this one run.',
-    'Why each default is what it is: [docs/decisions](docs/decisions/README.md).',
-    '',
-    '```sh',
-    command,
-    '```',
-    '',
-    ...printed,
-    '',
-  ].join('\n'),
-);
-console.log('\nwritten to BENCHMARKS.md');
+writeSection('shipped', 'The shipped garments onto the shipped characters', `${header('Each job is the whole job (read glTF, transfer, grade the patterns, write glTF and SVG) without the baselines, after one warm-up run, natively (release build) and through the wasm core in node')}\n${printed.join('\n')}\n`);
