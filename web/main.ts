@@ -10,7 +10,7 @@ import { EnergyPlot } from './app/energy-plot';
 import { controlledByOfflineCache, keepForOffline } from './app/offline';
 import { ParametersPanel } from './app/parameters';
 import { showPatterns } from './app/patterns-view';
-import { cornerColors, heatGradientCss, heatMaxDegrees, normalDeviationDegrees } from './app/views';
+import { cornerColors, heatGradientCss, heatMaxDegrees } from './app/views';
 import { SolverClient } from './solver/client';
 import type { RegradeError } from './solver/errors';
 import type { BoneMatch, Inspection, JobOptions, MeshInfo, TransferOutput, TransferProgress } from './solver/protocol';
@@ -326,6 +326,14 @@ function showResult(output: TransferOutput): void {
   $('results').hidden = false;
 }
 
+/** The job's per-triangle normal deviation of a garment shown on a stage (the result, or a
+ * baseline's in the comparison); null when the job's triangles are not the shown ones. */
+function deviationOf(stage: string, name: string, triangles: number): Float32Array | null {
+  const garment = lastOutput?.garments.find((g) => g.name === name);
+  const dressed = stage === 'target' ? garment : garment?.baselines?.[stage as (typeof comparisonMethods)[number][0]];
+  return dressed && dressed.deviationDeg.length === triangles ? dressed.deviationDeg : null;
+}
+
 /** Repaints every shown garment for the checked views (the fabric colour when none). */
 function applyViews(): void {
   const garments = result ? result.report.garments : [];
@@ -347,7 +355,7 @@ function applyViews(): void {
         name,
         cornerColors(shown.indices, {
           base: viewer.fabric(stage, name),
-          heat: viewToggles.heat.checked ? normalDeviationDegrees(sourceMesh.positions, shown.positions, shown.indices) : null,
+          heat: viewToggles.heat.checked ? deviationOf(stage, name, shown.indices.length / 3) : null,
           tight: flags(viewToggles.tight.checked, report?.tight_vertices),
           collisions: flags(viewToggles.collisions.checked, report?.collision_vertices),
         }),
@@ -428,8 +436,8 @@ function showComparison(output: TransferOutput): void {
   for (const [method] of comparisonMethods) {
     viewer.showCharacter(method, body ? view(body) : null, []);
     for (const garment of output.garments) {
-      const positions = garment.baselines?.[method];
-      if (positions) showGarment(method, garment.name, positions);
+      const dressed = garment.baselines?.[method];
+      if (dressed) showGarment(method, garment.name, dressed.positions);
     }
   }
 }

@@ -7,7 +7,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { transferGarment, RegradeError, type JobOptions } from '../../web/lib/index';
 import { wasmMemoryBytes } from '../../web/solver/raw';
-import { parseGlb, readVec3 } from '../support/glb';
+import { meshArea, parseGlb, readIndices, readVec3 } from '../support/glb';
 import { publicFile, repoRoot, wasmBytes } from '../support/wasm';
 
 const source = publicFile('characters/woman.glb');
@@ -26,6 +26,26 @@ describe('transferGarment (wasm in node)', () => {
       const deviation = garment.normal_deviation_all_deg.mean;
       expect(deviation).toBeLessThan(garment.baselines.proportional.normal_deviation_all_deg.mean);
       expect(deviation).toBeLessThan(garment.baselines.skinning.normal_deviation_all_deg.mean);
+      // The per-triangle normal deviation the job hands out for the heat map is the report's
+      // measure: its area-weighted mean over the source triangles is the report's, for the
+      // result and for each baseline.
+      const skirtGlb = parseGlb(skirt);
+      const primitive = skirtGlb.json.meshes![0].primitives[0];
+      const [positions, indices] = [readVec3(skirtGlb, primitive.attributes.POSITION), readIndices(skirtGlb, primitive.indices!)];
+      const weightedMean = (deviation: Float32Array) => {
+        let [sum, total] = [0, 0];
+        for (let t = 0; t < deviation.length; t++) {
+          const area = meshArea(positions, indices.subarray(3 * t, 3 * t + 3));
+          [sum, total] = [sum + area * deviation[t], total + area];
+        }
+        return sum / total;
+      };
+      const out = result.garments[0];
+      expect(out.deviationDeg.length).toBe(indices.length / 3);
+      expect(weightedMean(out.deviationDeg)).toBeCloseTo(deviation, 2);
+      for (const method of ['proportional', 'skinning'] as const) {
+        expect(weightedMean(out.baselines![method].deviationDeg)).toBeCloseTo(garment.baselines[method].normal_deviation_all_deg.mean, 2);
+      }
       // The graded GLB holds the garment with as many vertices as the source garment.
       const glb = parseGlb(result.glb);
       const mesh = glb.json.meshes!.find((m) => m.name === 'helper-skirt')!;

@@ -35,6 +35,18 @@ export function readVec3(glb: { json: GlbJson; bin: Uint8Array }, accessorIndex:
   return out;
 }
 
+/** Reads an index accessor (u8, u16 or u32, tightly packed). */
+export function readIndices(glb: { json: GlbJson; bin: Uint8Array }, accessorIndex: number): Uint32Array {
+  const accessor = glb.json.accessors[accessorIndex];
+  const bufferView = glb.json.bufferViews[accessor.bufferView!];
+  const base = glb.bin.byteOffset + (bufferView.byteOffset ?? 0) + (accessor.byteOffset ?? 0);
+  const view = new DataView(glb.bin.buffer, base);
+  const size = { 5121: 1, 5123: 2, 5125: 4 }[accessor.componentType as 5121 | 5123 | 5125];
+  const out = new Uint32Array(accessor.count);
+  for (let i = 0; i < accessor.count; i++) out[i] = size === 1 ? view.getUint8(i) : size === 2 ? view.getUint16(2 * i, true) : view.getUint32(4 * i, true);
+  return out;
+}
+
 /** Total area of a triangle mesh given as flat arrays, m². */
 export function meshArea(positions: Float32Array, indices: Uint32Array): number {
   let area = 0;

@@ -1,34 +1,13 @@
 // The result views, as colours per triangle corner for `Viewer.paint`:
 // - the normal deviation heat map: per triangle, the angle between its normal on the
-//   source garment and on the result (same topology), the quantity the paper's design
-//   preservation is measured by (§6, "normal deviation"); 0° is cool, ≥ `heatMaxDegrees`
-//   hot;
+//   source garment and on the result, as the job measured it (`deviationDeg` of its
+//   garments), the quantity the paper's design preservation is measured by (§6); 0° is
+//   cool, ≥ `heatMaxDegrees` hot;
 // - the tight regions F (§5.2) and the vertices where collisions were handled (§5.3), as
 //   listed by the job's `vertex_flags` option.
 
 /** The top of the heat map's colour scale, degrees. */
 export const heatMaxDegrees = 30;
-
-/** Per-triangle angle (degrees) between the source and result normals of the same triangle. */
-export function normalDeviationDegrees(source: Float32Array, result: Float32Array, indices: Uint32Array): Float32Array {
-  const angles = new Float32Array(indices.length / 3);
-  const normal = (p: Float32Array, a: number, b: number, c: number) => {
-    const [ux, uy, uz] = [p[3 * b] - p[3 * a], p[3 * b + 1] - p[3 * a + 1], p[3 * b + 2] - p[3 * a + 2]];
-    const [vx, vy, vz] = [p[3 * c] - p[3 * a], p[3 * c + 1] - p[3 * a + 1], p[3 * c + 2] - p[3 * a + 2]];
-    const n = [uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx];
-    const length = Math.hypot(n[0], n[1], n[2]);
-    return length > 0 ? n.map((x) => x / length) : null;
-  };
-  for (let t = 0; t < angles.length; t++) {
-    const [a, b, c] = [indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]];
-    const n0 = normal(source, a, b, c);
-    const n1 = normal(result, a, b, c);
-    if (!n0 || !n1) continue;
-    const cos = Math.min(1, Math.max(-1, n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2]));
-    angles[t] = (Math.acos(cos) * 180) / Math.PI;
-  }
-  return angles;
-}
 
 /** The heat map colour of an angle: blue (0°) → green → yellow → red (≥ heatMaxDegrees), linear RGB. */
 export function heatColor(degrees: number): [number, number, number] {

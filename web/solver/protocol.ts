@@ -90,11 +90,17 @@ export interface TransferOutput {
   garments: OutputGarment[];
 }
 
-/** One garment of a transfer: the result, and each baseline's when they were measured. */
-export interface OutputGarment {
-  name: string;
+/** Positions (metres, the garment's own vertex order) and each triangle's normal deviation
+ * from the source in degrees (the report's measure, per triangle of the garment's mesh). */
+export interface DressedGarment {
   positions: Float32Array;
-  baselines?: { proportional: Float32Array; skinning: Float32Array; axis: Float32Array };
+  deviationDeg: Float32Array;
+}
+
+/** One garment of a transfer: the result, and each baseline's when they were measured. */
+export interface OutputGarment extends DressedGarment {
+  name: string;
+  baselines?: { proportional: DressedGarment; skinning: DressedGarment; axis: DressedGarment };
 }
 
 export type SolverRequest =
@@ -118,7 +124,7 @@ export function transferables(message: SolverResponse | SolverRequest): Transfer
     case 'progress':
       return message.progress.positions ? [message.progress.positions.buffer] : [];
     case 'transferred':
-      return [message.result.glb.buffer, ...message.result.garments.flatMap((g) => [g.positions.buffer, ...Object.values(g.baselines ?? {}).map((b) => b.buffer)])];
+      return [message.result.glb.buffer, ...message.result.garments.flatMap((g) => [g, ...Object.values(g.baselines ?? {})].flatMap((d) => [d.positions.buffer, d.deviationDeg.buffer]))];
     case 'inspect':
       return [message.bytes];
     case 'matchBones':

@@ -137,7 +137,7 @@ pub fn character_glb(data: &MpfbData, character: &BuiltCharacter) -> Result<Vec<
         extras: Some(json!({ "role": "body" })),
         node_extras: None,
     };
-    let scene = GlbScene { name: character.name.clone(), copyright: Some(COPYRIGHT.into()), extras: Some(extras), skeleton: Some(skeleton), meshes: vec![body] };
+    let scene = GlbScene { name: character.name.clone(), copyright: Some(COPYRIGHT.into()), extras: Some(extras), skeleton: Some(skeleton), meshes: vec![body], wide_indices: false };
     Ok(write_glb(&scene)?)
 }
 
@@ -166,7 +166,7 @@ pub fn helper_glb(character: &BuiltCharacter, helper_name: &str, helper: &GroupM
         extras: Some(json!({ "role": "garment" })),
         node_extras: None,
     };
-    let scene = GlbScene { name: format!("{} {helper_name}", character.name), copyright: Some(COPYRIGHT.into()), extras: Some(extras), skeleton: None, meshes: vec![mesh] };
+    let scene = GlbScene { name: format!("{} {helper_name}", character.name), copyright: Some(COPYRIGHT.into()), extras: Some(extras), skeleton: None, meshes: vec![mesh], wide_indices: false };
     Ok(write_glb(&scene)?)
 }
 

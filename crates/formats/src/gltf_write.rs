@@ -59,6 +59,9 @@ impl GltfWriteError {
 #[derive(Clone, Debug, Default)]
 pub struct GlbScene {
     pub name: String,
+    /// Write every index as u32, even where u16 would do (files that promise u32 indices, so
+    /// that appending vertices in a later edit never changes the index type).
+    pub wide_indices: bool,
     /// `asset.copyright`, e.g. the data's licence line.
     pub copyright: Option<String>,
     pub extras: Option<Value>,
@@ -174,6 +177,7 @@ const FLOAT: u32 = 5126;
 /// Accumulates the binary chunk, buffer views and accessors.
 #[derive(Default)]
 struct GlbWriter {
+    wide_indices: bool,
     bin: Vec<u8>,
     buffer_views: Vec<Value>,
     accessors: Vec<Value>,
@@ -181,6 +185,7 @@ struct GlbWriter {
 
 impl GlbWriter {
     fn write(mut self, scene: &GlbScene) -> Result<Vec<u8>, GltfWriteError> {
+        self.wide_indices = scene.wide_indices;
         let joint_count = scene.skeleton.as_ref().map_or(0, |s| s.joints.len());
         if let Some(skeleton) = &scene.skeleton {
             check_skeleton(skeleton)?;
@@ -336,7 +341,7 @@ impl GlbWriter {
             attributes.insert("WEIGHTS_0".into(), json!(self.push_accessor(bytes_f32(&weights), Some(ARRAY_BUFFER), FLOAT, n, "VEC4", None)));
         }
         // Indices are u16 when every vertex index fits (a 13k-vertex body saves 160 kB), else u32.
-        let (indices, index_type): (Vec<u8>, u32) = if n <= u16::MAX as usize + 1 {
+        let (indices, index_type): (Vec<u8>, u32) = if n <= u16::MAX as usize + 1 && !self.wide_indices {
             (mesh.triangles.iter().flatten().flat_map(|&i| (i as u16).to_le_bytes()).collect(), UNSIGNED_SHORT)
         } else {
             (mesh.triangles.iter().flatten().flat_map(|i| i.to_le_bytes()).collect(), UNSIGNED_INT)
@@ -540,6 +545,7 @@ mod tests {
             copyright: Some("CC0".into()),
             extras: Some(json!({ "id": "cube" })),
             skeleton: Some(skeleton),
+            wide_indices: false,
             meshes: vec![GlbMesh {
                 name: "body".into(),
                 positions,
@@ -617,6 +623,20 @@ mod tests {
         assert_eq!(json["accessors"][json["meshes"][0]["primitives"][0]["indices"].as_u64().unwrap() as usize]["componentType"], json!(UNSIGNED_INT));
         let read = read_gltf(&glb).unwrap();
         assert_eq!(read.meshes[0].mesh.triangles[21_999], [65_997, 65_998, 65_999]);
+    }
+
+    /// A small mesh gets u16 indices, unless the scene asks for u32 throughout.
+    #[test]
+    fn wide_indices_are_u32_even_for_a_small_mesh() {
+        let index_type = |scene: &GlbScene| {
+            let json = json_chunk(&write_glb(scene).unwrap());
+            json["accessors"][json["meshes"][0]["primitives"][0]["indices"].as_u64().unwrap() as usize]["componentType"].clone()
+        };
+        let mut scene = skinned_cube();
+        assert_eq!(index_type(&scene), json!(UNSIGNED_SHORT));
+        scene.wide_indices = true;
+        assert_eq!(index_type(&scene), json!(UNSIGNED_INT));
+        assert_eq!(read_gltf(&write_glb(&scene).unwrap()).unwrap().meshes[0].mesh.triangle_count(), 12);
     }
 
     #[test]

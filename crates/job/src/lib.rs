@@ -16,6 +16,7 @@ pub mod schema;
 use std::ops::ControlFlow;
 
 use glam::Vec3;
+use regrade_core::metrics::triangle_deviations;
 use regrade_core::patterns::{grade_patterns_from_source, GradedPatterns};
 use regrade_core::transfer::{transfer, Progress, TransferResult};
 use regrade_core::Garment;
@@ -63,16 +64,19 @@ pub struct OutputGarment {
     pub name: String,
     /// The result of the job's method.
     pub positions: Vec<Vec3>,
+    /// Each triangle's normal deviation from the source, degrees (the report's measure, per
+    /// triangle of the garment's mesh as the job read it), for a heat map.
+    pub deviation_deg: Vec<f32>,
     /// The baselines' results, when they were measured (`baselines`).
     pub baselines: Option<BaselineGarment>,
 }
 
-/// One garment dressed by each baseline.
+/// One garment dressed by each baseline: positions, and each triangle's normal deviation.
 #[derive(Clone, Debug)]
 pub struct BaselineGarment {
-    pub proportional: Vec<Vec3>,
-    pub skinning: Vec<Vec3>,
-    pub axis: Vec<Vec3>,
+    pub proportional: (Vec<Vec3>, Vec<f32>),
+    pub skinning: (Vec<Vec3>, Vec<f32>),
+    pub axis: (Vec<Vec3>, Vec<f32>),
 }
 
 /// Progress of a job: the transfer's own progress, then one step per graded garment.
@@ -266,14 +270,19 @@ fn run_checked(
         .iter()
         .zip(chosen)
         .enumerate()
-        .map(|(index, (g, positions))| OutputGarment {
-            name: g.garment.name.clone(),
-            positions,
-            baselines: baselines.as_ref().map(|b| BaselineGarment {
-                proportional: b.proportional[index].clone(),
-                skinning: b.skinning[index].clone(),
-                axis: b.axis[index].clone(),
-            }),
+        .map(|(index, (g, positions))| {
+            let mesh = &g.garment.mesh;
+            let with_deviation = |p: &[Vec3]| (p.to_vec(), triangle_deviations(&mesh.positions, p, &mesh.triangles));
+            OutputGarment {
+                name: g.garment.name.clone(),
+                deviation_deg: triangle_deviations(&mesh.positions, &positions, &mesh.triangles),
+                positions,
+                baselines: baselines.as_ref().map(|b| BaselineGarment {
+                    proportional: with_deviation(&b.proportional[index]),
+                    skinning: with_deviation(&b.skinning[index]),
+                    axis: with_deviation(&b.axis[index]),
+                }),
+            }
         })
         .collect();
     Ok(JobOutput { glb, svg, report, garments })

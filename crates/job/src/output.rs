@@ -94,6 +94,7 @@ pub(crate) fn graded_glb(
         extras: Some(json!({ "generator": "regrade", "method": options.method.name() })),
         skeleton: skinned.then(|| target_skeleton(target)),
         meshes,
+        wide_indices: false,
     };
     Ok(write_glb(&scene)?)
 }

@@ -68,8 +68,9 @@ pub(crate) fn parse_options(options: &str) -> Result<JobOptions, JsValue> {
     JobOptions::from_json(&json).map_err(|e| coded_error(e.code(), &e.to_string()))
 }
 
-/// `{ glb, svg?, report (JSON text), garments: [{ name, positions, baselines? }] }` for
-/// JavaScript; `baselines` holds `{ proportional, skinning, axis }` positions when measured.
+/// `{ glb, svg?, report (JSON text), garments: [{ name, positions, deviationDeg, baselines? }] }`
+/// for JavaScript: each garment's positions and per-triangle normal deviation (degrees), and
+/// `baselines` `{ proportional, skinning, axis }` of `{ positions, deviationDeg }` when measured.
 pub(crate) fn job_output(output: JobOutput) -> Object {
     let o = Object::new();
     set(&o, "glb", Uint8Array::from(&output.glb[..]));
@@ -82,11 +83,15 @@ pub(crate) fn job_output(output: JobOutput) -> Object {
         let g = Object::new();
         set(&g, "name", garment.name.as_str());
         set(&g, "positions", flat(&garment.positions));
+        set(&g, "deviationDeg", Float32Array::from(&garment.deviation_deg[..]));
         if let Some(b) = &garment.baselines {
             let baselines = Object::new();
-            set(&baselines, "proportional", flat(&b.proportional));
-            set(&baselines, "skinning", flat(&b.skinning));
-            set(&baselines, "axis", flat(&b.axis));
+            for (method, (positions, deviation)) in [("proportional", &b.proportional), ("skinning", &b.skinning), ("axis", &b.axis)] {
+                let m = Object::new();
+                set(&m, "positions", flat(positions));
+                set(&m, "deviationDeg", Float32Array::from(&deviation[..]));
+                set(&baselines, method, m);
+            }
             set(&g, "baselines", baselines);
         }
         garments.push(&g);

@@ -28,8 +28,6 @@ mod develop;
 mod error;
 #[path = "wardrobe/flatten.rs"]
 mod flatten;
-#[path = "wardrobe/glb.rs"]
-mod glb;
 #[path = "wardrobe/garments.rs"]
 mod garments;
 #[path = "wardrobe/output.rs"]

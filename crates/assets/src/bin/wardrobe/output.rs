@@ -12,7 +12,8 @@ use serde_json::{json, Value};
 use crate::error::WardrobeError;
 use crate::flatten::Flattened;
 use crate::garments::{Garment, Layer};
-use crate::glb::LayerGlb;
+use glam::Vec2;
+use regrade_formats::{write_glb, GlbMaterial, GlbMesh, GlbScene};
 use crate::panels::SplitMesh;
 
 /// Smooth normals over the seams: vertices with the same key (one 3D point) share one.
@@ -23,7 +24,7 @@ fn smooth_normals(mesh: &SplitMesh) -> Vec<DVec3> {
     groups.iter().map(|&g| sums[g].normalize_or(DVec3::Y)).collect()
 }
 
-pub fn layer_mesh(garment: &Garment, index: usize, layer: &Layer, mesh: &SplitMesh, flat: &Flattened) -> LayerGlb {
+pub fn layer_mesh(garment: &Garment, index: usize, layer: &Layer, mesh: &SplitMesh, flat: &Flattened) -> GlbMesh {
     let panels: Vec<Value> = mesh
         .panels
         .iter()
@@ -41,15 +42,16 @@ pub fn layer_mesh(garment: &Garment, index: usize, layer: &Layer, mesh: &SplitMe
         })
         .collect();
     let seams: Vec<Value> = layer.seams.iter().map(|s| json!({ "name": s.name, "panels": s.panels })).collect();
-    LayerGlb {
+    GlbMesh {
         name: layer.name.clone(),
-        positions: mesh.positions.iter().map(|p| p.as_vec3().to_array()).collect(),
-        normals: smooth_normals(mesh).iter().map(|n| n.as_vec3().to_array()).collect(),
-        uvs: flat.uv.iter().map(|p| [p.x as f32, p.y as f32]).collect(),
+        positions: mesh.positions.iter().map(|p| p.as_vec3()).collect(),
+        normals: smooth_normals(mesh).iter().map(|n| n.as_vec3()).collect(),
+        uvs: Some(flat.uv.iter().map(|p| Vec2::new(p.x as f32, p.y as f32)).collect()),
+        skin: None,
         triangles: mesh.triangles.clone(),
-        material_name: layer.material.0.clone(),
-        base_color: layer.material.1,
-        extras: json!({
+        material: GlbMaterial { name: layer.material.0.clone(), base_color: layer.material.1, metallic: 0.0, roughness: 0.85, double_sided: true },
+        node_extras: None,
+        extras: Some(json!({
             "garment": garment.id,
             "name": garment.name,
             "layer": index,
@@ -58,15 +60,18 @@ pub fn layer_mesh(garment: &Garment, index: usize, layer: &Layer, mesh: &SplitMe
             "seams": seams,
             "design": layer.design,
             "uv_units": "m",
-        }),
+        })),
     }
 }
 
-pub fn write(garment: &Garment, meshes: Vec<LayerGlb>) -> Result<Vec<u8>, WardrobeError> {
-    crate::glb::write(
-        &garment.name,
-        "CC0: Regrade wardrobe, modelled on the MakeHuman (anny 0.6.2) source woman",
-        json!({ "garment": garment.id, "character": "woman", "units": "m", "up": "+Y", "forward": "+Z" }),
-        &meshes,
-    )
+/// The garment's layers as one `.glb` (u32 indices, as the wardrobe's files promise).
+pub fn write(garment: &Garment, meshes: Vec<GlbMesh>) -> Result<Vec<u8>, WardrobeError> {
+    Ok(write_glb(&GlbScene {
+        name: garment.name.clone(),
+        copyright: Some("CC0: Regrade wardrobe, modelled on the MakeHuman (anny 0.6.2) source woman".into()),
+        extras: Some(json!({ "garment": garment.id, "character": "woman", "units": "m", "up": "+Y", "forward": "+Z" })),
+        skeleton: None,
+        meshes,
+        wide_indices: true,
+    })?)
 }
