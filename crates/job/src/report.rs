@@ -9,7 +9,7 @@ use regrade_core::metrics::{layer_metrics, LayerMetrics, WeightedStats};
 use regrade_core::patterns::GradedPatterns;
 use regrade_core::skeleton::BoneMatching;
 use regrade_core::transfer::{LayerResult, TransferResult};
-use regrade_core::{Character, Garment};
+use regrade_core::{Character, Garment, TriMesh};
 use regrade_formats::DressedCharacter;
 use serde::{Deserialize, Serialize};
 use ts_rs::TS;
@@ -297,7 +297,13 @@ pub(crate) fn baseline_positions(
     Ok(BaselinePositions {
         // p̂ of §4.2 before any collision update: proportional scaling alone.
         proportional: result.layers.iter().map(|l| unweld(&l.welded_scaled, &l.welded_from)).collect(),
-        skinning: layers.iter().map(|g| skinning_transfer(&source.body, &target.body, &g.mesh.positions)).collect(),
+        // Through the correspondence: on bodies of another topology, the source body's image
+        // on the target (its triangles) stands for the target body.
+        skinning: {
+            let registered = result.registered_body.as_ref().map(|positions| TriMesh::new(positions.clone(), source.body.triangles.clone()));
+            let onto = registered.as_ref().unwrap_or(&target.body);
+            layers.iter().map(|g| skinning_transfer(&source.body, onto, &g.mesh.positions)).collect()
+        },
         axis: layers.iter().map(|g| axis_aligned_scaling(&source.body, &target.body, &g.mesh.positions)).collect(),
     })
 }

@@ -18,7 +18,8 @@ fn frame([a, b, c]: [DVec3; 3]) -> [DVec3; 3] {
     [e1, n.cross(e1), n]
 }
 
-/// Garment positions on the target body (bodies of the same topology).
+/// Garment positions on the target body; `target_body` has the source body's topology (the
+/// target itself, or the source body registered onto it).
 pub fn skinning_transfer(source_body: &TriMesh, target_body: &TriMesh, garment: &[Vec3]) -> Vec<Vec3> {
     let bvh = Bvh::new(source_body.positions.iter().map(|p| p.as_dvec3()).collect(), source_body.triangles.clone());
     let tp: Vec<DVec3> = target_body.positions.iter().map(|p| p.as_dvec3()).collect();

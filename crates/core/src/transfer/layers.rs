@@ -302,7 +302,8 @@ pub(super) fn transfer_layers(
         collisions_left: results.iter().map(|r: &LayerResult| r.collisions_left).sum(),
     };
     let _ = progress(&done);
-    Ok(TransferResult { layers: results, bone_matching, rest_pose: None, rigid, timings })
+    let registered_body = (!surfaces.identity).then(|| surfaces.registered.iter().map(|&p| to_output(p)).collect());
+    Ok(TransferResult { layers: results, bone_matching, rest_pose: None, rigid, timings, registered_body })
 }
 
 /// A finished layer: its result, and its source and target positions, triangles and

@@ -301,6 +301,10 @@ pub struct TransferResult {
     pub rest_pose: Option<RestPoseChange>,
     /// Rigid placement factored out (identity in the usual case).
     pub rigid: RigidMap,
+    /// Bodies of different topology: each source body vertex's place on the target body (the
+    /// skeleton-driven registration the transfer corresponds through), metres, in the target's
+    /// own frame and pose; `None` when the bodies correspond by identity.
+    pub registered_body: Option<Vec<Vec3>>,
     pub timings: Timings,
 }
 

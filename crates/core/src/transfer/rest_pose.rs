@@ -27,11 +27,10 @@ pub(super) fn transfer_in_source_pose(
     };
     let mut result = layers::transfer_layers(source, &posed, garments, options, progress)?;
     let weights = posed.skin_weights.as_deref().unwrap_or_default();
-    for layer in &mut result.layers {
-        for points in [&mut layer.positions, &mut layer.welded_positions, &mut layer.welded_scaled] {
-            let point_weights = garment_skin_weights(&posed.body, weights, points);
-            *points = unskin_points(points, &point_weights, &change.matrices);
-        }
+    let layer_points = result.layers.iter_mut().flat_map(|l| [&mut l.positions, &mut l.welded_positions, &mut l.welded_scaled]);
+    for points in layer_points.chain(result.registered_body.as_mut()) {
+        let point_weights = garment_skin_weights(&posed.body, weights, points);
+        *points = unskin_points(points, &point_weights, &change.matrices);
     }
     result.rest_pose = Some(change);
     Ok(result)
