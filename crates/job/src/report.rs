@@ -381,7 +381,7 @@ pub(crate) struct ReportInputs<'a> {
 fn garment_report(r: &ReportInputs<'_>, index: usize, layer: &LayerResult) -> GarmentReport {
     let (source, target) = (&r.source.character, &r.target.character);
     let inner: Vec<&LayerResult> = r.result.layers[..index].iter().collect();
-    let measure = |positions: &[Vec3]| Metrics::from(&layer_metrics(source, target, layer, Some(&weld(positions, layer)), &inner, &r.options.transfer));
+    let measure = |positions: &[Vec3]| Metrics::from(&layer_metrics(source, target, layer, Some(&weld(positions, layer)), &inner, &r.options.transfer, r.result.rigid.rotation));
     let t = &layer.timings;
     let collision_added: Vec<bool> = layer.tight_final.iter().zip(&layer.tight_initial).map(|(&f, &i)| f && !i).collect();
     let flags = r.options.vertex_flags;

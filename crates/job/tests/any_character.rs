@@ -288,6 +288,9 @@ fn a_line_skirt_onto_a_remeshed_mixamo_man_matches_the_same_topology_transfer() 
     let gap = mean_distance(&turned_back, &identity_output.garments[0].positions) * 1000.0;
     eprintln!("VRM 0.x man facing −Z: the result turned back is {gap:.3} mm from the original man's");
     assert!(gap < 1.0, "{gap} mm");
+    // Measured in its own facing, the turned man wears the same design as the original man.
+    let (turned, original) = (vrm.garments[0].metrics.normal_deviation_deg.mean, identity_output.report.garments[0].metrics.normal_deviation_deg.mean);
+    assert!((turned - original).abs() < 0.2, "{turned}° on the turned man against {original}°");
     let (remeshed_glb, vertices) = remeshed_mixamo_man();
     let (other, glb) = job(&remeshed_glb, "garments/a-line-skirt.glb", options);
     let (identity, driven, remeshed) = (&identity["garments"][0], &driven["garments"][0], &other["garments"][0]);

@@ -1,7 +1,7 @@
 //! All metrics of one transferred layer in one call, for reports (CLI `report.json`, the
 //! app's quality panel). Baselines are measured by passing their positions as `positions`.
 
-use glam::{DVec3, Vec3};
+use glam::{DQuat, DVec3, Vec3};
 
 use super::{
     fit_error, folded_edges, garment_stretch, intersecting_edges, normal_deviation, penetrating_layer_vertices, relative_location_error, FitError,
@@ -31,7 +31,10 @@ pub struct LayerMetrics {
 }
 
 /// Metrics of `layer` (or of other `positions` for the same welded garment, e.g. a baseline),
-/// against the target body and the already transferred `inner` layers.
+/// against the target body and the already transferred `inner` layers. `facing` is the
+/// rotation of the target's placement against the source's (`TransferResult::rigid`): the
+/// normals are compared in the source's facing, so a target turned as a whole (an avatar
+/// facing −Z) measures as the same design.
 pub fn layer_metrics(
     source: &Character,
     target: &Character,
@@ -39,9 +42,15 @@ pub fn layer_metrics(
     positions: Option<&[Vec3]>,
     inner: &[&LayerResult],
     options: &TransferOptions,
+    facing: DQuat,
 ) -> LayerMetrics {
     let result = positions.unwrap_or(&layer.welded_positions);
-    let normal_deviation = normal_deviation(&layer.welded_source, result, &layer.welded_triangles, &layer.tight_initial);
+    let normal_deviation = if facing == DQuat::IDENTITY {
+        normal_deviation(&layer.welded_source, result, &layer.welded_triangles, &layer.tight_initial)
+    } else {
+        let unturned: Vec<Vec3> = result.iter().map(|p| (facing.inverse() * p.as_dvec3()).as_vec3()).collect();
+        normal_deviation(&layer.welded_source, &unturned, &layer.welded_triangles, &layer.tight_initial)
+    };
     let body = Bvh::new(target.body.positions.iter().map(|p| p.as_dvec3()).collect(), target.body.triangles.clone());
     let result_f64: Vec<DVec3> = result.iter().map(|p| p.as_dvec3()).collect();
     let inside_body = result_f64.iter().filter(|&&p| body.contains(p)).count();

@@ -229,7 +229,7 @@ fn two_layers_do_not_interpenetrate() {
     eprintln!("layers: inside body {inside_body}, outer behind inner {}, collisions left {}/{}", behind.len(), li.collisions_left, lo.collisions_left);
     assert_eq!(inside_body, 0);
     assert!(behind.is_empty(), "{} outer vertices behind the inner layer", behind.len());
-    let m = crate::metrics::layer_metrics(&source_params().character(), &target, lo, None, &[li], &TransferOptions::default());
+    let m = crate::metrics::layer_metrics(&source_params().character(), &target, lo, None, &[li], &TransferOptions::default(), glam::DQuat::IDENTITY);
     assert_eq!((m.inside_body, m.behind_inner_layers), (0, 0));
     assert!(m.normal_deviation.all.mean > 0.0 && m.fit.millimetres.count > 0);
 }
