@@ -28,6 +28,10 @@ export type CharacterReport = {
  */
 body: string, 
 /**
+ * Why that mesh is the body: the only skinned mesh, or the one enclosing the most joints.
+ */
+body_choice: string, 
+/**
  * The character's `extras.id` or `extras.name`.
  */
 id: string | null, triangles: number, joints: number, };

@@ -42,6 +42,8 @@ pub struct Report {
 pub struct CharacterReport {
     /// The body mesh's name.
     pub body: String,
+    /// Why that mesh is the body: the only skinned mesh, or the one enclosing the most joints.
+    pub body_choice: String,
     /// The character's `extras.id` or `extras.name`.
     pub id: Option<String>,
     pub triangles: usize,
@@ -419,7 +421,7 @@ fn garment_report(r: &ReportInputs<'_>, index: usize, layer: &LayerResult) -> Ga
 
 fn character_report(d: &DressedCharacter) -> CharacterReport {
     let id = d.body_extras.as_ref().and_then(|e| e.get("id").or(e.get("name"))).and_then(|v| v.as_str()).map(str::to_owned);
-    CharacterReport { body: d.body_name.clone(), id, triangles: d.character.body.triangle_count(), joints: d.character.skeleton.joints.len() }
+    CharacterReport { body: d.body_name.clone(), body_choice: d.body_choice.clone(), id, triangles: d.character.body.triangle_count(), joints: d.character.skeleton.joints.len() }
 }
 
 pub(crate) fn build(r: &ReportInputs<'_>) -> Report {

@@ -23,7 +23,7 @@ fn vec3(v: regrade_core::mesh::Aabb, max: bool) -> Array {
 pub fn inspect_gltf(bytes: &[u8]) -> Result<Object, JsValue> {
     let scene = regrade_formats::validate::read_gltf_checked(bytes, &Default::default()).map_err(|e| JsValue::from(CodedError::from(&e)))?;
     let meshes = Array::new();
-    let body = regrade_formats::body_mesh_index(&scene.meshes);
+    let body = regrade_formats::body_mesh_index(&scene).map(|(index, _)| index);
     for (index, m) in scene.meshes.iter().enumerate() {
         let summary = m.mesh.summary();
         let entry = Object::new();

@@ -59,7 +59,7 @@ fn character(object: &JsValue, what: &str) -> Result<Character, JsValue> {
 }
 
 fn dressed(character: Character) -> DressedCharacter {
-    DressedCharacter { character, body_name: "body".into(), garment_meshes: Vec::new(), body_extras: None }
+    DressedCharacter { character, body_name: "body".into(), body_choice: "given as arrays".into(), garment_meshes: Vec::new(), body_extras: None }
 }
 
 /// Runs one transfer on flat arrays (metres, Y up). `source` and `target` are
