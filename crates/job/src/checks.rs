@@ -146,6 +146,43 @@ fn check_closed(which: &str, character: &Character, warnings: &mut Vec<String>) 
     Ok(())
 }
 
+
+/// Texture coordinates' units tried against the 3D garment, per metre.
+const UV_UNITS: [(f32, &str); 4] = [(1.0, "metres"), (100.0, "centimetres"), (1000.0, "millimetres"), (39.370_08, "inches")];
+
+/// Reads a garment's texture coordinates in metres: CLO3D and Marvelous Designer export
+/// their patterns in centimetres or millimetres. The unit is the one whose scale matches
+/// √(UV area / 3D area) within 10 % (a sewing pattern at true scale has the garment's area,
+/// give or take its ease); coordinates in no unit (a texture atlas) stay as they are, with a
+/// warning, and grading falls back to flattening the graded garment.
+pub(crate) fn normalise_uv_unit(garment: &mut JobGarment, warnings: &mut Vec<String>) {
+    let Some(uv) = garment.garment.uv.as_mut() else { return };
+    let mesh = &garment.garment.mesh;
+    let (mut uv_area, mut area) = (0.0f64, 0.0f64);
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|v| uv[v as usize].as_dvec2());
+        uv_area += 0.5 * (b - a).perp_dot(c - a).abs();
+        let [p, q, r] = t.map(|v| mesh.positions[v as usize].as_dvec3());
+        area += 0.5 * (q - p).cross(r - p).length();
+    }
+    if !(area > 0.0 && uv_area > 0.0) {
+        return;
+    }
+    let scale = (uv_area / area).sqrt() as f32;
+    match UV_UNITS.iter().find(|(unit, _)| (scale / unit - 1.0).abs() <= 0.1) {
+        Some(&(1.0, _)) => {}
+        Some(&(unit, name)) => {
+            uv.iter_mut().for_each(|t| *t /= unit);
+            garment.uv_unit = unit;
+            warnings.push(format!("garment '{}': its texture coordinates are in {name}; read as metres for the patterns, written back in {name}", garment.garment.name));
+        }
+        None => warnings.push(format!(
+            "garment '{}': its texture coordinates are not a sewing pattern at true scale (their area is {:.3}² of the garment's): the patterns are flattened from the graded garment",
+            garment.garment.name, scale
+        )),
+    }
+}
+
 /// Drops degenerate and duplicate triangles of a garment (on its welded vertices).
 pub(crate) fn repair_garment(garment: &mut JobGarment, weld_tolerance: f32, warnings: &mut Vec<String>) {
     let mesh = &garment.garment.mesh;

@@ -14,12 +14,15 @@ pub struct JobGarment {
     pub material: Option<String>,
     pub material_color: Option<[f32; 4]>,
     pub extras: Option<serde_json::Value>,
+    /// The unit of the file's texture coordinates per metre (1 for metres, 100 for
+    /// centimetres, …): `garment.uv` is in metres, the output's in the file's unit.
+    pub uv_unit: f32,
 }
 
 impl JobGarment {
     /// A garment without material or extras.
     pub fn new(garment: Garment) -> JobGarment {
-        JobGarment { garment, material: None, material_color: None, extras: None }
+        JobGarment { garment, material: None, material_color: None, extras: None, uv_unit: 1.0 }
     }
 }
 
@@ -33,6 +36,7 @@ fn from_mesh(mesh: &GltfMesh) -> JobGarment {
         material: mesh.material.clone(),
         material_color: mesh.material_color,
         extras: mesh.extras.clone(),
+        uv_unit: 1.0,
     }
 }
 

@@ -164,6 +164,7 @@ fn run_prepared(
     );
     for garment in &mut garments {
         checks::repair_garment(garment, options.transfer.weld_tolerance, &mut warnings);
+        checks::normalise_uv_unit(garment, &mut warnings);
         checks::check_garment(garment, &source.character.body, &body_bvh, options.limits.max_garment_triangles)?;
     }
     let budget = limits::Budget::start(&options.limits, options.transfer.clock, started);

@@ -66,7 +66,9 @@ pub(crate) fn graded_glb(
     }
     for (index, garment) in garments.iter().enumerate() {
         let p = &positions[index];
-        let uvs: Option<Vec<Vec2>> = patterns[index].as_ref().map(|g| g.uv.clone()).or_else(|| garment.garment.uv.clone());
+        // Graded patterns (metres) in the unit of the file's texture coordinates.
+        let uvs: Option<Vec<Vec2>> =
+            patterns[index].as_ref().map(|g| g.uv.clone()).or_else(|| garment.garment.uv.clone()).map(|uv| uv.iter().map(|&t| t * garment.uv_unit).collect());
         let mut extras = garment.extras.clone().unwrap_or_else(|| json!({}));
         if let Some(object) = extras.as_object_mut() {
             object.insert("regrade".into(), json!({ "method": options.method.name(), "layer": index }));
