@@ -74,10 +74,9 @@ let sourceGarments: Loaded[] = [];
 let target: Loaded | null = null;
 let running: AbortController | null = null;
 let downloads: string[] = [];
-let result: { report: TransferOutput['report']; svg?: string } | null = null;
+/** The last transfer's output (its report, and the baselines that fill the comparison). */
+let result: TransferOutput | null = null;
 let viewMode: ViewMode = 'scene';
-/** The last transfer's output (its baselines fill the comparison). */
-let lastOutput: TransferOutput | null = null;
 
 // Exposed for the browser tests: the current garment fingerprint on a stage.
 Object.assign(window, {
@@ -219,7 +218,6 @@ function updateButtons(): void {
 function clearResult(): void {
   running?.abort();
   result = null;
-  lastOutput = null;
   delete document.body.dataset.comparison;
   for (const toggle of Object.values(viewToggles)) toggle.checked = false;
   $('results').hidden = true;
@@ -320,7 +318,7 @@ function showResult(output: TransferOutput): void {
   ]
     .filter(Boolean)
     .join(' ');
-  result = { report: output.report, svg: output.svg };
+  result = output;
   const panels = showPatterns($('patterns-view'), output.svg);
   $('patterns-view').dataset.panels = String(panels);
   $('results').hidden = false;
@@ -329,7 +327,7 @@ function showResult(output: TransferOutput): void {
 /** The job's per-triangle normal deviation of a garment shown on a stage (the result, or a
  * baseline's in the comparison); null when the job's triangles are not the shown ones. */
 function deviationOf(stage: string, name: string, triangles: number): Float32Array | null {
-  const garment = lastOutput?.garments.find((g) => g.name === name);
+  const garment = result?.garments.find((g) => g.name === name);
   const dressed = stage === 'target' ? garment : garment?.baselines?.[stage as (typeof comparisonMethods)[number][0]];
   return dressed && dressed.deviationDeg.length === triangles ? dressed.deviationDeg : null;
 }
@@ -471,7 +469,6 @@ async function runTransfer(): Promise<void> {
       { signal: running.signal, onProgress },
     );
     showResult(output);
-    lastOutput = output;
     progressBar.value = 1;
     const garments = output.report.garments;
     progressText.textContent = `Done: ${garments.map((g) => `${g.name}, ${g.iterations} iterations`).join('; ')}.`;
@@ -494,7 +491,7 @@ async function runTransfer(): Promise<void> {
   }
   if (document.body.dataset.state !== 'done') return;
   renderCaptions();
-  showComparison(lastOutput!);
+  showComparison(result!);
   document.body.dataset.comparison = 'ready';
   if (viewMode === 'comparison') setViewMode('comparison');
   updateButtons();

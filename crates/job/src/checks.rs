@@ -158,13 +158,11 @@ const UV_UNITS: [(f32, &str); 4] = [(1.0, "metres"), (100.0, "centimetres"), (10
 pub(crate) fn normalise_uv_unit(garment: &mut JobGarment, warnings: &mut Vec<String>) {
     let Some(uv) = garment.garment.uv.as_mut() else { return };
     let mesh = &garment.garment.mesh;
-    let (mut uv_area, mut area) = (0.0f64, 0.0f64);
-    for t in &mesh.triangles {
+    let area = mesh.area();
+    let uv_area: f64 = mesh.triangles.iter().map(|t| {
         let [a, b, c] = t.map(|v| uv[v as usize].as_dvec2());
-        uv_area += 0.5 * (b - a).perp_dot(c - a).abs();
-        let [p, q, r] = t.map(|v| mesh.positions[v as usize].as_dvec3());
-        area += 0.5 * (q - p).cross(r - p).length();
-    }
+        0.5 * (b - a).perp_dot(c - a).abs()
+    }).sum();
     if !(area > 0.0 && uv_area > 0.0) {
         return;
     }

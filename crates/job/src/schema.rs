@@ -113,57 +113,38 @@ pub fn options_typescript() -> String {
     out
 }
 
+/// One exported TypeScript declaration of a report type, with its doc comment.
+fn declaration<T: ts_rs::TS>(cfg: &ts_rs::Config, out: &mut String) {
+    out.push('\n');
+    if let Some(doc) = T::docs() {
+        out.push_str(&doc);
+    }
+    writeln!(out, "export {}", T::decl(cfg)).expect("a string");
+}
+
 /// `web/lib/report.generated.ts`: the report's types, from the structs of `report`.
 pub fn report_typescript() -> String {
     use crate::report::*;
-    use ts_rs::{Config, TS};
-    let cfg = Config::new().with_large_int("number");
-    let decls = [
-        Report::decl(&cfg),
-        CharacterReport::decl(&cfg),
-        BoneMatchingReport::decl(&cfg),
-        BoneMatch::decl(&cfg),
-        RestPoseReport::decl(&cfg),
-        JobTimings::decl(&cfg),
-        GarmentReport::decl(&cfg),
-        Metrics::decl(&cfg),
-        MeanP95::decl(&cfg),
-        MeanMax::decl(&cfg),
-        Stats::decl(&cfg),
-        LayerTimings::decl(&cfg),
-        Baselines::decl(&cfg),
-        PatternsReport::decl(&cfg),
-        PanelReport::decl(&cfg),
-        SeamReport::decl(&cfg),
-    ];
-    let docs = [
-        Report::docs(),
-        CharacterReport::docs(),
-        BoneMatchingReport::docs(),
-        BoneMatch::docs(),
-        RestPoseReport::docs(),
-        JobTimings::docs(),
-        GarmentReport::docs(),
-        Metrics::docs(),
-        MeanP95::docs(),
-        MeanMax::docs(),
-        Stats::docs(),
-        LayerTimings::docs(),
-        Baselines::docs(),
-        PatternsReport::docs(),
-        PanelReport::docs(),
-        SeamReport::docs(),
-    ];
+    let cfg = ts_rs::Config::new().with_large_int("number");
     let mut out = String::from(
         "// Generated from the report's types (crates/job/src/report.rs); do not edit. To refresh:\n\
          // REGRADE_UPDATE_GENERATED=1 cargo test -p regrade-job --test generated_files\n",
     );
-    for (decl, doc) in decls.iter().zip(docs) {
-        out.push('\n');
-        if let Some(doc) = doc {
-            out.push_str(&doc);
-        }
-        writeln!(out, "export {decl}").expect("a string");
-    }
+    declaration::<Report>(&cfg, &mut out);
+    declaration::<CharacterReport>(&cfg, &mut out);
+    declaration::<BoneMatchingReport>(&cfg, &mut out);
+    declaration::<BoneMatch>(&cfg, &mut out);
+    declaration::<RestPoseReport>(&cfg, &mut out);
+    declaration::<JobTimings>(&cfg, &mut out);
+    declaration::<GarmentReport>(&cfg, &mut out);
+    declaration::<Metrics>(&cfg, &mut out);
+    declaration::<MeanP95>(&cfg, &mut out);
+    declaration::<MeanMax>(&cfg, &mut out);
+    declaration::<Stats>(&cfg, &mut out);
+    declaration::<LayerTimings>(&cfg, &mut out);
+    declaration::<Baselines>(&cfg, &mut out);
+    declaration::<PatternsReport>(&cfg, &mut out);
+    declaration::<PanelReport>(&cfg, &mut out);
+    declaration::<SeamReport>(&cfg, &mut out);
     out
 }

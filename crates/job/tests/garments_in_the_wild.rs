@@ -44,8 +44,8 @@ fn texture_coordinates(glb: &[u8]) -> Vec<Vec2> {
 
 /// Patterns in centimetres grade as the same patterns in metres: every panel relative to its
 /// source pattern, the same stretch and seams, the output's texture coordinates back in
-/// centimetres, and a warning that says so. (Before, the patterns silently fell back to a
-/// flattening of the graded garment: 0 panels graded from the source.)
+/// centimetres, and a warning that says so (read as metres, no panel would grade from its
+/// source pattern).
 #[test]
 fn patterns_in_centimetres_grade_as_the_same_patterns_in_metres() {
     let metres = job(&garment_with_uv_unit("a-line-skirt", 1.0));

@@ -136,15 +136,10 @@ fn every_shipped_pair_runs_and_grades_its_patterns() {
     assert_none("jobs", failures);
 }
 
-/// The bound (the paper reports 1.0002–1.003), on every panel of every pair. Where it
-/// failed, the transferred 3D garment was crumpled (interior vertices with angle defects far
-/// above the source panel's: intrinsic curvature no flattening can remove). Before the
-/// least-stretch refinement (session 6): 47 panels, the worst 1.59 (t-shirt → girl). Session
-/// 9: 8 → 1 (holding boundary runs where needed, `GradeOptions::held_run_length`; smoothing
-/// the tight regions' targets, `fit::smooth_tight_targets`). Session 10: the last one, the
-/// t-shirt's front on the pregnant woman (1.0045; 1.0039 with its rim free), was pinned into
-/// two 38° cones under the belly by two specks of the tight set; dropping tight pieces under
-/// 2 cm² (`fit::drop_small_tight_islands`) took it to 1.0026.
+/// The paper's bound (it reports 1.0002–1.003), on every panel of every pair. A panel above it
+/// means a crumpled 3D garment (interior vertices with angle defects far above the source
+/// panel's: intrinsic curvature no flattening can remove); docs/decisions 0006, 0007, 0018
+/// and 0019 say what keeps the shipped panels within it.
 #[test]
 fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
     let mut failures = Vec::new();
@@ -163,9 +158,8 @@ fn l2_stretch_of_every_graded_panel_is_at_most_1_003() {
 
 /// Sharp folds (`folded_edges`: adjacent triangles' normals more than 90° apart where the
 /// source was flat): none on the identity transfers, and over all layer-pairs at most half of
-/// proportional scaling's. Session 10 measured 1166 against 742 before the shape term's
-/// stretch floor (`TransferOptions::shape_min_stretch`) and 216 against 722 with it
-/// (BENCHMARKS.md). The layer-pairs with more than proportional scaling are listed.
+/// proportional scaling's (docs/decisions/0009: the shape term's stretch floor). The
+/// layer-pairs with more than proportional scaling are listed.
 #[test]
 fn sharp_folds_are_fewer_than_half_of_proportional_scaling_and_none_on_identity() {
     let mut failures = Vec::new();
@@ -588,8 +582,8 @@ fn transferred_texture_coordinates_are_the_svg_patterns() {
 /// Transferring onto the source character itself gives back the source patterns: each
 /// graded vertex within 0.1 mm of its source pattern position (both in metres, graded
 /// panels aligned onto the source). Holds since the patterns are graded relative to the
-/// source (`PatternRest::Source`); flattening the graded 3D garment on its own was 0.37–2.9
-/// mm off, the source patterns' own distance from an isometry of their 3D garment.
+/// source (`PatternRest::Source`, docs/decisions/0017): a flattening of the 3D garment alone
+/// would be off by the source patterns' own distance from an isometry of their garment.
 #[test]
 fn identity_transfer_gives_back_the_source_patterns() {
     let mut failures = Vec::new();

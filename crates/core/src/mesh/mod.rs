@@ -5,5 +5,5 @@ mod topology;
 mod trimesh;
 
 pub use measure::{normal_sums, signed_volume, triangle_area, vertex_normals, Aabb, MeshSummary};
-pub use topology::{topology, triangle_normals_and_areas, triangles_by_edge, weld, TopologyInfo, Welded};
+pub use topology::{topology, triangle_normals_and_areas, triangles_by_edge, unique_edges, weld, TopologyInfo, Welded};
 pub use trimesh::TriMesh;

@@ -196,6 +196,14 @@ pub fn topology(mesh: &TriMesh) -> TopologyInfo {
     TopologyInfo { edges, boundary, boundary_loops, non_manifold_edges, vertex_triangles }
 }
 
+/// Every undirected edge of the triangles once (`a < b`), sorted.
+pub fn unique_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
+    let mut edges: Vec<[u32; 2]> = triangles.iter().flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]]).map(|[a, b]| [a.min(b), a.max(b)]).collect();
+    edges.sort_unstable();
+    edges.dedup();
+    edges
+}
+
 /// The triangles on each undirected edge (`a < b`), in triangle order.
 pub fn triangles_by_edge(triangles: &[[u32; 3]]) -> HashMap<[u32; 2], Vec<usize>> {
     let mut by_edge: HashMap<[u32; 2], Vec<usize>> = HashMap::with_capacity(triangles.len() * 2);

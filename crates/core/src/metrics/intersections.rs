@@ -7,15 +7,13 @@
 
 use glam::DVec3;
 
+use crate::mesh::unique_edges;
 use crate::spatial::Bvh;
 
 /// Garment edges (each once, whatever the triangles) that cross `body` at least once.
 pub fn intersecting_edges(body: &Bvh, garment: &[DVec3], triangles: &[[u32; 3]]) -> usize {
-    let mut edges: Vec<[u32; 2]> = triangles.iter().flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]]).map(|[a, b]| [a.min(b), a.max(b)]).collect();
-    edges.sort_unstable();
-    edges.dedup();
     let mut hits = Vec::new();
-    edges
+    unique_edges(triangles)
         .iter()
         .filter(|&&[a, b]| {
             body.segment_hits_into(garment[a as usize], garment[b as usize], 1e-9, &mut hits);

@@ -76,10 +76,16 @@ impl Surfaces {
         }
     }
 
+    /// The target body alone, without the finished layers.
+    fn target_body_bvh(&self) -> Bvh {
+        let body = &self.target_triangles[..self.target_body_triangles];
+        let vertices = body.iter().flat_map(|t| t.iter().copied()).max().map_or(0, |m| m as usize + 1);
+        Bvh::new(self.target_positions[..vertices.min(self.target_positions.len())].to_vec(), body.to_vec())
+    }
+
     /// The target body alone and the finished layers alone, for the collision backstops.
     fn collision_bvhs(&self) -> CollisionBvhs {
-        let body_vertices = self.target_triangles[..self.target_body_triangles].iter().flat_map(|t| t.iter().copied()).max().map_or(0, |m| m as usize + 1);
-        let body = Bvh::new(self.target_positions[..body_vertices].to_vec(), self.target_triangles[..self.target_body_triangles].to_vec());
+        let body = self.target_body_bvh();
         // A body whose far point has winding 0 is closed: orient it by its signed volume.
         let body_sign = if body.winding_number(DVec3::splat(1e9), 2.0).abs() < 0.5 {
             if signed_volume((0..body.triangles.len()).map(|t| body.corners(t))) < 0.0 { -1.0 } else { 1.0 }
@@ -98,20 +104,11 @@ impl Surfaces {
                 target_bones: target_bones.to_vec(),
             });
         }
-        let body_vertices = self.target_triangles[..self.target_body_triangles]
-            .iter()
-            .flat_map(|t| t.iter().copied())
-            .max()
-            .map(|m| m as usize + 1)
-            .unwrap_or(0);
         Box::new(SkeletonDriven {
             target_bones: target_bones.to_vec(),
             registered: self.registered.clone(),
             source_body: self.source_triangles[..self.body_triangles].to_vec(),
-            target_body: Bvh::new(
-                self.target_positions[..body_vertices.min(self.target_positions.len())].to_vec(),
-                self.target_triangles[..self.target_body_triangles].to_vec(),
-            ),
+            target_body: self.target_body_bvh(),
             target_surface_positions: self.target_positions.clone(),
             surface_triangles: self.target_triangles.clone(),
             target_body_triangles: self.target_body_triangles,

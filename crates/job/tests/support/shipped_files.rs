@@ -1,3 +1,4 @@
+#![allow(dead_code)] // Each test or bench that includes it uses a part.
 //! The shipped characters and garments in `public/`, for the harness and the benches.
 
 use std::path::{Path, PathBuf};

@@ -168,10 +168,7 @@ pub(super) fn resolve_collisions(
     let o = &options.collisions;
     let mut out = CollisionOutcome::default();
     let mut active = ActiveSet { best: usize::MAX, since_best: 0, escalation: 1 };
-    let mut edges: Vec<[u32; 2]> =
-        problem.triangles.iter().flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]]).map(|[a, b]| [a.min(b), a.max(b)]).collect();
-    edges.sort_unstable();
-    edges.dedup();
+    let edges = crate::mesh::unique_edges(&problem.triangles);
     // Whether the last optimisation ran to its tolerance (see `iterations_per_step`).
     let mut converged = true;
     loop {
