@@ -149,6 +149,36 @@ if (option('--peer')) {
   process.exit(0);
 }
 
+// The default against the paper preset (`--presets`), natively, each pair's two jobs back to
+// back in one run: the collision-heavy pairs, the whole job without baselines and patterns.
+if (args.includes('--presets')) {
+  const pairs = [['dress', 'man'], ['dress', 'fat-man'], ['dress', 'heavy-man'], ['dress', 'pregnant-woman'], ['dress', 'girl'], ['t-shirt', 'fat-man']];
+  print('| pair | paper s | default s | speed-up | iterations paper / default | collision steps | normal deviation ° (loose, mean) | inside | crossing edges |');
+  print('|---|---|---|---|---|---|---|---|---|');
+  const ratios = [];
+  for (const [g, t] of pairs) {
+    const job = (preset) => {
+      const report = join(work, `presets-${preset}.json`);
+      const options = JSON.stringify({ preset, baselines: false, patterns: false });
+      const argv = ['transfer', '--quiet', '--source', join(root, 'public', source.file), '--garment', join(root, 'public', 'garments', `${g}.glb`),
+        '--target', join(root, 'public', 'characters', `${t}.glb`), '--out', join(work, 'out.glb'), '--report', report, '--options', options];
+      const started = performance.now();
+      const result = spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
+      if (result.status !== 0) throw new Error(`${g} → ${t} (${preset}): ${result.stderr}`);
+      return { seconds: (performance.now() - started) / 1000, g: JSON.parse(readFileSync(report, 'utf8')).garments[0] };
+    };
+    const paperRun = job('paper');
+    const defaultRun = job('default');
+    const both = (pick, d = 0) => `${fmt(pick(paperRun.g), d)} / ${fmt(pick(defaultRun.g), d)}`;
+    ratios.push(paperRun.seconds / defaultRun.seconds);
+    print(`| ${g} → ${t} | ${fmt(paperRun.seconds, 2)} | ${fmt(defaultRun.seconds, 2)} | ${fmt(paperRun.seconds / defaultRun.seconds, 1)}× | ${both((x) => x.iterations)} | ${both((x) => x.collision_steps)} | ${both((x) => x.normal_deviation_deg.mean, 2)} | ${both((x) => x.penetrating_vertices)} | ${both((x) => x.intersecting_edges)} |`);
+  }
+  print();
+  print(`speed-up of the default over the paper preset: min ${fmt(Math.min(...ratios), 1)}×, max ${fmt(Math.max(...ratios), 1)}×`);
+  writeSection('presets', 'The default against the paper preset', `${header('the whole job natively on one thread, baselines and patterns off, the two presets of each pair back to back')}\n${printed.join('\n')}\n`);
+  process.exit(0);
+}
+
 const rows = [];
 print(`Source ${source.id}; ${garments.length} garments × ${targets.length} targets; ${cpuName}, node ${process.version}; ${new Date().toISOString().slice(0, 10)}.`);
 print();

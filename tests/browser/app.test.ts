@@ -310,16 +310,15 @@ describe('the app: parameters, views, comparison, patterns', () => {
     expect(narrow.garments[0].penetrating_vertices).toBe(0);
     expect(wide.garments[0].penetrating_vertices).toBe(0);
     expect(wide.garments[0].tight_triangles).toBeGreaterThan(narrow.garments[0].tight_triangles);
-    // Band-by-band collision steps: the two speed options reach the job, and the result is
-    // still outside the body, in no more steps and iterations.
-    await page.selectOption('[data-testid="param-collision-steps"]', 'fast');
-    const fast = await transfer(page);
-    expect(fast.options).toMatchObject({ collision_batch_band_cm: 0.5, collision_step_iterations: 1 });
-    expect(wide.options).toMatchObject({ collision_batch_band_cm: 0, collision_step_iterations: 0 });
-    expect(fast.garments[0].penetrating_vertices).toBe(0);
-    expect(fast.garments[0].collision_steps).toBeLessThanOrEqual(wide.garments[0].collision_steps);
-    expect(fast.garments[0].iterations).toBeLessThanOrEqual(wide.garments[0].iterations);
+    // The paper's procedure: the preset reaches the job (pinned collisions, each step to
+    // convergence), the result is outside the body too, in no fewer iterations than the default.
     await page.selectOption('[data-testid="param-collision-steps"]', 'paper');
+    const paper = await transfer(page);
+    expect(paper.options).toMatchObject({ preset: 'paper', collision_method: 'pin', collision_batch_band_cm: 0, collision_step_iterations: 0, tight_threshold_cm: 3 });
+    expect(wide.options).toMatchObject({ preset: 'default', collision_method: 'contact' });
+    expect(paper.garments[0].penetrating_vertices).toBe(0);
+    expect(paper.garments[0].iterations).toBeGreaterThanOrEqual(wide.garments[0].iterations);
+    await page.selectOption('[data-testid="param-collision-steps"]', 'default');
     const summary = await page.locator('[data-testid="result-summary"]').textContent();
     expect(summary).toContain(`${wide.garments[0].tight_triangles} tight triangles`);
     expect(summary).toMatch(/Bones matched by name: \d+ source and \d+ target joints/);

@@ -10,14 +10,14 @@ const shownKeys: OptionKey[] = ['tight_threshold_cm', 'alpha_loose', 'alpha_stro
 /** A choice that sets several job options at once (an empty set: the schema's defaults). */
 const collisionSteps = {
   key: 'collision_steps',
-  label: 'Collision steps',
+  label: 'Procedure',
   choices: [
-    ['paper', 'Two at a time (the paper)', {}],
-    ['fast', 'Band by band (faster)', { collision_batch_band_cm: 0.5, collision_step_iterations: 1 }],
+    ['default', 'Contacts (default)', {}],
+    ['paper', 'The paper (pinned, two at a time)', { preset: 'paper' }],
   ] as [string, string, JobOptions][],
   tip:
-    'How the collisions are resolved, top to bottom (§5.3). The paper: the collision batch per step, each step optimised to convergence. ' +
-    'Band by band: every colliding vertex in a thin band below the highest per step, one iteration per step; faster, at about the same quality (see BENCHMARKS.md).',
+    'Default: collisions as contact planes the fabric slides along, band by band inside the iterations, and loose fabric that does not copy the bulges of the skin under it. ' +
+    'The paper: its procedure (§4.2 targets as they are; collisions pinned two at a time, each step optimised to convergence); slower, and the design is less well kept (see BENCHMARKS.md).',
 };
 
 /** The fixed threshold offered when a field that also takes a word (`auto`) is switched to a number. */

@@ -3,6 +3,8 @@
 
 /** Every option of a job (`transferGarment({ options })`, `regrade --options`); each is optional. */
 export interface JobOptions {
+  /** The defaults the other options start from: what measures best, or the paper's procedure (proportional-scaling targets as they are, collisions pinned two at a time, each step to convergence). Options named beside it override it. Default: `"default"`. */
+  preset?: 'default' | 'paper';
   /** Which transfer makes the output garment: the paper's method, or one of the baselines (proportional scaling, skinning, axis-aligned scaling). Default: `"regrade"`. */
   method?: 'regrade' | 'proportional' | 'skinning' | 'axis';
   /** Source ↔ target body correspondence: identity for bodies of one topology, else a skeleton-driven registration (`auto`); or force either. Default: `"auto"`. */
@@ -45,13 +47,19 @@ export interface JobOptions {
   tight_min_island_cm2?: number;
   /** Radius over which the tight regions' proportional-scaling targets are smoothed before the optimisation; 0 = off. (cm) Default: `1.0`. */
   tight_target_smoothing_cm?: number;
+  /** The loose regions' proportional-scaling targets are smoothed over this many times their distance to the source body (fabric far from the skin does not copy its bulges); 0 = off (the paper). Default: `4.0`. */
+  loose_target_smoothing?: number;
+  /** The largest radius of the loose target smoothing. (cm) Default: `25.0`. */
+  loose_target_smoothing_max_cm?: number;
+  /** How a colliding vertex is resolved: a contact plane it may slide along, released when it pulls inward (`contact`), or the paper's pin of its p̂ and highest triangle into F, for good (`pin`). Default: `"contact"`. */
+  collision_method?: 'contact' | 'pin';
   /** Colliding vertices constrained per collision step, highest first (2 in the paper); a stalled front escalates it. Default: `2`. */
   collision_batch?: number;
   /** Speed option: constrain at least this fraction of the vertices still colliding per step; 0 = off. Default: `0.0`. */
   collision_batch_fraction?: number;
-  /** Speed option: constrain every colliding vertex within this height below the highest per step (still top to bottom); 0 = off. (cm) Default: `0.0`. */
+  /** Every colliding vertex within this height below the highest is constrained in the same step (still top to bottom); 0 = the batch only (the paper). (cm) Default: `3.0`. */
   collision_batch_band_cm?: number;
-  /** Speed option: iterations after each collision step before detecting again (the last step runs to the tolerance); 0 = to the tolerance every step. Default: `0`. */
+  /** Iterations after each collision step before detecting again (once nothing collides the optimisation runs to the tolerance and detection looks again); 0 = to the tolerance every step (the paper). Default: `2`. */
   collision_step_iterations?: number;
   /** Collision steps at most per layer. Default: `1000`. */
   max_collision_steps?: number;
@@ -108,6 +116,7 @@ export interface OptionInfo {
 
 /** The schema, in the README's order. */
 export const OPTIONS: readonly OptionInfo[] = [
+  { key: 'preset', label: "Preset", stage: "method", unit: '', doc: "The defaults the other options start from: what measures best, or the paper's procedure (proportional-scaling targets as they are, collisions pinned two at a time, each step to convergence). Options named beside it override it.", kind: { type: 'choice', choices: ['default', 'paper'] }, defaultValue: "default" },
   { key: 'method', label: "Method", stage: "method", unit: '', doc: "Which transfer makes the output garment: the paper's method, or one of the baselines (proportional scaling, skinning, axis-aligned scaling).", kind: { type: 'choice', choices: ['regrade', 'proportional', 'skinning', 'axis'] }, defaultValue: "regrade" },
   { key: 'correspondence', label: "Correspondence", stage: "correspondence", unit: '', doc: "Source ↔ target body correspondence: identity for bodies of one topology, else a skeleton-driven registration (`auto`); or force either.", kind: { type: 'choice', choices: ['auto', 'same_topology', 'skeleton_driven'] }, defaultValue: "auto" },
   { key: 'match_rest_pose', label: "Match rest pose", stage: "correspondence", unit: '', doc: "Re-pose a target whose arms are in another rest pose (T- against A-pose) to the source's for the transfer, and pose the result back.", kind: { type: 'bool' }, defaultValue: true },
@@ -129,10 +138,13 @@ export const OPTIONS: readonly OptionInfo[] = [
   { key: 'tight_min_up', label: "Tight upward component", stage: "tight regions (§5.2)", unit: '', doc: "A tight triangle's outward source normal must have an upward component above this; 0 relaxes only downward-facing regions.", kind: { type: 'number', min: -1, max: 1, integer: false, word: null, nullable: false }, defaultValue: 0.0 },
   { key: 'tight_min_island_cm2', label: "Smallest tight piece", stage: "tight regions (§5.2)", unit: 'cm²', doc: "Pieces of the tight set smaller than this source area (specks where loose fabric touches the body) are loose; 0 keeps every piece.", kind: { type: 'number', min: 0, max: Infinity, integer: false, word: null, nullable: false }, defaultValue: 2.0 },
   { key: 'tight_target_smoothing_cm', label: "Tight target smoothing", stage: "tight regions (§5.2)", unit: 'cm', doc: "Radius over which the tight regions' proportional-scaling targets are smoothed before the optimisation; 0 = off.", kind: { type: 'number', min: 0, max: Infinity, integer: false, word: null, nullable: false }, defaultValue: 1.0 },
+  { key: 'loose_target_smoothing', label: "Loose target smoothing", stage: "tight regions (§5.2)", unit: '', doc: "The loose regions' proportional-scaling targets are smoothed over this many times their distance to the source body (fabric far from the skin does not copy its bulges); 0 = off (the paper).", kind: { type: 'number', min: 0, max: Infinity, integer: false, word: null, nullable: false }, defaultValue: 4.0 },
+  { key: 'loose_target_smoothing_max_cm', label: "Loose target smoothing radius", stage: "tight regions (§5.2)", unit: 'cm', doc: "The largest radius of the loose target smoothing.", kind: { type: 'number', min: 0.000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000022250738585072014, max: Infinity, integer: false, word: null, nullable: false }, defaultValue: 25.0 },
+  { key: 'collision_method', label: "Collision method", stage: "collisions (§5.3)", unit: '', doc: "How a colliding vertex is resolved: a contact plane it may slide along, released when it pulls inward (`contact`), or the paper's pin of its p̂ and highest triangle into F, for good (`pin`).", kind: { type: 'choice', choices: ['contact', 'pin'] }, defaultValue: "contact" },
   { key: 'collision_batch', label: "Collision batch", stage: "collisions (§5.3)", unit: '', doc: "Colliding vertices constrained per collision step, highest first (2 in the paper); a stalled front escalates it.", kind: { type: 'number', min: 1, max: Infinity, integer: true, word: null, nullable: false }, defaultValue: 2 },
   { key: 'collision_batch_fraction', label: "Collision batch fraction", stage: "collisions (§5.3)", unit: '', doc: "Speed option: constrain at least this fraction of the vertices still colliding per step; 0 = off.", kind: { type: 'number', min: 0, max: 1, integer: false, word: null, nullable: false }, defaultValue: 0.0 },
-  { key: 'collision_batch_band_cm', label: "Collision band", stage: "collisions (§5.3)", unit: 'cm', doc: "Speed option: constrain every colliding vertex within this height below the highest per step (still top to bottom); 0 = off.", kind: { type: 'number', min: 0, max: Infinity, integer: false, word: null, nullable: false }, defaultValue: 0.0 },
-  { key: 'collision_step_iterations', label: "Iterations per collision step", stage: "collisions (§5.3)", unit: '', doc: "Speed option: iterations after each collision step before detecting again (the last step runs to the tolerance); 0 = to the tolerance every step.", kind: { type: 'number', min: 0, max: Infinity, integer: true, word: null, nullable: false }, defaultValue: 0 },
+  { key: 'collision_batch_band_cm', label: "Collision band", stage: "collisions (§5.3)", unit: 'cm', doc: "Every colliding vertex within this height below the highest is constrained in the same step (still top to bottom); 0 = the batch only (the paper).", kind: { type: 'number', min: 0, max: Infinity, integer: false, word: null, nullable: false }, defaultValue: 3.0 },
+  { key: 'collision_step_iterations', label: "Iterations per collision step", stage: "collisions (§5.3)", unit: '', doc: "Iterations after each collision step before detecting again (once nothing collides the optimisation runs to the tolerance and detection looks again); 0 = to the tolerance every step (the paper).", kind: { type: 'number', min: 0, max: Infinity, integer: true, word: null, nullable: false }, defaultValue: 2 },
   { key: 'max_collision_steps', label: "Collision steps", stage: "collisions (§5.3)", unit: '', doc: "Collision steps at most per layer.", kind: { type: 'number', min: 0, max: Infinity, integer: true, word: null, nullable: false }, defaultValue: 1000 },
   { key: 'pattern_start', label: "Pattern start", stage: "patterns (§5.5)", unit: '', doc: "Where each panel's flattening starts: the source panel, a conformal map of the graded panel, or both keeping the better (`best`).", kind: { type: 'choice', choices: ['best', 'source', 'lscm'] }, defaultValue: "best" },
   { key: 'pattern_rest', label: "Pattern rest shape", stage: "patterns (§5.5)", unit: '', doc: "What each pattern triangle tends to: its source pattern triangle under the garment's in-plane strain (`source`: keeps the ease), or an isometry of the graded garment (`garment`, the paper).", kind: { type: 'choice', choices: ['source', 'garment'] }, defaultValue: "source" },

@@ -26,7 +26,7 @@ use regrade_formats::DressedCharacter;
 pub use error::JobError;
 pub use layers::{garments_of, JobGarment};
 pub use limits::JobLimits;
-pub use options::{AnySpec, JobOptions, Method};
+pub use options::{AnySpec, JobOptions, Method, Preset};
 pub use report::{
     Baselines, BoneMatch, BoneMatchingReport, CharacterReport, GarmentReport, JobTimings, LayerTimings, MeanMax, MeanP95, Metrics, PanelReport,
     PatternsReport, Report, RestPoseReport, SeamReport, Stats,

@@ -43,9 +43,36 @@ impl Method {
     }
 }
 
+/// A set of defaults a job starts from; the options it names override them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// What measures best (quality first, then speed).
+    Default,
+    /// The paper's procedure (`TransferOptions::paper`): targets as proportional scaling gives
+    /// them, collisions two at a time by pinning, each step to convergence.
+    Paper,
+}
+
+impl Preset {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Preset::Default => "default",
+            Preset::Paper => "paper",
+        }
+    }
+
+    fn transfer(&self) -> TransferOptions {
+        match self {
+            Preset::Default => TransferOptions::default(),
+            Preset::Paper => TransferOptions::paper(),
+        }
+    }
+}
+
 /// Everything a job can be told.
 #[derive(Clone, Debug)]
 pub struct JobOptions {
+    pub preset: Preset,
     pub method: Method,
     pub transfer: TransferOptions,
     /// Grade the sewing patterns (§5.5) of garments that have source patterns (UVs).
@@ -69,6 +96,7 @@ pub struct JobOptions {
 impl Default for JobOptions {
     fn default() -> Self {
         Self {
+            preset: Preset::Default,
             method: Method::Regrade,
             transfer: TransferOptions::default(),
             patterns: true,
@@ -178,6 +206,14 @@ pub fn json_value(value: &OptionValue) -> Value {
 impl JobOptions {
     /// The keys of the job itself: what it outputs, and its limits.
     pub const SCHEMA: &'static [OptionSpec<JobOptions>] = &[
+        OptionSpec::new("preset", "Preset", Stage::Method, Unit::None, OptionKind::Choice(&["default", "paper"]),
+            "The defaults the other options start from: what measures best, or the paper's procedure (proportional-scaling targets as they are, collisions pinned two at a time, each step to convergence). Options named beside it override it.",
+            |o| OptionValue::Text(o.preset.name().into()),
+            |o, v| {
+                o.preset = if v.text() == "paper" { Preset::Paper } else { Preset::Default };
+                o.transfer = o.preset.transfer();
+                Ok(())
+            }),
         OptionSpec::new("method", "Method", Stage::Method, Unit::None, OptionKind::Choice(&["regrade", "proportional", "skinning", "axis"]),
             "Which transfer makes the output garment: the paper's method, or one of the baselines (proportional scaling, skinning, axis-aligned scaling).",
             |o| OptionValue::Text(o.method.name().into()),
@@ -242,7 +278,10 @@ impl JobOptions {
         };
         let schema = JobOptions::schema();
         let mut options = JobOptions::default();
-        for (key, v) in object {
+        // The preset first: the other keys override it.
+        let keys = object.keys().filter(|k| *k == "preset").chain(object.keys().filter(|k| *k != "preset"));
+        for key in keys {
+            let v = &object[key];
             let spec = schema.iter().find(|s| s.key() == key).ok_or_else(|| JobError::BadOption(format!("unknown option '{key}'")))?;
             let value = option_value(v).ok_or_else(|| JobError::BadOption(format!("'{key}' must be {}", describe(&spec.kind()))))?;
             spec.set(&mut options, &value).map_err(JobError::BadOption)?;

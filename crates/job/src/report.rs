@@ -318,6 +318,11 @@ fn vertices_of_flagged(layer: &LayerResult, flagged: &[bool]) -> Vec<u32> {
             welded[w as usize] = true;
         }
     }
+    garment_vertices(layer, &welded)
+}
+
+/// The garment's vertices whose welded vertex is flagged.
+fn garment_vertices(layer: &LayerResult, welded: &[bool]) -> Vec<u32> {
     (0..layer.welded_from.len() as u32).filter(|&v| welded[layer.welded_from[v as usize] as usize]).collect()
 }
 
@@ -415,7 +420,13 @@ fn garment_report(r: &ReportInputs<'_>, index: usize, layer: &LayerResult) -> Ga
         }),
         patterns: r.patterns[index].as_ref().map(patterns_report),
         tight_vertices: flags.then(|| vertices_of_flagged(layer, &layer.tight_initial)),
-        collision_vertices: flags.then(|| vertices_of_flagged(layer, &collision_added)),
+        collision_vertices: flags.then(|| {
+            let mut v = vertices_of_flagged(layer, &collision_added);
+            v.extend(garment_vertices(layer, &layer.contact_vertices));
+            v.sort_unstable();
+            v.dedup();
+            v
+        }),
     }
 }
 

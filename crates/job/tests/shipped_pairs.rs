@@ -66,35 +66,40 @@ use shipped_files::{read, stems};
 /// All shipped garment × target pairs, each run once (two threads), in a stable order.
 pub fn shipped_pairs() -> &'static [Pair] {
     static PAIRS: OnceLock<Vec<Pair>> = OnceLock::new();
-    PAIRS.get_or_init(|| {
-        let source = read("characters", SOURCE_CHARACTER);
-        let garments: Vec<(String, Vec<u8>)> = stems("garments").into_iter().map(|g| (g.clone(), read("garments", &g))).collect();
-        let targets: Vec<(String, Vec<u8>)> = stems("characters").into_iter().map(|t| (t.clone(), read("characters", &t))).collect();
-        let work: Vec<(usize, usize)> = (0..garments.len()).flat_map(|g| (0..targets.len()).map(move |t| (g, t))).collect();
-        let next = AtomicUsize::new(0);
-        let done: Mutex<Vec<(usize, Pair)>> = Mutex::new(Vec::with_capacity(work.len()));
-        std::thread::scope(|scope| {
-            for _ in 0..2 {
-                scope.spawn(|| loop {
-                    let index = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(&(g, t)) = work.get(index) else { break };
-                    let started = Instant::now();
-                    let input = JobInput { source: &source, target: &targets[t].1, garments: &[&garments[g].1] };
-                    let outcome = run_job(&input, &JobOptions::default(), &mut |_| ControlFlow::Continue(()))
-                        .map_err(|e| format!("{} ({})", e, e.code()))
-                        .and_then(|out| match out.svg {
-                            Some(svg) => Ok(PairOutput { report: serde_json::to_value(&out.report).expect("the report as JSON"), glb: out.glb, svg }),
-                            None => Err("no SVG patterns".into()),
-                        });
-                    let pair = Pair { garment: garments[g].0.clone(), target: targets[t].0.clone(), seconds: started.elapsed().as_secs_f64(), outcome };
-                    done.lock().expect("no panics while holding the lock").push((index, pair));
-                });
-            }
-        });
-        let mut done = done.into_inner().expect("the workers finished");
-        done.sort_by_key(|(index, _)| *index);
-        done.into_iter().map(|(_, pair)| pair).collect()
-    })
+    PAIRS.get_or_init(|| run_pairs(&JobOptions::default(), |_, _| true))
+}
+
+/// The shipped pairs that `keep(garment, target)` names, each run once with `options` on two
+/// threads, in a stable order.
+fn run_pairs(options: &JobOptions, keep: impl Fn(&str, &str) -> bool) -> Vec<Pair> {
+    let source = read("characters", SOURCE_CHARACTER);
+    let garments: Vec<(String, Vec<u8>)> = stems("garments").into_iter().map(|g| (g.clone(), read("garments", &g))).collect();
+    let targets: Vec<(String, Vec<u8>)> = stems("characters").into_iter().map(|t| (t.clone(), read("characters", &t))).collect();
+    let work: Vec<(usize, usize)> =
+        (0..garments.len()).flat_map(|g| (0..targets.len()).map(move |t| (g, t))).filter(|&(g, t)| keep(&garments[g].0, &targets[t].0)).collect();
+    let next = AtomicUsize::new(0);
+    let done: Mutex<Vec<(usize, Pair)>> = Mutex::new(Vec::with_capacity(work.len()));
+    std::thread::scope(|scope| {
+        for _ in 0..2 {
+            scope.spawn(|| loop {
+                let index = next.fetch_add(1, Ordering::Relaxed);
+                let Some(&(g, t)) = work.get(index) else { break };
+                let started = Instant::now();
+                let input = JobInput { source: &source, target: &targets[t].1, garments: &[&garments[g].1] };
+                let outcome = run_job(&input, options, &mut |_| ControlFlow::Continue(()))
+                    .map_err(|e| format!("{} ({})", e, e.code()))
+                    .and_then(|out| match out.svg {
+                        Some(svg) => Ok(PairOutput { report: serde_json::to_value(&out.report).expect("the report as JSON"), glb: out.glb, svg }),
+                        None => Err("no SVG patterns".into()),
+                    });
+                let pair = Pair { garment: garments[g].0.clone(), target: targets[t].0.clone(), seconds: started.elapsed().as_secs_f64(), outcome };
+                done.lock().expect("no panics while holding the lock").push((index, pair));
+            });
+        }
+    });
+    let mut done = done.into_inner().expect("the workers finished");
+    done.sort_by_key(|(index, _)| *index);
+    done.into_iter().map(|(_, pair)| pair).collect()
 }
 
 /// Each garment's `patterns` entry of a report, with the garment's name.
@@ -742,9 +747,9 @@ fn tight_regions_keep_their_fit() {
     assert_none("fit", failures);
 }
 
-// --- The golden snapshot: every pair's outputs as the transfer produced them at 7c96b61.
+// --- The golden snapshots: every pair's outputs as the defaults produce them, and the paper preset's.
 //
-// `tests/golden/shipped-pairs.json` holds, per pair, FNV-1a hashes of the graded GLB, the SVG
+// `tests/golden/shipped-pairs.json` (and `shipped-pairs-paper.json`) holds, per pair, FNV-1a hashes of the graded GLB, the SVG
 // and the report's figures (the report as canonical JSON without its timings and options),
 // with a few headline figures a reader can compare by eye. A change of results must show
 // here: regenerate with `REGRADE_UPDATE_GOLDEN=1 cargo test -p regrade-job --test
@@ -815,8 +820,25 @@ fn golden_entry(pair: &Pair) -> Value {
 
 #[test]
 fn golden_snapshot_of_every_shipped_pair() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/shipped-pairs.json");
-    let entries: Vec<Value> = shipped_pairs().iter().map(golden_entry).collect();
+    compare_with_golden("shipped-pairs.json", shipped_pairs());
+}
+
+/// The `paper` preset reproduces the procedure of the paper as the defaults ran it before they
+/// went beyond it (pinned collisions two at a time, each step to convergence, targets as
+/// proportional scaling gives them): on the collision-heavy pairs (the dress onto every
+/// target, the t-shirt onto the fat man) byte for byte the outputs of that procedure, whose
+/// snapshot `golden/shipped-pairs-paper.json` was taken from the defaults before they changed.
+#[test]
+fn golden_snapshot_of_the_paper_preset() {
+    let options = JobOptions::from_json(&serde_json::json!({ "preset": "paper" })).expect("the paper preset");
+    let pairs = run_pairs(&options, |garment, target| target != SOURCE_CHARACTER && (garment == "dress" || garment == "t-shirt" && target == "fat-man"));
+    assert_eq!(pairs.len(), 8);
+    compare_with_golden("shipped-pairs-paper.json", &pairs);
+}
+
+fn compare_with_golden(file: &str, pairs: &[Pair]) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden").join(file);
+    let entries: Vec<Value> = pairs.iter().map(golden_entry).collect();
     let simd = simd_features();
     if std::env::var_os("REGRADE_UPDATE_GOLDEN").is_some() {
         let file = serde_json::json!({ "simd": simd, "pairs": entries });

@@ -178,6 +178,107 @@ pub fn smooth_tight_targets(
     moved
 }
 
+/// Smooths the §4.2 targets p̂ of the loose vertices (beyond the paper): their displacement
+/// p̂ − s from the source diffuses over the garment over a radius that grows with the vertex's
+/// distance to the source body, `factor` × distance, at most `max_radius` cm; tight vertices
+/// keep theirs and hold the diffusion. The boundary loops (hems, cuffs, necklines) are smoothed
+/// along themselves first; then, in the diffusion over the garment, each keeps that
+/// displacement along its bone direction `along[v]` (unit, or zero) and is free across it:
+/// averaging a hem with the fabric on one side only would slide it along the body, while
+/// across the bone (around the leg) it smooths as the rest. Returns the vertices moved.
+///
+/// Why: proportional scaling offsets each vertex from its own skin point, so loose fabric
+/// copies every bulge of the target skin under it (thighs, a belly) and every switch between
+/// reference bones, and the strong relative location of hems and seams locks that in. Fabric
+/// at a distance d from the skin is shaped by skin features of about size d, as an offset
+/// surface is: a displacement smooth at that scale keeps the place on the body and loses the
+/// copied bulges (docs/decisions/0022-contacts-winding-detection-and-loose-target-smoothing.md).
+pub fn smooth_loose_targets(
+    p_hat: &mut [DVec3],
+    source: &[DVec3],
+    tight_vertex: &[bool],
+    distances: &[f64],
+    loops: &[Vec<u32>],
+    along: &[DVec3],
+    edges: &[([u32; 2], u32)],
+    factor: f64,
+    max_radius: f64,
+) -> Vec<usize> {
+    let n = p_hat.len();
+    if !(factor > 0.0 && max_radius > 0.0)
+        || edges.is_empty()
+        || source.len() != n
+        || distances.len() != n
+    {
+        return Vec::new();
+    }
+    let mean_edge = edges
+        .iter()
+        .map(|(e, _)| source[e[0] as usize].distance(source[e[1] as usize]))
+        .sum::<f64>()
+        / edges.len() as f64;
+    if !(mean_edge > 0.0) {
+        return Vec::new();
+    }
+    let iterations = ((max_radius / mean_edge).powi(2).round() as usize).clamp(1, 400);
+    // Diffusion over k steps of rate λ spreads over about edge·√(kλ): λ = (r / R)².
+    let rate: Vec<f64> = (0..n)
+        .map(|v| {
+            if tight_vertex[v] {
+                0.0
+            } else {
+                ((factor * distances[v]).min(max_radius) / max_radius).powi(2)
+            }
+        })
+        .collect();
+    let moved: Vec<usize> = (0..n).filter(|&v| rate[v] > 0.0).collect();
+    let mut d: Vec<DVec3> = p_hat.iter().zip(source).map(|(p, s)| *p - *s).collect();
+    let mut held: Vec<Option<DVec3>> = vec![None; n];
+    for lp in loops.iter().filter(|lp| lp.len() >= 3) {
+        let mut ring: Vec<DVec3> = lp.iter().map(|&v| d[v as usize]).collect();
+        for _ in 0..iterations {
+            let before = ring.clone();
+            for (i, &v) in lp.iter().enumerate() {
+                let r = rate[v as usize];
+                let (prev, next) = (
+                    before[(i + lp.len() - 1) % lp.len()],
+                    before[(i + 1) % lp.len()],
+                );
+                ring[i] = before[i] * (1.0 - r) + (prev + next) * (0.5 * r);
+            }
+        }
+        for (i, &v) in lp.iter().enumerate() {
+            held[v as usize] = Some(ring[i]);
+        }
+    }
+    let mut sum = vec![DVec3::ZERO; n];
+    let mut count = vec![0.0f64; n];
+    for _ in 0..iterations {
+        sum.iter_mut().for_each(|s| *s = DVec3::ZERO);
+        count.iter_mut().for_each(|c| *c = 0.0);
+        for (e, _) in edges {
+            let (a, b) = (e[0] as usize, e[1] as usize);
+            sum[a] += d[b];
+            sum[b] += d[a];
+            count[a] += 1.0;
+            count[b] += 1.0;
+        }
+        for v in 0..n {
+            if rate[v] > 0.0 && count[v] > 0.0 {
+                d[v] = d[v] * (1.0 - rate[v]) + sum[v] * (rate[v] / count[v]);
+                if let (Some(h), Some(&b)) = (held[v], along.get(v)) {
+                    let correction = b * (h - d[v]).dot(b);
+                    d[v] += correction;
+                }
+            }
+        }
+    }
+    for &v in &moved {
+        p_hat[v] = source[v] + d[v];
+    }
+    moved
+}
+
 /// The connected pieces of the tight set: triangles flagged in `tight` joined through shared
 /// edges, each as (its triangles, its area in the units of `positions`²).
 pub fn tight_islands(triangles: &[[u32; 3]], positions: &[DVec3], tight: &[bool]) -> Vec<(Vec<usize>, f64)> {

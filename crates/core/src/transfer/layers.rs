@@ -402,7 +402,7 @@ fn transfer_layer(
     timings.total = t5 - t0;
 
     let counts = LayerCounts { iterations, collisions, factorisations: problem.factorisations(), low_rank_updates: problem.low_rank_updates() };
-    let solved = SolvedLayer { name: garment.name.clone(), prepared, p_hat, references, tight, x: problem.x, tight_final: problem.tight, history, counts, timings };
+    let solved = SolvedLayer { name: garment.name.clone(), prepared, p_hat, references, tight, x: problem.x, tight_final: problem.tight, contact_vertices: problem.contacted, history, counts, timings };
     Ok(solved.into_output(ctx.to_output))
 }
 
@@ -423,6 +423,7 @@ struct SolvedLayer {
     tight: TightSet,
     x: Vec<DVec3>,
     tight_final: Vec<bool>,
+    contact_vertices: Vec<bool>,
     history: Vec<EnergyRecord>,
     counts: LayerCounts,
     timings: Timings,
@@ -431,7 +432,7 @@ struct SolvedLayer {
 impl SolvedLayer {
     /// The layer's result in metres and the target frame, and what the next layers need.
     fn into_output(self, to_output: &dyn Fn(DVec3) -> Vec3) -> LayerOutput {
-        let SolvedLayer { name, prepared, p_hat, references, tight, x, tight_final, history, counts, timings } = self;
+        let SolvedLayer { name, prepared, p_hat, references, tight, x, tight_final, contact_vertices, history, counts, timings } = self;
         let welded_positions: Vec<Vec3> = x.iter().map(|&p| to_output(p)).collect();
         let Welded { mesh: welded_mesh, welded_from, .. } = prepared.welded;
         let result = LayerResult {
@@ -444,6 +445,7 @@ impl SolvedLayer {
             welded_from,
             tight_initial: tight.tight,
             tight_final,
+            contact_vertices,
             tight_threshold: (tight.threshold / SCALE) as f32,
             feature_vertices: prepared.feature_vertex,
             primary_bone: references.iter().map(|r| (r.primary().bone, r.primary().tau)).collect(),

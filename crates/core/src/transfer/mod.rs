@@ -30,14 +30,14 @@ use std::ops::ControlFlow;
 
 use glam::{DVec3, Vec3};
 
+pub use crate::linalg::SolverKind;
 pub use alignment::{rigid_alignment, RigidMap};
-pub use collisions::CollisionOptions;
+pub use collisions::{CollisionMethod, CollisionOptions};
 pub use fit::TightThreshold;
 pub use hem::HemOptions;
 pub use problem::EnergyTerms;
 pub use proportional_scaling::ScalingOptions;
 pub use reference_points::{ReferenceBlend, ReferenceOptions, VertexReferences};
-pub use crate::linalg::SolverKind;
 
 use crate::character::{Character, Garment};
 use crate::skeleton::{BoneMatching, BoneOptions, RestPoseChange};
@@ -80,6 +80,11 @@ pub struct TransferOptions {
     /// Radius (cm) over which the tight vertices' §4.2 targets are smoothed before §5
     /// (`fit::smooth_tight_targets`, beyond the paper); 0 = off.
     pub tight_target_smoothing_cm: f64,
+    /// Loose vertices' §4.2 targets are smoothed over this many times their distance to the
+    /// source body (`fit::smooth_loose_targets`, beyond the paper); 0 = off.
+    pub loose_target_smoothing: f64,
+    /// The largest radius of that smoothing, cm.
+    pub loose_target_smoothing_max_cm: f64,
     /// Weight each triangle's shape term by its source area over the mean (beyond the
     /// paper's unweighted sum; see `shape`); `false` = the printed sum.
     pub shape_area_weights: bool,
@@ -119,6 +124,15 @@ pub struct TransferOptions {
     pub clock: Option<fn() -> f64>,
 }
 
+impl TransferOptions {
+    /// The paper's procedure where the defaults go beyond it in ways that change results:
+    /// proportional-scaling targets as they are, and collisions resolved two at a time by
+    /// pinning, each step to convergence (the `paper` preset of a job).
+    pub fn paper() -> TransferOptions {
+        TransferOptions { loose_target_smoothing: 0.0, collisions: CollisionOptions::paper(), ..TransferOptions::default() }
+    }
+}
+
 impl Default for TransferOptions {
     fn default() -> Self {
         Self {
@@ -133,6 +147,8 @@ impl Default for TransferOptions {
             tight_min_up: 0.0,
             shape_area_weights: true,
             tight_target_smoothing_cm: 1.0,
+            loose_target_smoothing: 4.0,
+            loose_target_smoothing_max_cm: 25.0,
             tight_min_island_cm2: 2.0,
             shape_min_stretch: 0.5,
             up: Vec3::Y,
@@ -270,6 +286,8 @@ pub struct LayerResult {
     /// Initial tight set F (§5.2) and the final one (with collision-added triangles).
     pub tight_initial: Vec<bool>,
     pub tight_final: Vec<bool>,
+    /// Welded vertices the contact method of the collision handling ever held.
+    pub contact_vertices: Vec<bool>,
     /// The tight distance threshold used, metres.
     pub tight_threshold: f32,
     /// Boundary or seam vertices (welded).

@@ -5,6 +5,7 @@
 use crate::options::{OptionKind, OptionSpec, OptionValue, Stage, Unit};
 use crate::skeleton::HumanBone;
 
+use super::collisions::CollisionMethod;
 use super::{CorrespondenceKind, ReferenceBlend, SolverKind, TightThreshold, TransferOptions};
 
 type Spec = OptionSpec<TransferOptions>;
@@ -105,6 +106,16 @@ impl TransferOptions {
         Spec::new("tight_target_smoothing_cm", "Tight target smoothing", Fit, Centimetres, OptionKind::NON_NEGATIVE,
             "Radius over which the tight regions' proportional-scaling targets are smoothed before the optimisation; 0 = off.",
             |o| number(o.tight_target_smoothing_cm), |o, v| { o.tight_target_smoothing_cm = v.number(); Ok(()) }),
+        Spec::new("collision_method", "Collision method", Collisions, Unit::None, OptionKind::Choice(&["contact", "pin"]),
+            "How a colliding vertex is resolved: a contact plane it may slide along, released when it pulls inward (`contact`), or the paper's pin of its p̂ and highest triangle into F, for good (`pin`).",
+            |o| text(match o.collisions.method { CollisionMethod::Contact => "contact", CollisionMethod::Pin => "pin" }),
+            |o, v| { o.collisions.method = if v.text() == "pin" { CollisionMethod::Pin } else { CollisionMethod::Contact }; Ok(()) }),
+        Spec::new("loose_target_smoothing", "Loose target smoothing", Fit, Unit::None, OptionKind::NON_NEGATIVE,
+            "The loose regions' proportional-scaling targets are smoothed over this many times their distance to the source body (fabric far from the skin does not copy its bulges); 0 = off (the paper).",
+            |o| number(o.loose_target_smoothing), |o, v| { o.loose_target_smoothing = v.number(); Ok(()) }),
+        Spec::new("loose_target_smoothing_max_cm", "Loose target smoothing radius", Fit, Centimetres, OptionKind::POSITIVE,
+            "The largest radius of the loose target smoothing.",
+            |o| number(o.loose_target_smoothing_max_cm), |o, v| { o.loose_target_smoothing_max_cm = v.number(); Ok(()) }),
         Spec::new("collision_batch", "Collision batch", Collisions, Unit::None, OptionKind::count(1.0),
             "Colliding vertices constrained per collision step, highest first (2 in the paper); a stalled front escalates it.",
             |o| number(o.collisions.batch_size as f64), |o, v| { o.collisions.batch_size = v.number() as usize; Ok(()) }),
@@ -112,10 +123,10 @@ impl TransferOptions {
             "Speed option: constrain at least this fraction of the vertices still colliding per step; 0 = off.",
             |o| number(o.collisions.batch_fraction), |o, v| { o.collisions.batch_fraction = v.number(); Ok(()) }),
         Spec::new("collision_batch_band_cm", "Collision band", Collisions, Centimetres, OptionKind::NON_NEGATIVE,
-            "Speed option: constrain every colliding vertex within this height below the highest per step (still top to bottom); 0 = off.",
+            "Every colliding vertex within this height below the highest is constrained in the same step (still top to bottom); 0 = the batch only (the paper).",
             |o| number(o.collisions.batch_band_cm), |o, v| { o.collisions.batch_band_cm = v.number(); Ok(()) }),
         Spec::new("collision_step_iterations", "Iterations per collision step", Collisions, Unit::None, OptionKind::count(0.0),
-            "Speed option: iterations after each collision step before detecting again (the last step runs to the tolerance); 0 = to the tolerance every step.",
+            "Iterations after each collision step before detecting again (once nothing collides the optimisation runs to the tolerance and detection looks again); 0 = to the tolerance every step (the paper).",
             |o| number(o.collisions.iterations_per_step as f64), |o, v| { o.collisions.iterations_per_step = v.number() as usize; Ok(()) }),
         Spec::new("max_collision_steps", "Collision steps", Collisions, Unit::None, OptionKind::count(0.0),
             "Collision steps at most per layer.",

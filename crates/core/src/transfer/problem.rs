@@ -28,7 +28,9 @@ pub struct EnergyTerms {
     pub shape: f64,
     pub relative_location: f64,
     pub fit: f64,
-    /// shape + relative_location + fit + the regulariser.
+    /// The contact term of the collision handling (`collisions::contacts`).
+    pub contact: f64,
+    /// shape + relative_location + fit + contact + the regulariser.
     pub total: f64,
 }
 
@@ -39,6 +41,29 @@ pub struct Weights {
     pub alpha_strong: f64,
     pub beta: f64,
     pub regularisation: f64,
+}
+
+/// A vertex held on the outer side of a plane through `point` with unit `normal`, by the
+/// quadratic w ⟨p̃ − point, normal⟩² (one-sided through the active set that adds and
+/// releases it, `collisions::contacts`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    pub point: DVec3,
+    pub normal: DVec3,
+    pub weight: f64,
+}
+
+impl Contact {
+    /// w n nᵀ.
+    fn form(&self) -> DMat3 {
+        let n = self.normal * self.weight.sqrt();
+        DMat3::from_cols(n * n.x, n * n.y, n * n.z)
+    }
+
+    /// ⟨p̃ − point, normal⟩: how far `x` is on the outer side of the plane.
+    pub fn clearance(&self, x: DVec3) -> f64 {
+        (x - self.point).dot(self.normal)
+    }
 }
 
 /// The optimisation state of one layer: the terms of E, the positions p̃ and the T_t.
@@ -55,6 +80,10 @@ pub struct Problem {
     pub hem: HemTerm,
     pub x: Vec<DVec3>,
     pub targets: Vec<DMat3>,
+    /// Contact planes of the collision handling, per vertex: w ⟨p̃ − c, n⟩².
+    pub contacts: Vec<Option<Contact>>,
+    /// Vertices that have held a contact.
+    pub contacted: Vec<bool>,
     pattern: SystemPattern,
     solver: SpdSolver,
     /// Per-vertex quadratic forms Q_v (rl + fit), cached with the matrix.
@@ -93,6 +122,8 @@ impl Problem {
             weights,
             hem: HemTerm::default(),
             targets,
+            contacts: vec![None; n],
+            contacted: vec![false; n],
             pattern,
             solver,
             forms: Vec::new(),
@@ -166,7 +197,8 @@ impl Problem {
         let reg = DMat3::IDENTITY * self.weights.regularisation;
         for v in 0..self.p_hat.len() {
             let (rl, fit) = self.forms[v];
-            self.pattern.add_diagonal_block(&mut values, v, &(rl + fit + reg));
+            let contact = self.contacts[v].map(|c| c.form()).unwrap_or(DMat3::ZERO);
+            self.pattern.add_diagonal_block(&mut values, v, &(rl + fit + reg + contact));
         }
         self.solver.set_matrix(&self.pattern, values)?;
         self.matrix_dirty = false;
@@ -201,6 +233,9 @@ impl Problem {
         for v in 0..n {
             let (rl, fit) = self.forms[v];
             b[v] += (rl + fit) * self.p_hat[v] + self.weights.regularisation * self.p_hat[v];
+            if let Some(c) = self.contacts[v] {
+                b[v] += c.normal * (c.weight * c.normal.dot(c.point));
+            }
         }
         for &(i, j, c) in &self.hem.pairs {
             let g = self.hem.up * (self.hem.weight * c);
@@ -232,10 +267,13 @@ impl Problem {
             e.relative_location += form_energy(rl, d);
             e.fit += form_energy(fit, d);
             reg += self.weights.regularisation * d.length_squared();
+            if let Some(c) = self.contacts[v] {
+                e.contact += c.weight * c.clearance(self.x[v]).powi(2);
+            }
         }
         // The hem profile term (when enabled) is reported with the relative location.
         e.relative_location += self.hem.energy(&self.x);
-        e.total = e.shape + e.relative_location + e.fit + reg;
+        e.total = e.shape + e.relative_location + e.fit + e.contact + reg;
         e
     }
 
@@ -326,6 +364,32 @@ impl Problem {
         if options.optimise {
             let tight_v = super::fit::tight_vertices(p_hat.len(), triangles, tight);
             for v in super::fit::smooth_tight_targets(&mut targets, source, &tight_v, feature_vertex, &topology.edges, options.tight_target_smoothing_cm) {
+                refresh_frames(&mut frames[v], targets[v]);
+            }
+            let (factor, radius) = (
+                options.loose_target_smoothing,
+                options.loose_target_smoothing_max_cm,
+            );
+            let along: Vec<DVec3> = frames
+                .iter()
+                .map(|f| {
+                    f.iter()
+                        .map(|f| f.d_b * f.weight)
+                        .sum::<DVec3>()
+                        .normalize_or_zero()
+                })
+                .collect();
+            for v in super::fit::smooth_loose_targets(
+                &mut targets,
+                source,
+                &tight_v,
+                distances,
+                &topology.boundary_loops,
+                &along,
+                &topology.edges,
+                factor,
+                radius,
+            ) {
                 refresh_frames(&mut frames[v], targets[v]);
             }
         }

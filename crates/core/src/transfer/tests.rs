@@ -307,15 +307,15 @@ fn bad_inputs_are_typed_errors_not_panics() {
     assert_eq!(e.code(), "non_manifold");
 }
 
-/// `iterations_per_step` (a speed option): one iteration after each collision step, the last
+/// `iterations_per_step` with the paper's pinning: one iteration after each collision step, the last
 /// step's optimisation run to the tolerance. Fewer iterations; still nothing inside, the
 /// energy still never rises within a constraint set, and about the same design.
 #[test]
 fn one_iteration_per_collision_step_ends_converged_and_outside_the_body() {
     let g = skirt();
     let target = pregnant_params().character();
-    let full = run(&target, &[g.clone()], &TransferOptions::default());
-    let mut o = TransferOptions::default();
+    let full = run(&target, &[g.clone()], &TransferOptions::paper());
+    let mut o = TransferOptions::paper();
     o.collisions.iterations_per_step = 1;
     let cut = run(&target, &[g.clone()], &o);
     let (f, c) = (&full.layers[0], &cut.layers[0]);
@@ -342,14 +342,14 @@ fn one_iteration_per_collision_step_ends_converged_and_outside_the_body() {
     assert!((nc - nf).abs() < 0.25, "{nf} vs {nc}");
 }
 
-/// The band option resolves every colliding vertex near the top of the front in one step:
+/// With the paper's pinning, the band option resolves every colliding vertex near the top of the front in one step:
 /// fewer steps, still nothing inside and the same normal deviation.
 #[test]
 fn a_collision_band_takes_fewer_steps_and_ends_outside_the_body() {
     let g = skirt();
     let target = pregnant_params().character();
-    let pairs = run(&target, &[g.clone()], &TransferOptions::default());
-    let mut o = TransferOptions::default();
+    let pairs = run(&target, &[g.clone()], &TransferOptions::paper());
+    let mut o = TransferOptions::paper();
     o.collisions.batch_band_cm = 1.0;
     let band = run(&target, &[g.clone()], &o);
     let (p, b) = (&pairs.layers[0], &band.layers[0]);
@@ -494,4 +494,98 @@ fn messy_inputs_do_not_panic() {
     collapsed.skeleton.joints.iter_mut().for_each(|j| j.position = Vec3::ZERO);
     let e = transfer(&collapsed, &collapsed, &[skirt()], &TransferOptions::default(), &mut |_| ControlFlow::Continue(())).unwrap_err();
     assert_eq!(e.code(), "no_bones");
+}
+
+/// The contact method (the default) against the paper's pinning on the collision-heavy
+/// targets: the energy never rises while the contact set stays the same, nothing is left
+/// inside the body or crossing it, fewer iterations, and a design at least as well kept.
+#[test]
+fn contacts_end_outside_the_body_with_fewer_iterations_than_pinning() {
+    let g = skirt();
+    // With and without the loose target smoothing.
+    for (name, params, smoothing) in [
+        ("pregnant, targets as scaled", pregnant_params(), 0.0),
+        (
+            "pregnant",
+            pregnant_params(),
+            TransferOptions::default().loose_target_smoothing,
+        ),
+    ] {
+        let target = params.character();
+        let mut paper = TransferOptions::paper();
+        paper.loose_target_smoothing = smoothing;
+        let mut default = TransferOptions::default();
+        default.loose_target_smoothing = smoothing;
+        let pinned = run(&target, &[g.clone()], &paper);
+        let contact = run(&target, &[g.clone()], &default);
+        let (p, c) = (&pinned.layers[0], &contact.layers[0]);
+        assert!(
+            p.collision_steps > 2,
+            "{name}: the test needs collisions ({} steps)",
+            p.collision_steps
+        );
+        assert_monotone(&c.energy_history);
+        assert_eq!(c.collisions_left, 0, "{name}");
+        assert!(
+            penetrating_vertices(&target.body.positions, &target.body.triangles, &c.positions)
+                .is_empty(),
+            "{name}"
+        );
+        let body = crate::spatial::Bvh::new(
+            target.body.positions.iter().map(|p| p.as_dvec3()).collect(),
+            target.body.triangles.clone(),
+        );
+        let garment: Vec<DVec3> = c.positions.iter().map(|p| p.as_dvec3()).collect();
+        let crossing = crate::metrics::intersecting_edges(&body, &garment, &g.mesh.triangles);
+        assert_eq!(crossing, 0, "{name}: edges crossing the body");
+        assert!(
+            c.contact_vertices.iter().any(|&v| v),
+            "{name}: contacts were used"
+        );
+        assert!(
+            c.tight_final == c.tight_initial,
+            "{name}: contacts leave the tight set alone"
+        );
+        let (np, nc) = (
+            deviation_report(&target, &g, p).method_loose,
+            deviation_report(&target, &g, c).method_loose,
+        );
+        eprintln!(
+            "{name}: pinned {np:.3}° in {} iterations, contacts {nc:.3}° in {} iterations",
+            p.iterations, c.iterations
+        );
+        assert!(
+            c.iterations < p.iterations,
+            "{name}: iterations {} vs {}",
+            c.iterations,
+            p.iterations
+        );
+        assert!(nc <= np + 0.05, "{name}: {np} vs {nc}");
+    }
+}
+
+/// Loose target smoothing: the identity stays the identity (a zero displacement stays zero),
+/// and on a target with a bulge it lowers the normal deviation of the loose fabric while the
+/// hem keeps its height along the leg.
+#[test]
+fn loose_target_smoothing_keeps_the_identity_and_lowers_the_deviation() {
+    let g = skirt();
+    let src = source_params().character();
+    let same = run(&src, &[g.clone()], &TransferOptions::default());
+    assert!(
+        max_distance(&same.layers[0].positions, &g.mesh.positions) < 1e-6 * size(&g.mesh.positions)
+    );
+    let target = pregnant_params().character();
+    let mut off = TransferOptions::default();
+    off.loose_target_smoothing = 0.0;
+    let (smooth, rough) = (
+        run(&target, &[g.clone()], &TransferOptions::default()),
+        run(&target, &[g.clone()], &off),
+    );
+    let (ns, nr) = (
+        deviation_report(&target, &g, &smooth.layers[0]).method_loose,
+        deviation_report(&target, &g, &rough.layers[0]).method_loose,
+    );
+    eprintln!("pregnant: loose normal deviation smoothed {ns:.3}°, as proportional scaling gives the targets {nr:.3}°");
+    assert!(ns < nr, "{ns} vs {nr}");
 }

@@ -183,6 +183,130 @@ pub fn detect(x: &[DVec3], bone_points: &[DVec3], edges: &[[u32; 2]], surface: &
     out
 }
 
+/// Detection by winding number (the contact method's, beyond the paper): right on open,
+/// multi-shell, overlapping and non-manifold bodies, where counting crossings along the bone ray
+/// goes wrong (an overlapping shell adds crossings that never leave the body).
+///
+/// A vertex collides with the body when its generalized winding number is ½ or more (inside
+/// any shell), or when it is outside but nearer than ε to the skin. An inside vertex goes to the
+/// first point 2ε beyond a body crossing of its bone ray (from p̃ on, outward) whose winding
+/// number is below ½, or to its closest skin point pushed 2ε out along that triangle's outward
+/// normal when that is outside and less than half as far (a vertex inside another body part
+/// than its bone's); a near vertex goes 2ε from its closest skin point, away from it. Inner
+/// layers as in [`detect`] (bone ray, then the closest-point backstop). Then every edge with
+/// both ends clear that still crosses the body ([`crossing_edges`]). Highest first.
+pub fn detect_by_winding(
+    x: &[DVec3],
+    bone_points: &[DVec3],
+    edges: &[[u32; 2]],
+    surface: &CollisionSurface<'_>,
+    margin: f64,
+    up: DVec3,
+) -> Vec<Collision> {
+    let Some(body) = surface.body else {
+        return detect(x, bone_points, edges, surface, margin, up);
+    };
+    let sign = surface.body_sign;
+    let mut hits = Vec::new();
+    let mut out: Vec<Collision> = Vec::new();
+    let mut colliding = vec![false; x.len()];
+    for (v, (&p, &b)) in x.iter().zip(bone_points).enumerate() {
+        let resolved = body_collision(p, b, body, sign, margin, &mut hits).or_else(|| {
+            let (layers, outward) = surface.layers?;
+            layer_collision(p, b, surface, margin, &mut hits)
+                .or_else(|| behind_layer(p, layers, outward, margin))
+        });
+        if let Some(resolved) = resolved {
+            colliding[v] = true;
+            out.push(Collision {
+                vertex: v,
+                height: p.dot(up),
+                resolved,
+            });
+        }
+    }
+    let clear: Vec<[u32; 2]> = edges
+        .iter()
+        .copied()
+        .filter(|&[a, b]| !colliding[a as usize] && !colliding[b as usize])
+        .collect();
+    out.extend(crossing_edges(x, &clear, body, sign, margin, up));
+    out.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
+    out
+}
+
+fn outside(body: &Bvh, sign: f64, q: DVec3) -> bool {
+    body.winding_number(q, 2.0) * sign < 0.5
+}
+
+/// The body part of [`detect_by_winding`] for one vertex.
+fn body_collision(
+    p: DVec3,
+    bone: DVec3,
+    body: &Bvh,
+    sign: f64,
+    margin: f64,
+    hits: &mut Vec<SegmentHit>,
+) -> Option<DVec3> {
+    if outside(body, sign, p) {
+        let cp = body.closest_point_within(p, margin)?;
+        let [a, b, c] = body.corners(cp.triangle as usize);
+        let normal = (b - a).cross(c - a).normalize_or_zero() * sign;
+        let away = (p - cp.point).try_normalize().unwrap_or(normal);
+        return Some(cp.point + away * (2.0 * margin));
+    }
+    let mut along_ray = None;
+    if let Some(dir) = (p - bone).try_normalize() {
+        let reach = 2.0 * p.distance(bone) + 20.0 * margin + 10.0;
+        body.segment_hits_into(p, p + dir * reach, 1e-10, hits);
+        along_ray = hits
+            .iter()
+            .map(|h| p + dir * (h.s * reach + 2.0 * margin))
+            .find(|&q| outside(body, sign, q));
+    }
+    let closest = body.closest_point(p).and_then(|cp| {
+        let [a, b, c] = body.corners(cp.triangle as usize);
+        let q = cp.point + (b - a).cross(c - a).normalize_or_zero() * (sign * 2.0 * margin);
+        outside(body, sign, q).then_some(q)
+    });
+    match (along_ray, closest) {
+        (Some(r), Some(c)) if 2.0 * c.distance(p) < r.distance(p) => Some(c),
+        (Some(r), _) => Some(r),
+        (None, c) => c,
+    }
+}
+
+/// An inner-layer crossing of the bone ray beyond p̃ − ε, before the ray re-enters the body.
+fn layer_collision(
+    p: DVec3,
+    bone: DVec3,
+    surface: &CollisionSurface<'_>,
+    margin: f64,
+    hits: &mut Vec<SegmentHit>,
+) -> Option<DVec3> {
+    let offset = p - bone;
+    let d = offset.length();
+    let dir = offset.try_normalize()?;
+    let reach = 2.0 * d + 20.0 * margin + 10.0;
+    surface
+        .bvh
+        .segment_hits_into(bone, bone + dir * reach, 1e-10, hits);
+    let is_body = |h: &SegmentHit| (h.triangle as usize) < surface.body_triangles;
+    let lobe_end = hits
+        .iter()
+        .filter(|h| is_body(h) && !h.exiting && h.s * reach > d)
+        .map(|h| h.s * reach)
+        .next()
+        .unwrap_or(f64::INFINITY);
+    let layer_h = hits
+        .iter()
+        .filter(|h| !is_body(h))
+        .map(|h| h.s * reach)
+        .filter(|&hh| hh < lobe_end)
+        .fold(f64::NEG_INFINITY, f64::max);
+    (layer_h > d - margin).then(|| bone + dir * (layer_h + 2.0 * margin))
+}
+
 /// Edges crossing the body (beyond the paper): for each, the body's closest surface point c to
 /// the middle m of the part of the edge inside, with its outward normal n; both ends of the
 /// edge go out along n by the depth ⟨c − m, n⟩ plus 2ε, so the edge clears the surface there.

@@ -24,21 +24,37 @@
 //! [0.5, 3] mm, so that the tight regions' fit targets do not count as collisions; or
 //! `margin_cm` when `auto_margin` is off.
 
+pub mod contacts;
 pub mod detection;
 
 use std::ops::ControlFlow;
 
 use glam::DVec3;
 
-pub use detection::{detect, highest_adjacent_triangle, test_vertex, Collision, CollisionSurface};
+pub use detection::{
+    detect, detect_by_winding, highest_adjacent_triangle, test_vertex, Collision, CollisionSurface,
+};
 
 use super::problem::{optimise, refresh_frames, EnergyTerms, OptimiseStop, Problem};
 use super::{EnergyRecord, Phase, TransferOptions};
+
+/// How a collision is resolved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CollisionMethod {
+    /// The paper's: the vertex's p̂ goes outside and its highest adjacent triangle joins F, for
+    /// good (the `paper` preset).
+    Pin,
+    /// A contact plane inside the iterations ([`contacts`]): the vertex is held on the outer
+    /// side of the skin only along the push, sliding freely along it, the shape term kept;
+    /// contacts are released when they pull the vertex inward.
+    Contact,
+}
 
 /// Options of §5.3.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CollisionOptions {
     pub enabled: bool,
+    pub method: CollisionMethod,
     /// Constraints added per step (2 in the paper).
     pub batch_size: usize,
     /// Speed option: add max(`batch_size`, ⌈`batch_fraction` × colliding⌉) per step. 0 = off.
@@ -62,11 +78,33 @@ pub struct CollisionOptions {
 
 impl Default for CollisionOptions {
     fn default() -> Self {
-        Self { enabled: true, batch_size: 2, batch_fraction: 0.0, batch_band_cm: 0.0, margin_cm: 0.3, auto_margin: true, max_steps: 1000, stall_steps: 40, escalate_on_stall: true, iterations_per_step: 0 }
+        Self {
+            enabled: true,
+            method: CollisionMethod::Contact,
+            batch_size: 2,
+            batch_fraction: 0.0,
+            batch_band_cm: 3.0,
+            margin_cm: 0.3,
+            auto_margin: true,
+            max_steps: 1000,
+            stall_steps: 40,
+            escalate_on_stall: true,
+            iterations_per_step: 2,
+        }
     }
 }
 
 impl CollisionOptions {
+    /// The paper's procedure (§5.3): two at a time, pinned, each step to convergence.
+    pub fn paper() -> CollisionOptions {
+        CollisionOptions {
+            method: CollisionMethod::Pin,
+            batch_band_cm: 0.0,
+            iterations_per_step: 0,
+            ..CollisionOptions::default()
+        }
+    }
+
     /// ε for a garment whose vertices are `distances` (cm) from the source body.
     pub fn margin(&self, distances: &[f64]) -> f64 {
         if self.auto_margin {
@@ -79,7 +117,8 @@ impl CollisionOptions {
 
 /// A layer's progress: phase, iteration, collision step, positions (internal units), energy
 /// and the collisions left.
-pub(super) type LayerProgress<'a> = dyn FnMut(Phase, usize, usize, &[DVec3], EnergyTerms, usize) -> ControlFlow<()> + 'a;
+pub(super) type LayerProgress<'a> =
+    dyn FnMut(Phase, usize, usize, &[DVec3], EnergyTerms, usize) -> ControlFlow<()> + 'a;
 
 /// What the active set did.
 #[derive(Clone, Copy, Debug, Default)]
@@ -92,7 +131,7 @@ pub(super) struct CollisionOutcome {
 }
 
 /// Where the active set is now: its constraint batch and the stall check.
-struct ActiveSet {
+pub(super) struct ActiveSet {
     best: usize,
     since_best: usize,
     escalation: usize,
@@ -100,7 +139,15 @@ struct ActiveSet {
 
 impl ActiveSet {
     /// Whether to go on with `found` collisions, escalating the batch on a stall.
-    fn keep_going(&mut self, found: usize, options: &CollisionOptions) -> bool {
+    pub(super) fn new() -> ActiveSet {
+        ActiveSet {
+            best: usize::MAX,
+            since_best: 0,
+            escalation: 1,
+        }
+    }
+
+    pub(super) fn keep_going(&mut self, found: usize, options: &CollisionOptions) -> bool {
         if found < self.best {
             self.best = found;
             self.since_best = 0;
@@ -123,28 +170,64 @@ impl ActiveSet {
     }
 
     /// How many of `found` (highest first) to constrain in this step.
-    fn batch(&self, found: &[Collision], options: &CollisionOptions) -> usize {
+    pub(super) fn batch(&self, found: &[Collision], options: &CollisionOptions) -> usize {
         let band = match options.batch_band_cm {
-            band if band > 0.0 => found.iter().take_while(|c| c.height >= found[0].height - band).count(),
+            band if band > 0.0 => found
+                .iter()
+                .take_while(|c| c.height >= found[0].height - band)
+                .count(),
             _ => 0,
         };
-        (options.batch_size.max(1) * self.escalation).max((options.batch_fraction * found.len() as f64).ceil() as usize).max(band)
+        (options.batch_size.max(1) * self.escalation)
+            .max((options.batch_fraction * found.len() as f64).ceil() as usize)
+            .max(band)
     }
+}
+
+/// p̂_b of each vertex's primary (heaviest) reference.
+pub(super) fn primary_bone_points(problem: &Problem) -> Vec<DVec3> {
+    problem
+        .frames
+        .iter()
+        .map(|f| {
+            f.iter()
+                .max_by(|a, b| a.weight.total_cmp(&b.weight))
+                .map(|f| f.bone_point)
+                .unwrap_or(DVec3::ZERO)
+        })
+        .collect()
 }
 
 /// Constrains one collision: its p̂ goes outside, and its highest adjacent triangle joins F
 /// with its other vertices held where they are (or just outside, if they collide too).
-fn constrain(problem: &mut Problem, c: &Collision, found: &[Collision], vertex_triangles: &[Vec<u32>], up: DVec3) {
+fn constrain(
+    problem: &mut Problem,
+    c: &Collision,
+    found: &[Collision],
+    vertex_triangles: &[Vec<u32>],
+    up: DVec3,
+) {
     problem.p_hat[c.vertex] = c.resolved;
     refresh_frames(&mut problem.frames[c.vertex], c.resolved);
-    let Some(t) = highest_adjacent_triangle(c.vertex, vertex_triangles, &problem.triangles, &problem.x, &problem.tight, up) else {
+    let Some(t) = highest_adjacent_triangle(
+        c.vertex,
+        vertex_triangles,
+        &problem.triangles,
+        &problem.x,
+        &problem.tight,
+        up,
+    ) else {
         return;
     };
     let tight_v = problem.tight_vertices();
     for &v in &problem.triangles[t].clone() {
         let v = v as usize;
         if v != c.vertex && !tight_v[v] {
-            let ph = found.iter().find(|o| o.vertex == v).map(|o| o.resolved).unwrap_or(problem.x[v]);
+            let ph = found
+                .iter()
+                .find(|o| o.vertex == v)
+                .map(|o| o.resolved)
+                .unwrap_or(problem.x[v]);
             problem.p_hat[v] = ph;
             refresh_frames(&mut problem.frames[v], ph);
         }
@@ -166,18 +249,23 @@ pub(super) fn resolve_collisions(
     report: &mut LayerProgress<'_>,
 ) -> Result<CollisionOutcome, OptimiseStop> {
     let o = &options.collisions;
+    if o.method == CollisionMethod::Contact {
+        return contacts::resolve(problem, surface, margin, up, options, history, report);
+    }
     let mut out = CollisionOutcome::default();
-    let mut active = ActiveSet { best: usize::MAX, since_best: 0, escalation: 1 };
+    let mut active = ActiveSet::new();
     let edges = crate::mesh::unique_edges(&problem.triangles);
     // Whether the last optimisation ran to its tolerance (see `iterations_per_step`).
     let mut converged = true;
     loop {
-        let bone_points: Vec<DVec3> = problem
-            .frames
-            .iter()
-            .map(|f| f.iter().max_by(|a, b| a.weight.total_cmp(&b.weight)).map(|f| f.bone_point).unwrap_or(DVec3::ZERO))
-            .collect();
-        let found = detect(&problem.x, &bone_points, &edges, surface, margin, up);
+        let found = detect(
+            &problem.x,
+            &primary_bone_points(problem),
+            &edges,
+            surface,
+            margin,
+            up,
+        );
         out.left = found.len();
         let (steps, left) = (out.steps, out.left);
         let energy = problem.energy();
@@ -187,9 +275,16 @@ pub(super) fn resolve_collisions(
         if found.is_empty() && !converged && steps < o.max_steps {
             // The last step's optimisation was cut short: finish it (its iterations numbered on
             // from the step's), then look again.
-            let first = history.iter().rev().take_while(|r| r.collision_step == steps).count();
-            let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
-            out.iterations += optimise(problem, options, usize::MAX, steps, first, history, &mut cb)?.0;
+            let first = history
+                .iter()
+                .rev()
+                .take_while(|r| r.collision_step == steps)
+                .count();
+            let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| {
+                report(Phase::Collisions, it, steps, x, e, left)
+            };
+            out.iterations +=
+                optimise(problem, options, usize::MAX, steps, first, history, &mut cb)?.0;
             converged = true;
             continue;
         }
@@ -203,7 +298,9 @@ pub(super) fn resolve_collisions(
         problem.invalidate();
         out.steps += 1;
         let steps = out.steps;
-        let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
+        let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| {
+            report(Phase::Collisions, it, steps, x, e, left)
+        };
         let cap = match o.iterations_per_step {
             0 => usize::MAX,
             c => c,
