@@ -190,7 +190,9 @@ describe('the app: parameters, views, comparison, patterns', () => {
     await page.check('[data-testid="view-heat"]');
     await page.waitForTimeout(100);
     expect(await page.locator('[data-testid="legend"]').textContent()).toContain('30°');
-    expect(await share(page, [0x3f, 0x6f, 0xb5], 90, 0.5)).toBeLessThan(fabric * 0.5);
+    // The scale's 0° end is a blue within the fabric colour's tolerance, so a garment that keeps
+    // its design well (most triangles near 0°) keeps part of that share.
+    expect(await share(page, [0x3f, 0x6f, 0xb5], 90, 0.5)).toBeLessThan(fabric * 0.8);
     await screenshot(page, 'view-heat');
     await page.uncheck('[data-testid="view-heat"]');
     await page.waitForTimeout(100);
