@@ -148,23 +148,16 @@ pub fn smooth_tight_targets(
     if !(radius > 0.0) || edges.is_empty() || source.len() != n {
         return Vec::new();
     }
-    let mean_edge = edges.iter().map(|(e, _)| source[e[0] as usize].distance(source[e[1] as usize])).sum::<f64>() / edges.len() as f64;
-    if !(mean_edge > 0.0) {
+    let Some(mean_edge) = mean_edge_length(source, edges) else {
         return Vec::new();
-    }
+    };
     let iterations = ((radius / mean_edge).powi(2).round() as usize).clamp(1, 400);
     let moving: Vec<bool> = (0..n).map(|v| tight_vertex[v] && !fixed[v]).collect();
     let mut d: Vec<DVec3> = p_hat.iter().zip(source).map(|(p, s)| *p - *s).collect();
     for _ in 0..iterations {
         let mut sum = d.clone();
         let mut count = vec![1.0f64; n];
-        for (e, _) in edges {
-            let (a, b) = (e[0] as usize, e[1] as usize);
-            sum[a] += d[b];
-            sum[b] += d[a];
-            count[a] += 1.0;
-            count[b] += 1.0;
-        }
+        add_neighbours(edges, &d, &mut sum, &mut count);
         for v in 0..n {
             if moving[v] {
                 d[v] = sum[v] / count[v];
@@ -205,32 +198,15 @@ pub fn smooth_loose_targets(
     max_radius: f64,
 ) -> Vec<usize> {
     let n = p_hat.len();
-    if !(factor > 0.0 && max_radius > 0.0)
-        || edges.is_empty()
-        || source.len() != n
-        || distances.len() != n
-    {
+    if !(factor > 0.0 && max_radius > 0.0) || edges.is_empty() || source.len() != n || distances.len() != n {
         return Vec::new();
     }
-    let mean_edge = edges
-        .iter()
-        .map(|(e, _)| source[e[0] as usize].distance(source[e[1] as usize]))
-        .sum::<f64>()
-        / edges.len() as f64;
-    if !(mean_edge > 0.0) {
+    let Some(mean_edge) = mean_edge_length(source, edges) else {
         return Vec::new();
-    }
+    };
     let iterations = ((max_radius / mean_edge).powi(2).round() as usize).clamp(1, 400);
     // Diffusion over k steps of rate λ spreads over about edge·√(kλ): λ = (r / R)².
-    let rate: Vec<f64> = (0..n)
-        .map(|v| {
-            if tight_vertex[v] {
-                0.0
-            } else {
-                ((factor * distances[v]).min(max_radius) / max_radius).powi(2)
-            }
-        })
-        .collect();
+    let rate: Vec<f64> = (0..n).map(|v| if tight_vertex[v] { 0.0 } else { ((factor * distances[v]).min(max_radius) / max_radius).powi(2) }).collect();
     let moved: Vec<usize> = (0..n).filter(|&v| rate[v] > 0.0).collect();
     let mut d: Vec<DVec3> = p_hat.iter().zip(source).map(|(p, s)| *p - *s).collect();
     let mut held: Vec<Option<DVec3>> = vec![None; n];
@@ -240,10 +216,7 @@ pub fn smooth_loose_targets(
             let before = ring.clone();
             for (i, &v) in lp.iter().enumerate() {
                 let r = rate[v as usize];
-                let (prev, next) = (
-                    before[(i + lp.len() - 1) % lp.len()],
-                    before[(i + 1) % lp.len()],
-                );
+                let (prev, next) = (before[(i + lp.len() - 1) % lp.len()], before[(i + 1) % lp.len()]);
                 ring[i] = before[i] * (1.0 - r) + (prev + next) * (0.5 * r);
             }
         }
@@ -256,13 +229,7 @@ pub fn smooth_loose_targets(
     for _ in 0..iterations {
         sum.iter_mut().for_each(|s| *s = DVec3::ZERO);
         count.iter_mut().for_each(|c| *c = 0.0);
-        for (e, _) in edges {
-            let (a, b) = (e[0] as usize, e[1] as usize);
-            sum[a] += d[b];
-            sum[b] += d[a];
-            count[a] += 1.0;
-            count[b] += 1.0;
-        }
+        add_neighbours(edges, &d, &mut sum, &mut count);
         for v in 0..n {
             if rate[v] > 0.0 && count[v] > 0.0 {
                 d[v] = d[v] * (1.0 - rate[v]) + sum[v] * (rate[v] / count[v]);
@@ -277,6 +244,23 @@ pub fn smooth_loose_targets(
         p_hat[v] = source[v] + d[v];
     }
     moved
+}
+
+/// The mean edge length of `source` over `edges`, when positive.
+fn mean_edge_length(source: &[DVec3], edges: &[([u32; 2], u32)]) -> Option<f64> {
+    let mean = edges.iter().map(|(e, _)| source[e[0] as usize].distance(source[e[1] as usize])).sum::<f64>() / edges.len() as f64;
+    (mean > 0.0).then_some(mean)
+}
+
+/// Adds each vertex's neighbours' `d` to `sum` and their number to `count`.
+fn add_neighbours(edges: &[([u32; 2], u32)], d: &[DVec3], sum: &mut [DVec3], count: &mut [f64]) {
+    for (e, _) in edges {
+        let (a, b) = (e[0] as usize, e[1] as usize);
+        sum[a] += d[b];
+        sum[b] += d[a];
+        count[a] += 1.0;
+        count[b] += 1.0;
+    }
 }
 
 /// The connected pieces of the tight set: triangles flagged in `tight` joined through shared

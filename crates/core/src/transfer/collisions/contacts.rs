@@ -22,125 +22,49 @@
 //! - released: a contact whose vertex lies more than ε/2 beyond its plane pulls it inward
 //!   (the multiplier has the wrong sign) and goes.
 //!
-//! Each step runs `iterations_per_step` local/global iterations before detecting again; once
+//! The loop is the active set's (`super::resolve_collisions`, with [`super::detect_by_winding`]):
+//! each step runs `iterations_per_step` local/global iterations before detecting again; once
 //! nothing collides the optimisation runs on to the tolerance and detection looks again, so
 //! the procedure ends with no collision detected (or reports the ones left). Matrix changes
 //! between steps touch only the contact vertices' diagonal blocks and are absorbed by the
 //! factorisation's low-rank update (`crate::linalg::low_rank`).
 
-use glam::DVec3;
 
-use super::super::problem::{optimise, refresh_frames, Contact, OptimiseStop, Problem};
-use super::super::{EnergyRecord, Phase, TransferOptions};
-use super::{
-    detect_by_winding, primary_bone_points, ActiveSet, CollisionOutcome, CollisionSurface,
-    LayerProgress,
-};
+use super::super::problem::{refresh_frames, Contact, Problem};
+use super::Collision;
 
 /// Largest weight of a contact, as a multiple of α strong.
 const MAX_WEIGHT_FACTOR: f64 = 64.0;
 
-/// The contact loop on an optimised `problem` (see the module header).
-pub(super) fn resolve(
-    problem: &mut Problem,
-    surface: &CollisionSurface<'_>,
-    margin: f64,
-    up: DVec3,
-    options: &TransferOptions,
-    history: &mut Vec<EnergyRecord>,
-    report: &mut LayerProgress<'_>,
-) -> Result<CollisionOutcome, OptimiseStop> {
-    let o = &options.collisions;
+/// One step of the contact set for `found` (highest first; the first `batch` may get a new
+/// contact): releases the contacts that pull inward, updates those still colliding, adds new
+/// ones, lifts their p̂. Returns the contacts added and whether any contact changed.
+pub(super) fn apply(problem: &mut Problem, found: &[Collision], batch: usize, margin: f64) -> (usize, bool) {
     let base_weight = problem.weights.alpha_strong.max(1.0);
-    let mut out = CollisionOutcome::default();
-    let mut active = ActiveSet::new();
-    let edges = crate::mesh::unique_edges(&problem.triangles);
-    let cap = match o.iterations_per_step {
-        0 => usize::MAX,
-        c => c,
-    };
-    let mut converged = true;
-    loop {
-        let found = detect_by_winding(
-            &problem.x,
-            &primary_bone_points(problem),
-            &edges,
-            surface,
-            margin,
-            up,
-        );
-        out.left = found.len();
-        let (steps, left) = (out.steps, out.left);
-        let energy = problem.energy();
-        if report(Phase::Collisions, 0, steps, &problem.x, energy, left).is_break() {
-            return Err(OptimiseStop::Cancelled);
-        }
-        if found.is_empty() && !converged && steps < o.max_steps {
-            let first = history
-                .iter()
-                .rev()
-                .take_while(|r| r.collision_step == steps)
-                .count();
-            let mut cb =
-                |it: usize, e, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
-            out.iterations +=
-                optimise(problem, options, usize::MAX, steps, first, history, &mut cb)?.0;
-            converged = true;
-            continue;
-        }
-        if found.is_empty() || steps >= o.max_steps || !active.keep_going(found.len(), o) {
-            break;
-        }
-        let mut changed = release(problem, margin);
-        let batch = active.batch(&found, o);
-        for (rank, c) in found.iter().enumerate() {
-            let x = problem.x[c.vertex];
-            let push = c.resolved - x;
-            let normal = push.try_normalize().unwrap_or(DVec3::ZERO);
-            if normal == DVec3::ZERO {
-                continue;
+    let mut changed = release(problem, margin);
+    let mut added = 0;
+    for (rank, c) in found.iter().enumerate() {
+        let x = problem.x[c.vertex];
+        let Some(normal) = (c.resolved - x).try_normalize() else { continue };
+        match problem.contacts[c.vertex] {
+            Some(old) => {
+                let weight = if old.clearance(x) < -margin { (old.weight * 2.0).min(MAX_WEIGHT_FACTOR * base_weight) } else { old.weight };
+                problem.contacts[c.vertex] = Some(Contact { point: c.resolved, normal, weight });
+                changed = true;
             }
-            match problem.contacts[c.vertex] {
-                Some(old) => {
-                    let weight = if old.clearance(x) < -margin {
-                        (old.weight * 2.0).min(MAX_WEIGHT_FACTOR * base_weight)
-                    } else {
-                        old.weight
-                    };
-                    problem.contacts[c.vertex] = Some(Contact {
-                        point: c.resolved,
-                        normal,
-                        weight,
-                    });
-                    changed = true;
-                }
-                None if rank < batch => {
-                    problem.contacts[c.vertex] = Some(Contact {
-                        point: c.resolved,
-                        normal,
-                        weight: base_weight,
-                    });
-                    problem.contacted[c.vertex] = true;
-                    out.resolved += 1;
-                    changed = true;
-                }
-                None => {}
+            None if rank < batch => {
+                problem.contacts[c.vertex] = Some(Contact { point: c.resolved, normal, weight: base_weight });
+                problem.contacted[c.vertex] = true;
+                added += 1;
+                changed = true;
             }
-            if let Some(contact) = problem.contacts[c.vertex] {
-                lift_target(problem, c.vertex, contact);
-            }
+            None => {}
         }
-        if changed {
-            problem.invalidate();
+        if let Some(contact) = problem.contacts[c.vertex] {
+            lift_target(problem, c.vertex, contact);
         }
-        out.steps += 1;
-        let steps = out.steps;
-        let mut cb = |it: usize, e, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
-        let (done, finished) = optimise(problem, options, cap, steps, 0, history, &mut cb)?;
-        out.iterations += done;
-        converged = finished;
     }
-    Ok(out)
+    (added, changed)
 }
 
 /// Moves v's p̂ out onto the outer side of its contact plane along the normal (when it is

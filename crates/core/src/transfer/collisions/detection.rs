@@ -50,12 +50,7 @@ pub fn test_vertex(
     margin: f64,
     hits: &mut Vec<SegmentHit>,
 ) -> Option<DVec3> {
-    let offset = x - bone_point;
-    let d = offset.length();
-    let dir = offset.try_normalize()?;
-    // Far enough beyond p̃ to find the exit of a deep penetration.
-    let reach = 2.0 * d + 20.0 * margin + 10.0;
-    surface.bvh.segment_hits_into(bone_point, bone_point + dir * reach, 1e-10, hits);
+    let (d, dir, reach) = bone_ray(x, bone_point, surface.bvh, margin, hits)?;
     let at = |h: &SegmentHit| h.s * reach;
     let is_body = |h: &SegmentHit| (h.triangle as usize) < surface.body_triangles;
     let mut body = hits.iter().filter(|h| is_body(h));
@@ -63,13 +58,12 @@ pub fn test_vertex(
     let w0 = match body.next() {
         Some(first) if first.exiting => 1,
         Some(_) => 0,
-        None => return layer_only(hits, d, margin, reach, dir, bone_point, surface),
+        None => return in_front_of_layer(hits, d, dir, reach, bone_point, margin, surface.body_triangles),
     };
     let mut w = w0;
     let mut w_at_point = w0;
     let mut exited_before = false;
     let mut exit_beyond: Option<f64> = None;
-    let mut reentry_beyond: Option<f64> = None;
     for h in hits.iter().filter(|h| is_body(h)) {
         let hh = at(h);
         w += if h.exiting { -1 } else { 1 };
@@ -80,17 +74,8 @@ pub fn test_vertex(
         if hh > d - margin && w <= 0 && exit_beyond.is_none() {
             exit_beyond = Some(hh);
         }
-        if hh > d && !h.exiting && reentry_beyond.is_none() {
-            reentry_beyond = Some(hh);
-        }
     }
-    let lobe_end = reentry_beyond.unwrap_or(f64::INFINITY);
-    let layer_h = hits
-        .iter()
-        .filter(|h| !is_body(h))
-        .map(at)
-        .filter(|&hh| hh < lobe_end)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let layer_h = layer_height(hits, d, reach, surface.body_triangles);
     let body_collides = w_at_point > 0;
     let layer_collides = layer_h > d - margin;
     if !body_collides && !layer_collides {
@@ -114,20 +99,33 @@ pub fn test_vertex(
     Some(bone_point + dir * (skin + 2.0 * margin))
 }
 
-fn layer_only(
-    hits: &[SegmentHit],
-    d: f64,
-    margin: f64,
-    reach: f64,
-    dir: DVec3,
-    bone_point: DVec3,
-    surface: &CollisionSurface<'_>,
-) -> Option<DVec3> {
-    let layer_h = hits
-        .iter()
-        .filter(|h| (h.triangle as usize) >= surface.body_triangles)
-        .map(|h| h.s * reach)
-        .fold(f64::NEG_INFINITY, f64::max);
+/// The bone ray of a vertex: from p̂_b through p̃ and far enough beyond to find the exit of a
+/// deep penetration; its hits in `hits`, and D = |p̃ − p̂_b|, its direction and its length.
+fn bone_ray(x: DVec3, bone_point: DVec3, bvh: &Bvh, margin: f64, hits: &mut Vec<SegmentHit>) -> Option<(f64, DVec3, f64)> {
+    let offset = x - bone_point;
+    let d = offset.length();
+    let dir = offset.try_normalize()?;
+    let reach = ray_reach(d, margin);
+    bvh.segment_hits_into(bone_point, bone_point + dir * reach, 1e-10, hits);
+    Some((d, dir, reach))
+}
+
+/// How far a ray looks beyond a point D from its start.
+fn ray_reach(d: f64, margin: f64) -> f64 {
+    2.0 * d + 20.0 * margin + 10.0
+}
+
+/// The farthest inner-layer crossing of a bone ray before the ray re-enters the body beyond
+/// p̃ (its lobe), as a distance along the ray; −∞ when there is none.
+fn layer_height(hits: &[SegmentHit], d: f64, reach: f64, body_triangles: usize) -> f64 {
+    let is_body = |h: &SegmentHit| (h.triangle as usize) < body_triangles;
+    let lobe_end = hits.iter().filter(|h| is_body(h) && !h.exiting && h.s * reach > d).map(|h| h.s * reach).next().unwrap_or(f64::INFINITY);
+    hits.iter().filter(|h| !is_body(h)).map(|h| h.s * reach).filter(|&hh| hh < lobe_end).fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The resolved target 2ε in front of the inner layer the bone ray crosses beyond p̃ − ε.
+fn in_front_of_layer(hits: &[SegmentHit], d: f64, dir: DVec3, reach: f64, bone_point: DVec3, margin: f64, body_triangles: usize) -> Option<DVec3> {
+    let layer_h = layer_height(hits, d, reach, body_triangles);
     (layer_h > d - margin).then(|| bone_point + dir * (layer_h + 2.0 * margin))
 }
 
@@ -240,33 +238,20 @@ fn outside(body: &Bvh, sign: f64, q: DVec3) -> bool {
 }
 
 /// The body part of [`detect_by_winding`] for one vertex.
-fn body_collision(
-    p: DVec3,
-    bone: DVec3,
-    body: &Bvh,
-    sign: f64,
-    margin: f64,
-    hits: &mut Vec<SegmentHit>,
-) -> Option<DVec3> {
+fn body_collision(p: DVec3, bone: DVec3, body: &Bvh, sign: f64, margin: f64, hits: &mut Vec<SegmentHit>) -> Option<DVec3> {
     if outside(body, sign, p) {
         let cp = body.closest_point_within(p, margin)?;
-        let [a, b, c] = body.corners(cp.triangle as usize);
-        let normal = (b - a).cross(c - a).normalize_or_zero() * sign;
-        let away = (p - cp.point).try_normalize().unwrap_or(normal);
+        let away = (p - cp.point).try_normalize().unwrap_or_else(|| outward_normal(body, cp.triangle, sign));
         return Some(cp.point + away * (2.0 * margin));
     }
     let mut along_ray = None;
     if let Some(dir) = (p - bone).try_normalize() {
-        let reach = 2.0 * p.distance(bone) + 20.0 * margin + 10.0;
+        let reach = ray_reach(p.distance(bone), margin);
         body.segment_hits_into(p, p + dir * reach, 1e-10, hits);
-        along_ray = hits
-            .iter()
-            .map(|h| p + dir * (h.s * reach + 2.0 * margin))
-            .find(|&q| outside(body, sign, q));
+        along_ray = hits.iter().map(|h| p + dir * (h.s * reach + 2.0 * margin)).find(|&q| outside(body, sign, q));
     }
     let closest = body.closest_point(p).and_then(|cp| {
-        let [a, b, c] = body.corners(cp.triangle as usize);
-        let q = cp.point + (b - a).cross(c - a).normalize_or_zero() * (sign * 2.0 * margin);
+        let q = cp.point + outward_normal(body, cp.triangle, sign) * (2.0 * margin);
         outside(body, sign, q).then_some(q)
     });
     match (along_ray, closest) {
@@ -276,35 +261,16 @@ fn body_collision(
     }
 }
 
+/// The unit normal of a body triangle, outward (`sign` = the body's winding sign).
+fn outward_normal(body: &Bvh, triangle: u32, sign: f64) -> DVec3 {
+    let [a, b, c] = body.corners(triangle as usize);
+    (b - a).cross(c - a).normalize_or_zero() * sign
+}
+
 /// An inner-layer crossing of the bone ray beyond p̃ − ε, before the ray re-enters the body.
-fn layer_collision(
-    p: DVec3,
-    bone: DVec3,
-    surface: &CollisionSurface<'_>,
-    margin: f64,
-    hits: &mut Vec<SegmentHit>,
-) -> Option<DVec3> {
-    let offset = p - bone;
-    let d = offset.length();
-    let dir = offset.try_normalize()?;
-    let reach = 2.0 * d + 20.0 * margin + 10.0;
-    surface
-        .bvh
-        .segment_hits_into(bone, bone + dir * reach, 1e-10, hits);
-    let is_body = |h: &SegmentHit| (h.triangle as usize) < surface.body_triangles;
-    let lobe_end = hits
-        .iter()
-        .filter(|h| is_body(h) && !h.exiting && h.s * reach > d)
-        .map(|h| h.s * reach)
-        .next()
-        .unwrap_or(f64::INFINITY);
-    let layer_h = hits
-        .iter()
-        .filter(|h| !is_body(h))
-        .map(|h| h.s * reach)
-        .filter(|&hh| hh < lobe_end)
-        .fold(f64::NEG_INFINITY, f64::max);
-    (layer_h > d - margin).then(|| bone + dir * (layer_h + 2.0 * margin))
+fn layer_collision(p: DVec3, bone: DVec3, surface: &CollisionSurface<'_>, margin: f64, hits: &mut Vec<SegmentHit>) -> Option<DVec3> {
+    let (d, dir, reach) = bone_ray(p, bone, surface.bvh, margin, hits)?;
+    in_front_of_layer(hits, d, dir, reach, bone, margin, surface.body_triangles)
 }
 
 /// Edges crossing the body (beyond the paper): for each, the body's closest surface point c to
@@ -320,8 +286,7 @@ fn crossing_edges(x: &[DVec3], edges: &[[u32; 2]], body: &Bvh, sign: f64, margin
         let (Some(first), Some(last)) = (hits.first(), hits.last()) else { continue };
         let m = pa + (pb - pa) * (0.5 * (first.s + last.s));
         let Some(cp) = body.closest_point(m) else { continue };
-        let [t0, t1, t2] = body.corners(cp.triangle as usize);
-        let n = (t1 - t0).cross(t2 - t0).normalize_or_zero() * sign;
+        let n = outward_normal(body, cp.triangle, sign);
         let shift = n * ((cp.point - m).dot(n).max(0.0) + 2.0 * margin);
         for v in [a as usize, b as usize] {
             if push[v].is_none_or(|p| p.length_squared() < shift.length_squared()) {
@@ -358,9 +323,7 @@ fn inside_backstop(p: DVec3, body: &Bvh, sign: f64, margin: f64) -> Option<DVec3
 /// The closest body point to `p`, pushed 2ε out along its triangle's outward normal.
 fn inside_backstop_at(p: DVec3, body: &Bvh, sign: f64, margin: f64) -> Option<DVec3> {
     let cp = body.closest_point(p)?;
-    let [a, b, c] = body.corners(cp.triangle as usize);
-    let n = (b - a).cross(c - a).normalize_or_zero() * sign;
-    Some(cp.point + n * (2.0 * margin))
+    Some(cp.point + outward_normal(body, cp.triangle, sign) * (2.0 * margin))
 }
 
 /// The highest triangle adjacent to `vertex` (by centroid height), preferring one not yet in F.

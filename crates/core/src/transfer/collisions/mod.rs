@@ -1,7 +1,11 @@
-//! Collision handling (paper §5.3): the top-to-bottom active set of equality constraints, over
-//! the detection of [`detection`].
+//! Collision handling (paper §5.3): the top-to-bottom active set, over the detection of
+//! [`detection`]. One loop serves both methods: detect, constrain a batch highest first,
+//! optimise, until nothing collides. `CollisionMethod::Contact` (the default) detects by winding
+//! number and constrains by contact planes ([`contacts`],
+//! docs/decisions/0022-contacts-winding-detection-and-loose-target-smoothing.md); the paper's
+//! `CollisionMethod::Pin` (the `paper` preset) is described next.
 //!
-//! After each optimisation the `batch_size` (2, for the symmetric pair) highest colliding
+//! Pinning: after each optimisation the `batch_size` (2, for the symmetric pair) highest colliding
 //! vertices get their resolved p̂, and the highest triangle adjacent to each joins F (fit and
 //! strong relative location); its other vertices are held where the optimisation put them (or
 //! just outside the skin if they collide too), not pulled back to their proportional scaling
@@ -13,7 +17,8 @@
 //! up on a stall the batch is multiplied by 4 (`escalate_on_stall`, while smaller than the
 //! collision front).
 //!
-//! Speed options: `iterations_per_step` runs only that many iterations after each step (once
+//! Step options (the contact method's defaults are 3 cm and 2; the paper's 0 and 0):
+//! `iterations_per_step` runs only that many iterations after each step (once
 //! nothing collides the optimisation runs on to the tolerance and detection looks again);
 //! `batch_band_cm` takes every colliding vertex within that height below the highest one per
 //! step (still top to bottom); `batch_fraction` takes a share of all colliding vertices
@@ -31,9 +36,7 @@ use std::ops::ControlFlow;
 
 use glam::DVec3;
 
-pub use detection::{
-    detect, detect_by_winding, highest_adjacent_triangle, test_vertex, Collision, CollisionSurface,
-};
+pub use detection::{detect, detect_by_winding, highest_adjacent_triangle, test_vertex, Collision, CollisionSurface};
 
 use super::problem::{optimise, refresh_frames, EnergyTerms, OptimiseStop, Problem};
 use super::{EnergyRecord, Phase, TransferOptions};
@@ -78,31 +81,14 @@ pub struct CollisionOptions {
 
 impl Default for CollisionOptions {
     fn default() -> Self {
-        Self {
-            enabled: true,
-            method: CollisionMethod::Contact,
-            batch_size: 2,
-            batch_fraction: 0.0,
-            batch_band_cm: 3.0,
-            margin_cm: 0.3,
-            auto_margin: true,
-            max_steps: 1000,
-            stall_steps: 40,
-            escalate_on_stall: true,
-            iterations_per_step: 2,
-        }
+        Self { enabled: true, method: CollisionMethod::Contact, batch_size: 2, batch_fraction: 0.0, batch_band_cm: 3.0, margin_cm: 0.3, auto_margin: true, max_steps: 1000, stall_steps: 40, escalate_on_stall: true, iterations_per_step: 2 }
     }
 }
 
 impl CollisionOptions {
     /// The paper's procedure (§5.3): two at a time, pinned, each step to convergence.
     pub fn paper() -> CollisionOptions {
-        CollisionOptions {
-            method: CollisionMethod::Pin,
-            batch_band_cm: 0.0,
-            iterations_per_step: 0,
-            ..CollisionOptions::default()
-        }
+        CollisionOptions { method: CollisionMethod::Pin, batch_band_cm: 0.0, iterations_per_step: 0, ..CollisionOptions::default() }
     }
 
     /// ε for a garment whose vertices are `distances` (cm) from the source body.
@@ -117,8 +103,7 @@ impl CollisionOptions {
 
 /// A layer's progress: phase, iteration, collision step, positions (internal units), energy
 /// and the collisions left.
-pub(super) type LayerProgress<'a> =
-    dyn FnMut(Phase, usize, usize, &[DVec3], EnergyTerms, usize) -> ControlFlow<()> + 'a;
+pub(super) type LayerProgress<'a> = dyn FnMut(Phase, usize, usize, &[DVec3], EnergyTerms, usize) -> ControlFlow<()> + 'a;
 
 /// What the active set did.
 #[derive(Clone, Copy, Debug, Default)]
@@ -131,23 +116,19 @@ pub(super) struct CollisionOutcome {
 }
 
 /// Where the active set is now: its constraint batch and the stall check.
-pub(super) struct ActiveSet {
+struct ActiveSet {
     best: usize,
     since_best: usize,
     escalation: usize,
 }
 
 impl ActiveSet {
-    /// Whether to go on with `found` collisions, escalating the batch on a stall.
-    pub(super) fn new() -> ActiveSet {
-        ActiveSet {
-            best: usize::MAX,
-            since_best: 0,
-            escalation: 1,
-        }
+    fn new() -> ActiveSet {
+        ActiveSet { best: usize::MAX, since_best: 0, escalation: 1 }
     }
 
-    pub(super) fn keep_going(&mut self, found: usize, options: &CollisionOptions) -> bool {
+    /// Whether to go on with `found` collisions, escalating the batch on a stall.
+    fn keep_going(&mut self, found: usize, options: &CollisionOptions) -> bool {
         if found < self.best {
             self.best = found;
             self.since_best = 0;
@@ -170,64 +151,28 @@ impl ActiveSet {
     }
 
     /// How many of `found` (highest first) to constrain in this step.
-    pub(super) fn batch(&self, found: &[Collision], options: &CollisionOptions) -> usize {
+    fn batch(&self, found: &[Collision], options: &CollisionOptions) -> usize {
         let band = match options.batch_band_cm {
-            band if band > 0.0 => found
-                .iter()
-                .take_while(|c| c.height >= found[0].height - band)
-                .count(),
+            band if band > 0.0 => found.iter().take_while(|c| c.height >= found[0].height - band).count(),
             _ => 0,
         };
-        (options.batch_size.max(1) * self.escalation)
-            .max((options.batch_fraction * found.len() as f64).ceil() as usize)
-            .max(band)
+        (options.batch_size.max(1) * self.escalation).max((options.batch_fraction * found.len() as f64).ceil() as usize).max(band)
     }
-}
-
-/// p̂_b of each vertex's primary (heaviest) reference.
-pub(super) fn primary_bone_points(problem: &Problem) -> Vec<DVec3> {
-    problem
-        .frames
-        .iter()
-        .map(|f| {
-            f.iter()
-                .max_by(|a, b| a.weight.total_cmp(&b.weight))
-                .map(|f| f.bone_point)
-                .unwrap_or(DVec3::ZERO)
-        })
-        .collect()
 }
 
 /// Constrains one collision: its p̂ goes outside, and its highest adjacent triangle joins F
 /// with its other vertices held where they are (or just outside, if they collide too).
-fn constrain(
-    problem: &mut Problem,
-    c: &Collision,
-    found: &[Collision],
-    vertex_triangles: &[Vec<u32>],
-    up: DVec3,
-) {
+fn constrain(problem: &mut Problem, c: &Collision, found: &[Collision], vertex_triangles: &[Vec<u32>], up: DVec3) {
     problem.p_hat[c.vertex] = c.resolved;
     refresh_frames(&mut problem.frames[c.vertex], c.resolved);
-    let Some(t) = highest_adjacent_triangle(
-        c.vertex,
-        vertex_triangles,
-        &problem.triangles,
-        &problem.x,
-        &problem.tight,
-        up,
-    ) else {
+    let Some(t) = highest_adjacent_triangle(c.vertex, vertex_triangles, &problem.triangles, &problem.x, &problem.tight, up) else {
         return;
     };
     let tight_v = problem.tight_vertices();
     for &v in &problem.triangles[t].clone() {
         let v = v as usize;
         if v != c.vertex && !tight_v[v] {
-            let ph = found
-                .iter()
-                .find(|o| o.vertex == v)
-                .map(|o| o.resolved)
-                .unwrap_or(problem.x[v]);
+            let ph = found.iter().find(|o| o.vertex == v).map(|o| o.resolved).unwrap_or(problem.x[v]);
             problem.p_hat[v] = ph;
             refresh_frames(&mut problem.frames[v], ph);
         }
@@ -249,23 +194,25 @@ pub(super) fn resolve_collisions(
     report: &mut LayerProgress<'_>,
 ) -> Result<CollisionOutcome, OptimiseStop> {
     let o = &options.collisions;
-    if o.method == CollisionMethod::Contact {
-        return contacts::resolve(problem, surface, margin, up, options, history, report);
-    }
     let mut out = CollisionOutcome::default();
     let mut active = ActiveSet::new();
     let edges = crate::mesh::unique_edges(&problem.triangles);
+    let cap = match o.iterations_per_step {
+        0 => usize::MAX,
+        c => c,
+    };
     // Whether the last optimisation ran to its tolerance (see `iterations_per_step`).
     let mut converged = true;
     loop {
-        let found = detect(
-            &problem.x,
-            &primary_bone_points(problem),
-            &edges,
-            surface,
-            margin,
-            up,
-        );
+        let bone_points: Vec<DVec3> = problem
+            .frames
+            .iter()
+            .map(|f| f.iter().max_by(|a, b| a.weight.total_cmp(&b.weight)).map(|f| f.bone_point).unwrap_or(DVec3::ZERO))
+            .collect();
+        let found = match o.method {
+            CollisionMethod::Pin => detect(&problem.x, &bone_points, &edges, surface, margin, up),
+            CollisionMethod::Contact => detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up),
+        };
         out.left = found.len();
         let (steps, left) = (out.steps, out.left);
         let energy = problem.energy();
@@ -275,36 +222,35 @@ pub(super) fn resolve_collisions(
         if found.is_empty() && !converged && steps < o.max_steps {
             // The last step's optimisation was cut short: finish it (its iterations numbered on
             // from the step's), then look again.
-            let first = history
-                .iter()
-                .rev()
-                .take_while(|r| r.collision_step == steps)
-                .count();
-            let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| {
-                report(Phase::Collisions, it, steps, x, e, left)
-            };
-            out.iterations +=
-                optimise(problem, options, usize::MAX, steps, first, history, &mut cb)?.0;
+            let first = history.iter().rev().take_while(|r| r.collision_step == steps).count();
+            let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
+            out.iterations += optimise(problem, options, usize::MAX, steps, first, history, &mut cb)?.0;
             converged = true;
             continue;
         }
         if found.is_empty() || steps >= o.max_steps || !active.keep_going(found.len(), o) {
             break;
         }
-        for c in found.iter().take(active.batch(&found, o)) {
-            constrain(problem, c, &found, vertex_triangles, up);
-            out.resolved += 1;
+        let batch = active.batch(&found, o);
+        match o.method {
+            CollisionMethod::Pin => {
+                for c in found.iter().take(batch) {
+                    constrain(problem, c, &found, vertex_triangles, up);
+                    out.resolved += 1;
+                }
+                problem.invalidate();
+            }
+            CollisionMethod::Contact => {
+                let (added, changed) = contacts::apply(problem, &found, batch, margin);
+                out.resolved += added;
+                if changed {
+                    problem.invalidate();
+                }
+            }
         }
-        problem.invalidate();
         out.steps += 1;
         let steps = out.steps;
-        let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| {
-            report(Phase::Collisions, it, steps, x, e, left)
-        };
-        let cap = match o.iterations_per_step {
-            0 => usize::MAX,
-            c => c,
-        };
+        let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
         let (done, finished) = optimise(problem, options, cap, steps, 0, history, &mut cb)?;
         out.iterations += done;
         converged = finished;
