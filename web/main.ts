@@ -117,7 +117,7 @@ function renderSource(): void {
   viewer.showCharacter('source', body ? view(body) : null, garments.map(view));
   $('source-name').textContent = `${source.name}${sourceGarments.length ? ` + ${sourceGarments.map((g) => g.name).join(', ')}` : ''}`;
   const table = $<HTMLTableElement>('source-meshes');
-  const rows = [...(body ? [[body.name, 'body', body.triangles] as const] : []), ...garments.map((g, i) => [g.name, `garment ${i + 1}`, g.triangles] as const)];
+  const rows = [...(body ? [[body.name, 'body', body.triangles] as const] : []), ...garments.map((g, i) => [g.name, `garment ${i + 1}${g.parts ? `, sewn from ${g.parts.length} objects` : ''}`, g.triangles] as const)];
   table.tBodies[0].replaceChildren(
     ...rows.map(([name, role, triangles]) => {
       const row = document.createElement('tr');

@@ -61,7 +61,11 @@ export type JobTimings = {
  */
 total: number | null, transfer: number, patterns: number | null, };
 
-export type GarmentReport = { name: string, triangles: number, vertices: number, iterations: number, collision_steps: number, collisions_resolved: number, collisions_left: number, factorisations: number, low_rank_updates: number, tight_threshold_mm: number, tight_triangles: number, 
+export type GarmentReport = { name: string, 
+/**
+ * The glTF objects the garment was sewn from, when more than one.
+ */
+parts?: Array<string>, triangles: number, vertices: number, iterations: number, collision_steps: number, collisions_resolved: number, collisions_left: number, factorisations: number, low_rank_updates: number, tight_threshold_mm: number, tight_triangles: number, 
 /**
  * (collision step, iteration, energy) of every iteration.
  */

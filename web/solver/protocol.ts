@@ -21,6 +21,8 @@ export interface MeshInfo {
   max: [number, number, number];
   positions: Float32Array;
   indices: Uint32Array;
+  /** The glTF objects a sewn garment was joined from (objects whose edges meet). */
+  parts?: string[];
 }
 
 export interface Inspection {

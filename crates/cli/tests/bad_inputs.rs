@@ -185,7 +185,7 @@ fn characters_with_a_parent_cycle_or_unknown_skin_joints_are_bad_input() {
     let mut unknown = read("tiny/dressed.glb");
     unknown.character.skin_weights.as_mut().unwrap()[5][0] = (99, 1.0);
     for (what, source) in [("a parent cycle", cyclic), ("skin joint 99", unknown)] {
-        let garments = regrade_job::garments_of(&source);
+        let garments = regrade_job::garments_of(&source, &mut Vec::new());
         let error = regrade_job::run_job_on_characters(source, garments, read("tiny/target.glb"), &JobOptions::default(), &mut |_| ControlFlow::Continue(()))
             .err()
             .unwrap_or_else(|| panic!("{what} passed"));

@@ -119,7 +119,7 @@ mod tests {
     }
 
     fn skinned(name: &str, mesh: TriMesh) -> GltfMesh {
-        GltfMesh { name: name.into(), mesh, uv: None, skin: Some(0), influences: None, material: None, material_color: None, extras: None }
+        GltfMesh { name: name.into(), mesh, uv: None, skin: Some(0), influences: None, material: None, material_color: None, extras: None, parts: Vec::new() }
     }
 
     /// Of two skinned meshes the body is the one around the joints, even when the other (hair

@@ -62,6 +62,8 @@ pub struct GltfMesh {
     pub material_color: Option<[f32; 4]>,
     /// The mesh's `extras`, else its node's.
     pub extras: Option<serde_json::Value>,
+    /// The glTF objects this mesh was sewn from ([`crate::sewing`]); empty for one object.
+    pub parts: Vec<crate::sewing::MeshPart>,
 }
 
 /// The meshes and skins of a glTF scene.
@@ -481,6 +483,7 @@ fn read_mesh(
         material: first.as_ref().and_then(|p| p.material().name().map(str::to_owned)),
         material_color: first.as_ref().filter(|p| p.material().index().is_some()).map(|p| p.material().pbr_metallic_roughness().base_color_factor()),
         extras: extras_of(mesh.extras()).or_else(|| extras_of(node.extras())),
+        parts: Vec::new(),
     }))
 }
 

@@ -6,10 +6,12 @@ mod error;
 pub mod character;
 pub mod gltf_read;
 pub mod gltf_write;
+pub mod sewing;
 pub mod svg;
 pub mod validate;
 
 pub use character::{body_mesh_index, character_from_scene, read_character, DressedCharacter};
 pub use error::FormatError;
 pub use gltf_read::{read_gltf, GltfMesh, GltfScene, GltfSkin};
+pub use sewing::{sew_garment_meshes, MeshPart, Sewn};
 pub use gltf_write::{write_glb, GlbJoint, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights, GltfWriteError};

@@ -5,7 +5,7 @@
 use glam::DVec3;
 use regrade_core::spatial::Bvh;
 use regrade_core::{Garment, TriMesh};
-use regrade_formats::{DressedCharacter, GltfMesh, GltfScene};
+use regrade_formats::{sew_garment_meshes, DressedCharacter, GltfMesh, GltfScene, MeshPart};
 
 /// One source garment with what the output keeps of its glTF mesh (material, extras).
 #[derive(Clone, Debug)]
@@ -17,12 +17,15 @@ pub struct JobGarment {
     /// The unit of the file's texture coordinates per metre (1 for metres, 100 for
     /// centimetres, …): `garment.uv` is in metres, the output's in the file's unit.
     pub uv_unit: f32,
+    /// The glTF objects the garment was sewn from (`regrade_formats::sewing`), written back
+    /// as separate objects; empty for a garment of one object.
+    pub parts: Vec<MeshPart>,
 }
 
 impl JobGarment {
     /// A garment without material or extras.
     pub fn new(garment: Garment) -> JobGarment {
-        JobGarment { garment, material: None, material_color: None, extras: None, uv_unit: 1.0 }
+        JobGarment { garment, material: None, material_color: None, extras: None, uv_unit: 1.0, parts: Vec::new() }
     }
 }
 
@@ -37,17 +40,26 @@ fn from_mesh(mesh: &GltfMesh) -> JobGarment {
         material_color: mesh.material_color,
         extras: mesh.extras.clone(),
         uv_unit: 1.0,
+        parts: mesh.parts.clone(),
     }
 }
 
+/// Garments from glTF meshes, objects whose edges meet sewn into one garment; `notes` gets
+/// a line per sewn garment.
+fn sewn_garments(meshes: Vec<GltfMesh>, notes: &mut Vec<String>) -> Vec<JobGarment> {
+    let sewn = sew_garment_meshes(meshes.into_iter().filter(|m| m.mesh.triangle_count() > 0).collect());
+    notes.extend(sewn.notes);
+    sewn.meshes.iter().map(from_mesh).collect()
+}
+
 /// The garments a dressed source character wears.
-pub fn garments_of(dressed: &DressedCharacter) -> Vec<JobGarment> {
-    dressed.garment_meshes.iter().map(from_mesh).collect()
+pub fn garments_of(dressed: &DressedCharacter, notes: &mut Vec<String>) -> Vec<JobGarment> {
+    sewn_garments(dressed.garment_meshes.clone(), notes)
 }
 
 /// Every mesh of a garment file is a garment (skinned or not).
-pub(crate) fn garments_of_scene(scene: GltfScene) -> Vec<JobGarment> {
-    scene.meshes.iter().filter(|m| m.mesh.triangle_count() > 0).map(from_mesh).collect()
+pub(crate) fn garments_of_scene(scene: GltfScene, notes: &mut Vec<String>) -> Vec<JobGarment> {
+    sewn_garments(scene.meshes, notes)
 }
 
 fn declared_layer(g: &JobGarment) -> Option<f64> {

@@ -99,12 +99,13 @@ pub fn run_job(
     let limits = &options.limits.input;
     let source = read_character_checked(input.source, limits).map_err(|e| JobError::input("source", e))?;
     let target = read_character_checked(input.target, limits).map_err(|e| JobError::input("target", e))?;
-    let mut garments: Vec<JobGarment> = layers::garments_of(&source);
+    let mut notes = Vec::new();
+    let mut garments: Vec<JobGarment> = layers::garments_of(&source, &mut notes);
     for (index, bytes) in input.garments.iter().enumerate() {
         let scene = read_gltf_checked(bytes, limits).map_err(|e| JobError::input(&format!("garment file {}", index + 1), e))?;
-        garments.extend(layers::garments_of_scene(scene));
+        garments.extend(layers::garments_of_scene(scene, &mut notes));
     }
-    run_prepared(source, target, garments, started, options, progress)
+    run_prepared(source, target, garments, notes, started, options, progress)
 }
 
 /// Runs one job on characters and garments the caller already holds as meshes (for example
@@ -118,7 +119,7 @@ pub fn run_job_on_characters(
     progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
 ) -> Result<JobOutput, JobError> {
     let started = options.transfer.clock.map(|c| c());
-    run_prepared(source, target, garments, started, options, progress)
+    run_prepared(source, target, garments, Vec::new(), started, options, progress)
 }
 
 /// How the bones of a source and a target would be matched by a job with these options,
@@ -149,6 +150,7 @@ fn run_prepared(
     source: DressedCharacter,
     target: DressedCharacter,
     mut garments: Vec<JobGarment>,
+    mut warnings: Vec<String>,
     started: Option<f64>,
     options: &JobOptions,
     progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
@@ -156,7 +158,6 @@ fn run_prepared(
     if garments.is_empty() {
         return Err(JobError::NoGarment);
     }
-    let mut warnings = Vec::new();
     checks::check_characters(&source.character, &target.character, &mut warnings)?;
     let body_bvh = regrade_core::spatial::Bvh::new(
         source.character.body.positions.iter().map(|p| p.as_dvec3()).collect(),

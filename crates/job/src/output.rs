@@ -7,7 +7,7 @@ use regrade_core::skeleton::garment_skin_weights;
 use regrade_core::transfer::TransferResult;
 use regrade_core::Character;
 use regrade_formats::svg::{write_patterns_svg, SvgOptions, SvgPanel, SvgSeam};
-use regrade_formats::{write_glb, DressedCharacter, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights};
+use regrade_formats::{write_glb, DressedCharacter, MeshPart, GlbMaterial, GlbMesh, GlbScene, GlbSkeleton, GlbSkinWeights};
 use serde_json::json;
 
 use crate::JobGarment;
@@ -28,6 +28,41 @@ fn transferred_skin(target: &Character, positions: &[Vec3]) -> Option<GlbSkinWei
     Some(GlbSkinWeights {
         joints: weights.iter().map(|w| w.map(|(j, _)| j)).collect(),
         weights: weights.iter().map(|w| w.map(|(_, w)| w)).collect(),
+    })
+}
+
+/// `extras` with Regrade's own record under `regrade` (an object is made when there is none).
+fn with_regrade(extras: Option<serde_json::Value>, regrade: &serde_json::Value) -> serde_json::Value {
+    let mut extras = extras.unwrap_or_else(|| json!({}));
+    if let Some(object) = extras.as_object_mut() {
+        object.insert("regrade".into(), regrade.clone());
+    }
+    extras
+}
+
+/// One object of a sewn garment, cut out of the garment's mesh: its vertices (normals kept
+/// from the whole, so seams stay smooth), its triangles, its name, material and extras.
+fn part_of(whole: &GlbMesh, part: &MeshPart, regrade: &serde_json::Value) -> Option<GlbMesh> {
+    let range = part.vertices.start as usize..part.vertices.end as usize;
+    let triangles: Vec<[u32; 3]> =
+        whole.triangles.iter().filter(|t| part.vertices.contains(&t[0])).map(|t| t.map(|v| v - part.vertices.start)).collect();
+    if triangles.is_empty() {
+        return None;
+    }
+    Some(GlbMesh {
+        name: part.name.clone(),
+        positions: whole.positions[range.clone()].to_vec(),
+        normals: whole.normals[range.clone()].to_vec(),
+        uvs: whole.uvs.as_ref().map(|uv| uv[range.clone()].to_vec()),
+        skin: whole.skin.as_ref().map(|s| GlbSkinWeights { joints: s.joints[range.clone()].to_vec(), weights: s.weights[range.clone()].to_vec() }),
+        triangles,
+        material: GlbMaterial {
+            name: part.material.clone().unwrap_or_else(|| whole.material.name.clone()),
+            base_color: part.material_color.unwrap_or(whole.material.base_color),
+            ..whole.material.clone()
+        },
+        extras: Some(with_regrade(part.extras.clone(), regrade)),
+        node_extras: None,
     })
 }
 
@@ -69,11 +104,8 @@ pub(crate) fn graded_glb(
         // Graded patterns (metres) in the unit of the file's texture coordinates.
         let uvs: Option<Vec<Vec2>> =
             patterns[index].as_ref().map(|g| g.uv.clone()).or_else(|| garment.garment.uv.clone()).map(|uv| uv.iter().map(|&t| t * garment.uv_unit).collect());
-        let mut extras = garment.extras.clone().unwrap_or_else(|| json!({}));
-        if let Some(object) = extras.as_object_mut() {
-            object.insert("regrade".into(), json!({ "method": options.method.name(), "layer": index }));
-        }
-        meshes.push(GlbMesh {
+        let regrade = json!({ "method": options.method.name(), "layer": index });
+        let whole = GlbMesh {
             name: garment.garment.name.clone(),
             positions: p.clone(),
             normals: welded_normals(p, &garment.garment.mesh.triangles, &result.layers[index].welded_from),
@@ -86,9 +118,14 @@ pub(crate) fn graded_glb(
                 double_sided: true,
                 ..Default::default()
             },
-            extras: Some(extras),
+            extras: Some(with_regrade(garment.extras.clone(), &regrade)),
             node_extras: None,
-        });
+        };
+        if garment.parts.len() < 2 {
+            meshes.push(whole);
+        } else {
+            meshes.extend(garment.parts.iter().filter_map(|part| part_of(&whole, part, &regrade)));
+        }
     }
     let scene = GlbScene {
         name: "regrade-graded".into(),

@@ -195,6 +195,10 @@ pub struct Baselines {
 #[derive(Clone, Debug, Serialize, Deserialize, TS)]
 pub struct GarmentReport {
     pub name: String,
+    /// The glTF objects the garment was sewn from, when more than one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[ts(optional)]
+    pub parts: Option<Vec<String>>,
     pub triangles: usize,
     pub vertices: usize,
     #[serde(flatten)]
@@ -392,8 +396,10 @@ fn garment_report(r: &ReportInputs<'_>, index: usize, layer: &LayerResult) -> Ga
     let t = &layer.timings;
     let collision_added: Vec<bool> = layer.tight_final.iter().zip(&layer.tight_initial).map(|(&f, &i)| f && !i).collect();
     let flags = r.options.vertex_flags;
+    let parts = &r.garments[index].parts;
     GarmentReport {
         name: layer.name.clone(),
+        parts: (parts.len() > 1).then(|| parts.iter().map(|p| p.name.clone()).collect()),
         triangles: r.garments[index].garment.mesh.triangle_count(),
         vertices: r.garments[index].garment.mesh.vertex_count(),
         metrics: measure(&r.chosen[index]),

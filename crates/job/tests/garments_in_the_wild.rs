@@ -2,7 +2,8 @@
 
 use std::ops::ControlFlow;
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
+use regrade_core::TriMesh;
 use regrade_formats::{read_gltf, write_glb, GlbMaterial, GlbMesh, GlbScene};
 use regrade_job::{run_job, JobInput, JobOptions, JobOutput};
 
@@ -60,4 +61,154 @@ fn patterns_in_centimetres_grade_as_the_same_patterns_in_metres() {
     assert!(worst < 0.05, "output texture coordinates in centimetres: {worst} cm off");
     assert!(metres.report.warnings.iter().all(|w| !w.contains("texture coordinates")), "{:?}", metres.report.warnings);
     assert!(centimetres.report.warnings.iter().any(|w| w.contains("in centimetres")), "{:?}", centimetres.report.warnings);
+}
+
+/// The triangles of each panel of a garment split at its seams (one vertex per pattern
+/// corner): its triangles grouped by shared vertex indices, in order of first triangle.
+fn panels(mesh: &TriMesh) -> Vec<Vec<usize>> {
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let mut parent: Vec<usize> = (0..mesh.vertex_count()).collect();
+    for t in &mesh.triangles {
+        for k in 1..3 {
+            let (a, b) = (root(&mut parent, t[0] as usize), root(&mut parent, t[k] as usize));
+            parent[a.max(b)] = a.min(b);
+        }
+    }
+    let mut by_root: Vec<(usize, Vec<usize>)> = Vec::new();
+    for (i, t) in mesh.triangles.iter().enumerate() {
+        let r = root(&mut parent, t[0] as usize);
+        match by_root.iter_mut().find(|(q, _)| *q == r) {
+            Some((_, list)) => list.push(i),
+            None => by_root.push((r, vec![i])),
+        }
+    }
+    by_root.into_iter().map(|(_, list)| list).collect()
+}
+
+/// A shipped garment as CLO3D and Marvelous Designer export it: one object per panel, its
+/// texture coordinates in centimetres. Also the shipped vertex of every written vertex, in
+/// the order a reader meets them.
+fn garment_per_panel(stem: &str) -> (Vec<u8>, Vec<usize>, usize) {
+    let scene = read_gltf(&read("garments", stem)).expect("the shipped garment reads");
+    let m = &scene.meshes[0];
+    let uv = m.uv.as_ref().expect("the shipped garment has its patterns");
+    let mut original_of = Vec::new();
+    let panels = panels(&m.mesh);
+    let meshes: Vec<GlbMesh> = panels
+        .iter()
+        .enumerate()
+        .map(|(p, triangles)| {
+            let mut local: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
+            let mut vertices = Vec::new();
+            let triangles = triangles
+                .iter()
+                .map(|&t| {
+                    m.mesh.triangles[t].map(|v| {
+                        *local.entry(v).or_insert_with(|| {
+                            vertices.push(v as usize);
+                            vertices.len() as u32 - 1
+                        })
+                    })
+                })
+                .collect();
+            original_of.extend(&vertices);
+            GlbMesh {
+                name: format!("{stem}-panel-{:02}", p + 1),
+                positions: vertices.iter().map(|&v| m.mesh.positions[v]).collect(),
+                normals: vec![glam::Vec3::Y; vertices.len()],
+                uvs: Some(vertices.iter().map(|&v| uv[v] * 100.0).collect()),
+                skin: None,
+                triangles,
+                material: GlbMaterial { name: format!("fabric-{}", p % 3), base_color: [0.5; 4], ..Default::default() },
+                extras: None,
+                node_extras: None,
+            }
+        })
+        .collect();
+    let glb = write_glb(&GlbScene { name: stem.into(), meshes, ..GlbScene::default() }).expect("written");
+    (glb, original_of, panels.len())
+}
+
+/// The same file with every object's primitive moved into the first object's mesh: one
+/// object of per-panel primitives.
+fn as_primitives_of_one_mesh(glb: &[u8]) -> Vec<u8> {
+    let json_length = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
+    let mut json: serde_json::Value = serde_json::from_slice(&glb[20..20 + json_length]).expect("GLB JSON");
+    let primitives: Vec<serde_json::Value> = json["meshes"].as_array().unwrap().iter().map(|m| m["primitives"][0].clone()).collect();
+    json["meshes"][0]["primitives"] = primitives.into();
+    let first_node = json["nodes"].as_array().unwrap().iter().position(|n| n["mesh"] == 0).unwrap();
+    json["scenes"][0]["nodes"] = serde_json::json!([first_node]);
+    let mut text = serde_json::to_vec(&json).unwrap();
+    while text.len() % 4 != 0 {
+        text.push(b' ');
+    }
+    let bin = &glb[20 + json_length..];
+    let mut out = Vec::new();
+    out.extend_from_slice(&glb[0..8]);
+    out.extend_from_slice(&((12 + 8 + text.len() + bin.len()) as u32).to_le_bytes());
+    out.extend_from_slice(&(text.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&text);
+    out.extend_from_slice(bin);
+    out
+}
+
+/// Every output vertex of the job, in reading order, over all garment objects.
+fn output_positions(glb: &[u8]) -> Vec<Vec3> {
+    read_gltf(glb).expect("the output reads").meshes.iter().flat_map(|m| m.mesh.positions.clone()).collect()
+}
+
+/// The dress exported one object per panel, or as one object of per-panel primitives, with
+/// its patterns in centimetres: read as the one sewn dress it is. Its seams stay closed on
+/// the target, the result is the dress's own, every panel grades from its source pattern,
+/// and the graded file keeps one object per panel with its name and material. (Read as
+/// separate garments, the panels moved apart and the seams opened by centimetres.)
+#[test]
+fn a_dress_exported_one_object_or_primitive_per_panel_is_sewn_into_one_garment() {
+    let whole = job(&read("garments", "dress"));
+    let whole_positions = output_positions(&whole.glb);
+    let (objects, original_of, panel_count) = garment_per_panel("dress");
+    let primitives = as_primitives_of_one_mesh(&objects);
+    assert_eq!(read_gltf(&primitives).unwrap().meshes.len(), 1, "the fixture is one object");
+    assert!(panel_count >= 10, "the dress has {panel_count} panels");
+    let source = read_gltf(&read("garments", "dress")).unwrap().meshes[0].mesh.positions.clone();
+    for (what, glb, objects_out) in [("objects", &objects, panel_count), ("primitives", &primitives, 1)] {
+        let out = job(glb);
+        let report = &out.report;
+        assert_eq!(report.garments.len(), 1, "{what}: one garment, {:?}", report.garments.iter().map(|g| &g.name).collect::<Vec<_>>());
+        let garment = &report.garments[0];
+        if objects_out > 1 {
+            assert_eq!(garment.name, "dress-panel");
+            assert_eq!(garment.parts.as_ref().map(Vec::len), Some(panel_count), "{what}: the parts are reported");
+            assert!(report.warnings.iter().any(|w| w.contains(&format!("sewn from {panel_count} objects"))), "{:?}", report.warnings);
+        }
+        let written = read_gltf(&out.glb).unwrap();
+        assert_eq!(written.meshes.len(), objects_out, "{what}: the graded file keeps the objects");
+        assert_eq!(written.meshes[0].material.as_deref(), Some("fabric-0"));
+        let positions = output_positions(&out.glb);
+        // Seams: the written copies of one source point stay together.
+        let mut worst_seam = 0.0f32;
+        let mut first_at: std::collections::HashMap<[u32; 3], usize> = std::collections::HashMap::new();
+        for (i, &o) in original_of.iter().enumerate() {
+            let key = source[o].to_array().map(f32::to_bits);
+            let first = *first_at.entry(key).or_insert(i);
+            worst_seam = worst_seam.max(positions[first].distance(positions[i]));
+        }
+        assert!(worst_seam < 1e-5, "{what}: a seam opened by {:.3} mm", worst_seam * 1000.0);
+        // The result is the dress's own, vertex for vertex.
+        let worst = original_of.iter().enumerate().map(|(i, &o)| positions[i].distance(whole_positions[o])).fold(0.0f32, f32::max);
+        assert!(worst < 2e-3, "{what}: {:.2} mm from the dress transferred as one object", worst * 1000.0);
+        let (m, w) = (&garment.metrics, &whole.report.garments[0].metrics);
+        assert_eq!((m.penetrating_vertices, m.intersecting_edges), (0, 0), "{what}");
+        assert!((m.normal_deviation_deg.mean - w.normal_deviation_deg.mean).abs() < 0.05, "{what}: {} against {}", m.normal_deviation_deg.mean, w.normal_deviation_deg.mean);
+        let patterns = garment.patterns.as_ref().expect("patterns");
+        assert!(patterns.panels.iter().all(|p| p.relative_to_source), "{what}: every panel graded from its source pattern");
+        assert!(patterns.seam_length_mismatch_mm_max < 1.0, "{what}: seams {} mm", patterns.seam_length_mismatch_mm_max);
+    }
 }

@@ -16,7 +16,8 @@ fn vec3(v: regrade_core::mesh::Aabb, max: bool) -> Array {
 }
 
 /// Reads a `.glb`/`.gltf` and returns `{ meshes: [{ name, skinned, body, vertices, triangles,
-/// area, signedVolume, min, max, positions: Float32Array, indices: Uint32Array }] }`.
+/// area, signedVolume, min, max, positions: Float32Array, indices: Uint32Array, parts? }] }`;
+/// garment objects whose edges meet are one entry, `parts` naming the objects.
 /// Areas in m², volumes in m³, positions in metres. Throws an `Error` with `code`
 /// (`bad_gltf`, `unsupported_gltf`) when the bytes cannot be read.
 #[wasm_bindgen(js_name = inspectGltf)]
@@ -24,12 +25,22 @@ pub fn inspect_gltf(bytes: &[u8]) -> Result<Object, JsValue> {
     let scene = regrade_formats::validate::read_gltf_checked(bytes, &Default::default()).map_err(|e| JsValue::from(CodedError::from(&e)))?;
     let meshes = Array::new();
     let body = regrade_formats::body_mesh_index(&scene).map(|(index, _)| index);
-    for (index, m) in scene.meshes.iter().enumerate() {
+    // The garments as a job reads them: objects whose edges meet are one sewn garment.
+    let mut all = scene.meshes;
+    let body = body.map(|index| (index, all.remove(index)));
+    let mut listed: Vec<(bool, regrade_formats::GltfMesh)> = regrade_formats::sew_garment_meshes(all).meshes.into_iter().map(|m| (false, m)).collect();
+    if let Some((index, mesh)) = body {
+        listed.insert(index.min(listed.len()), (true, mesh));
+    }
+    for (is_body, m) in &listed {
         let summary = m.mesh.summary();
         let entry = Object::new();
         set(&entry, "name", m.name.as_str());
         set(&entry, "skinned", m.skinned());
-        set(&entry, "body", body == Some(index));
+        set(&entry, "body", *is_body);
+        if m.parts.len() > 1 {
+            set(&entry, "parts", m.parts.iter().map(|p| JsValue::from_str(&p.name)).collect::<Array>());
+        }
         set(&entry, "vertices", summary.vertices as u32);
         set(&entry, "triangles", summary.triangles as u32);
         set(&entry, "area", summary.area);
