@@ -10,6 +10,7 @@ mod layers;
 mod limits;
 mod options;
 mod output;
+mod settle;
 pub mod report;
 pub mod schema;
 
@@ -167,6 +168,7 @@ fn run_prepared(
         checks::repair_garment(garment, options.transfer.weld_tolerance, &mut warnings);
         checks::normalise_uv_unit(garment, &mut warnings);
         checks::check_garment(garment, &source.character.body, &body_bvh, options.limits.max_garment_triangles)?;
+        settle::settle_on_source(garment, &source.character, &body_bvh, &options.transfer, &mut warnings)?;
     }
     let budget = limits::Budget::start(&options.limits, options.transfer.clock, started);
     let mut output = run_checked(source, target, garments, started, options, &mut |p| {

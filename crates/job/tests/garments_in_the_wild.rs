@@ -212,3 +212,52 @@ fn a_dress_exported_one_object_or_primitive_per_panel_is_sewn_into_one_garment()
         assert!(patterns.seam_length_mismatch_mm_max < 1.0, "{what}: seams {} mm", patterns.seam_length_mismatch_mm_max);
     }
 }
+
+/// A shipped garment drawn in towards the source body's vertical axis by `factor` (as a
+/// clothes library's proxy fitting leaves it: skin poking through where it is tight).
+fn garment_drawn_in(stem: &str, factor: f32) -> Vec<u8> {
+    let scene = read_gltf(&read("garments", stem)).expect("the shipped garment reads");
+    let meshes = scene
+        .meshes
+        .iter()
+        .map(|m| {
+            let centre = m.mesh.positions.iter().copied().sum::<Vec3>() / m.mesh.positions.len() as f32;
+            GlbMesh {
+                name: m.name.clone(),
+                positions: m.mesh.positions.iter().map(|p| Vec3::new(centre.x + (p.x - centre.x) * factor, p.y, centre.z + (p.z - centre.z) * factor)).collect(),
+                normals: vec![Vec3::Y; m.mesh.positions.len()],
+                uvs: m.uv.clone(),
+                skin: None,
+                triangles: m.mesh.triangles.clone(),
+                material: GlbMaterial { name: m.material.clone().unwrap_or_default(), base_color: [0.5; 4], ..Default::default() },
+                extras: m.extras.clone(),
+                node_extras: None,
+            }
+        })
+        .collect();
+    write_glb(&GlbScene { name: stem.into(), meshes, ..GlbScene::default() }).expect("written")
+}
+
+/// A garment that starts partly inside the source body is made intersection-free on the
+/// source first, with a warning that says how much moved, and comes out with no vertex
+/// inside the target and no edge through it; the clean garment gets no such warning.
+#[test]
+fn a_garment_that_starts_inside_the_source_is_settled_on_it_first() {
+    let source = regrade_formats::read_character(&read("characters", "woman")).unwrap();
+    let bvh = regrade_core::spatial::Bvh::new(source.character.body.positions.iter().map(|p| p.as_dvec3()).collect(), source.character.body.triangles.clone());
+    let drawn_in = garment_drawn_in("t-shirt", 0.94);
+    let positions: Vec<Vec3> = read_gltf(&drawn_in).unwrap().meshes.iter().flat_map(|m| m.mesh.positions.clone()).collect();
+    let inside = positions.iter().filter(|p| bvh.contains(p.as_dvec3())).count();
+    assert!(inside > 50 && 2 * inside < positions.len(), "the fixture starts with {inside} of {} vertices inside", positions.len());
+    let out = job(&drawn_in);
+    let warning = out.report.warnings.iter().find(|w| w.contains("started inside the source body")).unwrap_or_else(|| panic!("{:?}", out.report.warnings));
+    eprintln!("{inside} inside at the start; {warning}");
+    assert!(warning.contains("intersection-free on the source") && !warning.contains("still inside"), "{warning}");
+    for g in &out.report.garments {
+        assert_eq!((g.metrics.penetrating_vertices, g.metrics.intersecting_edges), (0, 0), "{}", g.name);
+        eprintln!("{}: {:.2}°, folds {}", g.name, g.metrics.normal_deviation_deg.mean, g.metrics.folded_edges);
+        assert!(g.metrics.normal_deviation_deg.mean < 15.0, "{}: {}°", g.name, g.metrics.normal_deviation_deg.mean);
+    }
+    let clean = job(&read("garments", "t-shirt"));
+    assert!(clean.report.warnings.iter().all(|w| !w.contains("started inside")), "{:?}", clean.report.warnings);
+}
