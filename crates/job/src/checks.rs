@@ -128,7 +128,14 @@ fn check_closed(which: &str, character: &Character, warnings: &mut Vec<String>) 
     let welded = weld(&character.body, None, 1e-5);
     let topo = topology(&welded.mesh);
     let open_edges = topo.edges.iter().filter(|(_, count)| *count == 1).count();
+    let non_manifold = match topo.non_manifold_edges {
+        0 => String::new(),
+        n => format!(" and {n} edges shared by more than two triangles"),
+    };
     if open_edges == 0 {
+        if topo.non_manifold_edges > 0 {
+            warnings.push(format!("the {which} body has {} edges shared by more than two triangles; inside tests near them may be off", topo.non_manifold_edges));
+        }
         return Ok(());
     }
     let bvh = bvh_of(&character.body);
@@ -142,7 +149,7 @@ fn check_closed(which: &str, character: &Character, warnings: &mut Vec<String>) 
             median * 100.0
         )));
     }
-    warnings.push(format!("the {which} body has {open_edges} open edges in {holes} holes; inside tests near them may be off"));
+    warnings.push(format!("the {which} body has {open_edges} open edges in {holes} holes{non_manifold}; inside tests near them may be off"));
     Ok(())
 }
 

@@ -394,3 +394,85 @@ fn a_rig_no_convention_names_is_a_clear_skeleton_mismatch() {
     assert_eq!(bad.code(), "bad_option");
     assert!(bad.to_string().contains("leftKnee"), "{bad}");
 }
+
+/// The man's body as characters in the wild come (#20): `holes` cuts five 3 cm holes where
+/// the dress covers him; `shells` splits him at the waist into two open pieces that overlap
+/// by 4 cm (the lower one's copies there 1.5 mm inside the upper one's); `fins` adds 40
+/// triangles that hang into the body from torso edges, making those edges non-manifold.
+fn man_in_the_wild(kind: &str) -> Vec<u8> {
+    let man = read_character(&public("characters/man.glb")).unwrap();
+    let (mut body, mut weights) = (man.character.body.clone(), man.character.skin_weights.clone().unwrap());
+    let normals = vertex_normals(&body);
+    let height = |v: u32| body.positions[v as usize].y;
+    let (low, high) = body.positions.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(l, h), p| (l.min(p.y), h.max(p.y)));
+    let waist = low + 0.6 * (high - low);
+    let mut next = lcg(11);
+    // Torso vertices at dress height, front and back.
+    let torso: Vec<u32> = (0..body.vertex_count() as u32).filter(|&v| (height(v) - waist).abs() < 0.15 && body.positions[v as usize].x.abs() < 0.12).collect();
+    match kind {
+        "holes" => {
+            let centres: Vec<Vec3> = (0..5).map(|_| body.positions[torso[(next() * torso.len() as f64) as usize] as usize]).collect();
+            body.triangles.retain(|t| {
+                let c = t.iter().map(|&v| body.positions[v as usize]).sum::<Vec3>() / 3.0;
+                centres.iter().all(|h| h.distance(c) > 0.015)
+            });
+        }
+        "shells" => {
+            let upper: Vec<[u32; 3]> = body.triangles.iter().copied().filter(|t| t.iter().any(|&v| height(v) > waist - 0.02)).collect();
+            let lower: Vec<[u32; 3]> = body.triangles.iter().copied().filter(|t| t.iter().any(|&v| height(v) < waist + 0.02)).collect();
+            let in_upper: HashSet<u32> = upper.iter().flatten().copied().collect();
+            let mut copy_of = std::collections::HashMap::new();
+            let lower: Vec<[u32; 3]> = lower
+                .iter()
+                .map(|t| {
+                    t.map(|v| {
+                        if !in_upper.contains(&v) {
+                            return v;
+                        }
+                        *copy_of.entry(v).or_insert_with(|| {
+                            body.positions.push(body.positions[v as usize] - normals[v as usize] * 0.0015);
+                            weights.push(weights[v as usize]);
+                            body.positions.len() as u32 - 1
+                        })
+                    })
+                })
+                .collect();
+            body.triangles = upper.into_iter().chain(lower).collect();
+        }
+        "fins" => {
+            let on_torso: HashSet<u32> = torso.iter().copied().collect();
+            let edges: Vec<[u32; 2]> = body.triangles.iter().filter(|t| t.iter().all(|v| on_torso.contains(v))).map(|t| [t[0], t[1]]).collect();
+            for k in 0..40 {
+                let [a, b] = edges[k * edges.len() / 40];
+                let tip = 0.5 * (body.positions[a as usize] + body.positions[b as usize]) - normals[a as usize] * 0.01;
+                body.positions.push(tip);
+                weights.push(weights[a as usize]);
+                body.triangles.push([b, a, body.positions.len() as u32 - 1]);
+            }
+        }
+        _ => unreachable!("{kind}"),
+    }
+    character_glb(&body, &weights, &man.character.skeleton, |n| n.to_string())
+}
+
+/// The dress onto the man with holes, as overlapping shells and with non-manifold fins:
+/// every job runs, ends with no dress vertex inside him and no dress edge through his skin
+/// (both counted by winding number and on the body as given), and keeps the design as well
+/// as on the shipped man (normal deviation within 1° of it).
+#[test]
+fn the_dress_onto_open_overlapping_and_non_manifold_bodies_is_intersection_free() {
+    let options = json!({ "patterns": false, "baselines": false });
+    let (plain, _) = job(&public("characters/man.glb"), "garments/dress.glb", options.clone());
+    let plain_deviation = plain["garments"][0]["normal_deviation_deg"]["mean"].as_f64().unwrap();
+    for kind in ["holes", "shells", "fins"] {
+        let (report, _) = job(&man_in_the_wild(kind), "garments/dress.glb", options.clone());
+        let g = &report["garments"][0];
+        let deviation = g["normal_deviation_deg"]["mean"].as_f64().unwrap();
+        if kind == "fins" {
+            assert!(report["warnings"].to_string().contains("40 edges shared by more than two triangles"), "{}", report["warnings"]);
+        }
+        eprintln!("{kind}: inside {}, edges {}, {deviation:.2}° (shipped man {plain_deviation:.2}°), warnings {}", g["penetrating_vertices"], g["intersecting_edges"], report["warnings"]);
+        assert_eq!((g["penetrating_vertices"].as_u64(), g["intersecting_edges"].as_u64()), (Some(0), Some(0)), "{kind}");
+        assert!(deviation < plain_deviation + 1.0, "{kind}: {deviation}° against {plain_deviation}°");
+    }
+}
