@@ -67,6 +67,10 @@ export type GarmentReport = { name: string,
  */
 parts?: Array<string>, triangles: number, vertices: number, iterations: number, collision_steps: number, collisions_resolved: number, collisions_left: number, factorisations: number, low_rank_updates: number, tight_threshold_mm: number, tight_triangles: number, 
 /**
+ * The hems' height spread on the source (see `hem_spread_mm`).
+ */
+source_hem_spread_mm: number, 
+/**
  * (collision step, iteration, energy) of every iteration.
  */
 energy: Array<[number, number, number]>, timings_ms: LayerTimings, baselines?: Baselines, patterns?: PatternsReport, 
@@ -117,7 +121,13 @@ stretch_max: number,
 /**
  * The garment's area over its source area.
  */
-area_ratio: number, };
+area_ratio: number, 
+/**
+ * The height of each hem's highest vertex over its lowest, the largest over the hems (the
+ * garment's lowest boundary loops), in the source's facing; the source's is
+ * `source_hem_spread_mm` of the garment.
+ */
+hem_spread_mm: number, };
 
 /**
  * The metrics of one garment layer's positions: the result's or a baseline's.
@@ -162,7 +172,13 @@ stretch_max: number,
 /**
  * The garment's area over its source area.
  */
-area_ratio: number, };
+area_ratio: number, 
+/**
+ * The height of each hem's highest vertex over its lowest, the largest over the hems (the
+ * garment's lowest boundary loops), in the source's facing; the source's is
+ * `source_hem_spread_mm` of the garment.
+ */
+hem_spread_mm: number, };
 
 export type MeanP95 = { mean: number, p95: number, };
 

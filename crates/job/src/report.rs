@@ -153,6 +153,10 @@ pub struct Metrics {
     pub stretch_max: f64,
     /// The garment's area over its source area.
     pub area_ratio: f64,
+    /// The height of each hem's highest vertex over its lowest, the largest over the hems (the
+    /// garment's lowest boundary loops), in the source's facing; the source's is
+    /// `source_hem_spread_mm` of the garment.
+    pub hem_spread_mm: f64,
 }
 
 impl From<&LayerMetrics> for Metrics {
@@ -171,6 +175,7 @@ impl From<&LayerMetrics> for Metrics {
             folded_edges: m.folded_edges,
             stretch_max: m.stretch.max,
             area_ratio: m.stretch.area_ratio,
+            hem_spread_mm: m.hem.result_mm,
         }
     }
 }
@@ -212,6 +217,8 @@ pub struct GarmentReport {
     pub low_rank_updates: usize,
     pub tight_threshold_mm: f64,
     pub tight_triangles: usize,
+    /// The hems' height spread on the source (see `hem_spread_mm`).
+    pub source_hem_spread_mm: f64,
     /// (collision step, iteration, energy) of every iteration.
     pub energy: Vec<(usize, usize, f64)>,
     pub timings_ms: LayerTimings,
@@ -410,6 +417,7 @@ fn garment_report(r: &ReportInputs<'_>, index: usize, layer: &LayerResult) -> Ga
         factorisations: layer.factorisations,
         low_rank_updates: layer.low_rank_updates,
         tight_threshold_mm: layer.tight_threshold as f64 * 1000.0,
+        source_hem_spread_mm: regrade_core::metrics::hem_spread(&layer.welded_source, &layer.welded_source, &layer.welded_triangles).source_mm,
         tight_triangles: layer.tight_initial.iter().filter(|&&t| t).count(),
         energy: layer.energy_history.iter().map(|e| (e.collision_step, e.iteration, e.energy.total)).collect(),
         timings_ms: LayerTimings {

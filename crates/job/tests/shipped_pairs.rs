@@ -664,6 +664,26 @@ fn no_garment_edge_crosses_the_body() {
     assert_none("intersecting edges", failures);
 }
 
+/// Level hems stay level: where a garment's hems are within 1 cm of level on the source,
+/// the result's spread at most 1 cm more (`hem_spread_mm`), on every pair; the worst listed.
+#[test]
+fn level_hems_stay_level() {
+    let mut failures = Vec::new();
+    let mut spreads = Vec::new();
+    for pair in shipped_pairs() {
+        for g in garments_of(&pair.output().report) {
+            let (source, result) = (g["source_hem_spread_mm"].as_f64().expect("source_hem_spread_mm"), g["hem_spread_mm"].as_f64().expect("hem_spread_mm"));
+            spreads.push((result - source, format!("{} / {}: {source:.1} → {result:.1} mm", pair.name(), g["name"])));
+            if source < 10.0 && result > source + 10.0 {
+                failures.push(format!("{} / {}: the hem spreads {result:.1} mm (source {source:.1} mm)", pair.name(), g["name"]));
+            }
+        }
+    }
+    spreads.sort_by(|a, b| b.0.total_cmp(&a.0));
+    eprintln!("largest hem spreads:\n{}", spreads.iter().take(8).map(|s| s.1.as_str()).collect::<Vec<_>>().join("\n"));
+    assert_none("level hems", failures);
+}
+
 /// No vertex of an outer layer behind an inner one (§5.4).
 #[test]
 fn no_garment_vertex_is_behind_an_inner_layer() {

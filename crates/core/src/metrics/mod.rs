@@ -4,6 +4,7 @@
 
 mod fit_error;
 mod folds;
+mod hem;
 mod intersections;
 mod normal_deviation;
 mod penetration;
@@ -13,6 +14,7 @@ mod stretch;
 
 pub use fit_error::{fit_error, FitError};
 pub use folds::folded_edges;
+pub use hem::{hem_spread, HemSpread};
 pub use intersections::intersecting_edges;
 pub use normal_deviation::{normal_deviation, triangle_deviations, NormalDeviation};
 pub use penetration::{penetrating_layer_vertices, penetrating_vertices};

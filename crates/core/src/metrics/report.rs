@@ -4,7 +4,7 @@
 use glam::{DQuat, DVec3, Vec3};
 
 use super::{
-    fit_error, folded_edges, garment_stretch, intersecting_edges, normal_deviation, penetrating_layer_vertices, relative_location_error, FitError,
+    fit_error, folded_edges, garment_stretch, hem_spread, HemSpread, intersecting_edges, normal_deviation, penetrating_layer_vertices, relative_location_error, FitError,
     GarmentStretch, NormalDeviation, RelativeLocationError,
 };
 use crate::spatial::Bvh;
@@ -28,12 +28,14 @@ pub struct LayerMetrics {
     /// Interior edges folded sharply (normals > 90° apart) where the source was flat
     /// ([`folded_edges`]).
     pub folded_edges: usize,
+    /// The height spread of the hems, source and result, in the source's facing ([`hem_spread`]).
+    pub hem: HemSpread,
 }
 
 /// Metrics of `layer` (or of other `positions` for the same welded garment, e.g. a baseline),
 /// against the target body and the already transferred `inner` layers. `facing` is the
 /// rotation of the target's placement against the source's (`TransferResult::rigid`): the
-/// normals are compared in the source's facing, so a target turned as a whole (an avatar
+/// normals and hem heights are compared in the source's facing, so a target turned as a whole (an avatar
 /// facing −Z) measures as the same design.
 pub fn layer_metrics(
     source: &Character,
@@ -45,12 +47,10 @@ pub fn layer_metrics(
     facing: DQuat,
 ) -> LayerMetrics {
     let result = positions.unwrap_or(&layer.welded_positions);
-    let normal_deviation = if facing == DQuat::IDENTITY {
-        normal_deviation(&layer.welded_source, result, &layer.welded_triangles, &layer.tight_initial)
-    } else {
-        let unturned: Vec<Vec3> = result.iter().map(|p| (facing.inverse() * p.as_dvec3()).as_vec3()).collect();
-        normal_deviation(&layer.welded_source, &unturned, &layer.welded_triangles, &layer.tight_initial)
-    };
+    let unturned: Option<Vec<Vec3>> = (facing != DQuat::IDENTITY).then(|| result.iter().map(|p| (facing.inverse() * p.as_dvec3()).as_vec3()).collect());
+    let in_source_facing = unturned.as_deref().unwrap_or(result);
+    let normal_deviation = normal_deviation(&layer.welded_source, in_source_facing, &layer.welded_triangles, &layer.tight_initial);
+    let hem = hem_spread(&layer.welded_source, in_source_facing, &layer.welded_triangles);
     let body = Bvh::new(target.body.positions.iter().map(|p| p.as_dvec3()).collect(), target.body.triangles.clone());
     let result_f64: Vec<DVec3> = result.iter().map(|p| p.as_dvec3()).collect();
     let inside_body = result_f64.iter().filter(|&&p| body.contains(p)).count();
@@ -80,5 +80,5 @@ pub fn layer_metrics(
     );
     let folded_edges = folded_edges(&layer.welded_source, result, &layer.welded_triangles);
     let stretch = garment_stretch(&layer.welded_source, result, &layer.welded_triangles);
-    LayerMetrics { normal_deviation, inside_body, behind_inner_layers, intersecting_edges, relative_location, fit, folded_edges, stretch }
+    LayerMetrics { normal_deviation, inside_body, behind_inner_layers, intersecting_edges, relative_location, fit, folded_edges, stretch, hem }
 }
