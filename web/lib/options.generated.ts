@@ -27,8 +27,12 @@ export interface JobOptions {
   shape_area_weights?: boolean;
   /** The shape term's 2D targets may not compress the fabric below this fraction of the proportional scaling's overall scale; 0 = the paper. Default: `0.5`. */
   shape_min_stretch?: number;
-  /** Keep hems that are level on the source level on the target (beyond the paper). Default: `false`. */
+  /** Keep hems that are level on the source level on the target (beyond the paper). Default: `true`. */
   level_hem?: boolean;
+  /** Weight of the level-hem term: how strongly neighbouring hem vertices keep their source height difference (cm units). Default: `1000.0`. */
+  level_hem_weight?: number;
+  /** Hem vertices farther than this from the source body keep their place on the body only horizontally (the level-hem term sets their height). (cm) Default: `0.0`. */
+  level_hem_free_beyond_cm?: number;
   /** The global step's sparse solver: Cholesky factorisation reused across iterations, or warm-started preconditioned conjugate gradients. Default: `"cholesky"`. */
   solver?: 'cholesky' | 'cg';
   /** Cholesky: degrees of freedom a low-rank update of the factorisation absorbs before refactorising; 0 = refactorise on every change. Default: `"auto"`. */
@@ -128,7 +132,9 @@ export const OPTIONS: readonly OptionInfo[] = [
   { key: 'frame_smoothing_cm', label: "Frame smoothing", stage: "optimisation (§5.1–5.2)", unit: 'cm', doc: "Radius over which the relative-location frames (bone point and direction) are averaged with their neighbours'; 0 = off.", kind: { type: 'number', min: 0, max: Infinity, integer: false, word: null, nullable: false }, defaultValue: 4.0 },
   { key: 'shape_area_weights', label: "Area-weighted shape term", stage: "optimisation (§5.1–5.2)", unit: '', doc: "Weight each triangle's shape term by its source area; `false` is the paper's unweighted sum.", kind: { type: 'bool' }, defaultValue: true },
   { key: 'shape_min_stretch', label: "Shape stretch floor", stage: "optimisation (§5.1–5.2)", unit: '', doc: "The shape term's 2D targets may not compress the fabric below this fraction of the proportional scaling's overall scale; 0 = the paper.", kind: { type: 'number', min: 0, max: 1, integer: false, word: null, nullable: false }, defaultValue: 0.5 },
-  { key: 'level_hem', label: "Level hems", stage: "optimisation (§5.1–5.2)", unit: '', doc: "Keep hems that are level on the source level on the target (beyond the paper).", kind: { type: 'bool' }, defaultValue: false },
+  { key: 'level_hem', label: "Level hems", stage: "optimisation (§5.1–5.2)", unit: '', doc: "Keep hems that are level on the source level on the target (beyond the paper).", kind: { type: 'bool' }, defaultValue: true },
+  { key: 'level_hem_weight', label: "Level hem weight", stage: "optimisation (§5.1–5.2)", unit: '', doc: "Weight of the level-hem term: how strongly neighbouring hem vertices keep their source height difference (cm units).", kind: { type: 'number', min: 0, max: Infinity, integer: false, word: null, nullable: false }, defaultValue: 1000.0 },
+  { key: 'level_hem_free_beyond_cm', label: "Level hem: free beyond", stage: "optimisation (§5.1–5.2)", unit: 'cm', doc: "Hem vertices farther than this from the source body keep their place on the body only horizontally (the level-hem term sets their height).", kind: { type: 'number', min: 0, max: Infinity, integer: false, word: null, nullable: false }, defaultValue: 0.0 },
   { key: 'solver', label: "Linear solver", stage: "optimisation (§5.1–5.2)", unit: '', doc: "The global step's sparse solver: Cholesky factorisation reused across iterations, or warm-started preconditioned conjugate gradients.", kind: { type: 'choice', choices: ['cholesky', 'cg'] }, defaultValue: "cholesky" },
   { key: 'low_rank_max_dofs', label: "Low-rank update size", stage: "optimisation (§5.1–5.2)", unit: '', doc: "Cholesky: degrees of freedom a low-rank update of the factorisation absorbs before refactorising; 0 = refactorise on every change.", kind: { type: 'number', min: 0, max: Infinity, integer: true, word: 'auto', nullable: false }, defaultValue: "auto" },
   { key: 'max_iterations', label: "Iterations", stage: "optimisation (§5.1–5.2)", unit: '', doc: "Local/global iterations at most per optimisation (before the collisions and after each collision step).", kind: { type: 'number', min: 0, max: Infinity, integer: true, word: null, nullable: false }, defaultValue: 100 },

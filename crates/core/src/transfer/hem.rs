@@ -1,4 +1,5 @@
-//! Level hems (beyond the paper; ALGORITHM.md "A remedy for drifting hems"), switchable.
+//! Level hems (beyond the paper; ALGORITHM.md "A remedy for drifting hems"), on by default
+//! and switchable (`level_hem`; off in the `paper` preset).
 //!
 //! Proportional scaling on a target whose bones tilt differently moves loose hem vertices
 //! up or down by different amounts, and α_strong on the boundary then locks that in: a level
@@ -8,14 +9,14 @@
 //!    E_hem = w_h Σ (⟨p̃_i − p̃_j, up⟩ − ⟨s_i − s_j, up⟩)², s the source positions
 //!    (w_h = 1000, cm units): the hem keeps its source height profile (a level hem stays
 //!    level) while E_rl keeps its mean place.
-//! 2. For hem vertices farther than `free_beyond_cm` (3 cm) from the body, E_rl's tangent
+//! 2. For loose hem vertices farther than `free_beyond_cm` (0: all) from the body, E_rl's tangent
 //!    plane span(d_b, d_t) is split into its vertical direction v = unit(up − ⟨up, d_q⟩d_q),
 //!    weighted α_loose, and its horizontal one h = d_q × v, weighted α_strong (not d_b, which
 //!    is near-horizontal where long hems reference a foot bone).
 //!
 //! The hem loops are the boundary loops whose mean source height is within `band_cm` of the
 //! lowest loop's (so both trouser legs count) and that are not mostly tight
-//! (docs/decisions/0016-level-hems-off-by-default.md).
+//! (docs/decisions/0016-level-hems-off-by-default.md, 0023-level-hems-on-by-default.md).
 //!
 //! Notation: `pairs` = (i, j, ⟨s_i − s_j, up⟩); `free_vertical[v]` = rule 2 applies to v.
 
@@ -38,7 +39,7 @@ pub struct HemOptions {
 
 impl Default for HemOptions {
     fn default() -> Self {
-        Self { enabled: false, weight: 1000.0, free_beyond_cm: 3.0, band_cm: 5.0 }
+        Self { enabled: false, weight: 1000.0, free_beyond_cm: 0.0, band_cm: 5.0 }
     }
 }
 

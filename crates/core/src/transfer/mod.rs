@@ -126,10 +126,10 @@ pub struct TransferOptions {
 
 impl TransferOptions {
     /// The paper's procedure where the defaults go beyond it in ways that change results:
-    /// proportional-scaling targets as they are, and collisions resolved two at a time by
-    /// pinning, each step to convergence (the `paper` preset of a job).
+    /// proportional-scaling targets as they are, no level-hem term, and collisions resolved
+    /// two at a time by pinning, each step to convergence (the `paper` preset of a job).
     pub fn paper() -> TransferOptions {
-        TransferOptions { loose_target_smoothing: 0.0, collisions: CollisionOptions::paper(), ..TransferOptions::default() }
+        TransferOptions { loose_target_smoothing: 0.0, collisions: CollisionOptions::paper(), hem: HemOptions::default(), ..TransferOptions::default() }
     }
 }
 
@@ -158,7 +158,7 @@ impl Default for TransferOptions {
             relative_tolerance: 1e-3,
             collisions: CollisionOptions::default(),
             optimise: true,
-            hem: HemOptions::default(),
+            hem: HemOptions { enabled: true, ..HemOptions::default() },
             frame_smoothing_cm: 4.0,
             regularisation: 1e-6,
             weld_tolerance: 1e-5,

@@ -391,10 +391,10 @@ fn eight_thousand_triangle_skirt_is_fast() {
 }
 
 #[test]
-fn level_hem_option_keeps_identity_and_a_level_hem() {
+fn level_hems_by_default_keep_identity_and_a_level_hem() {
     let g = skirt();
-    let mut o = TransferOptions::default();
-    o.hem.enabled = true;
+    let o = TransferOptions::default();
+    assert!(o.hem.enabled && !TransferOptions::paper().hem.enabled);
     let r = run(&source_params().character(), &[g.clone()], &o);
     let err = max_distance(&r.layers[0].positions, &g.mesh.positions);
     assert!(err <= 1e-6 * size(&g.mesh.positions), "identity with the hem term: {err}");
