@@ -181,11 +181,62 @@ pub(crate) fn normalise_uv_unit(garment: &mut JobGarment, warnings: &mut Vec<Str
             garment.uv_unit = unit;
             warnings.push(format!("garment '{}': its texture coordinates are in {name}; read as metres for the patterns, written back in {name}", garment.garment.name));
         }
-        None => warnings.push(format!(
-            "garment '{}': its texture coordinates are not a sewing pattern at true scale (their area is {:.3}² of the garment's): the patterns are flattened from the graded garment",
-            garment.garment.name, scale
-        )),
+        None => islands_at_true_scale(garment, scale, warnings),
     }
+}
+
+/// An island counts as its panel's sewing pattern when, at true scale, its normalised L²
+/// stretch against the 3D panel is at most this (the grading's own test, `patterns::grade`).
+const ISLAND_MAX_STRETCH: f64 = 1.05;
+
+/// Texture coordinates in no unit: a texture atlas (UV islands packed into [0, 1], each at its
+/// own scale, some mirrored) or patterns normalised per panel. The file's coordinates are kept
+/// for the output (they map its texture); for the patterns, each island (a panel of the
+/// garment split at its UV seams) is brought to true scale on its own, its outline to the
+/// length of its 3D boundary, and mirrored back when mirrored. Islands that are then close to their 3D panel are graded
+/// from it; the others are not sewing patterns and get none (`patterns_svg` leaves them out).
+fn islands_at_true_scale(garment: &mut JobGarment, scale: f32, warnings: &mut Vec<String>) {
+    use regrade_core::patterns::{charts::panels, seams::boundary_edges, stretch::l2_stretch};
+    let Some(uv) = garment.garment.uv.clone() else { return };
+    let mesh = &garment.garment.mesh;
+    let mut scaled = uv.clone();
+    let (mut patterns, mut islands) = (0, 0);
+    for panel in panels(mesh.vertex_count(), &mesh.triangles) {
+        islands += 1;
+        let p3: Vec<DVec3> = panel.vertices.iter().map(|&v| mesh.positions[v as usize].as_dvec3()).collect();
+        let mut q: Vec<glam::DVec2> = panel.vertices.iter().map(|&v| uv[v as usize].as_dvec2()).collect();
+        let signed: f64 = panel.triangles.iter().map(|t| 0.5 * (q[t[1] as usize] - q[t[0] as usize]).perp_dot(q[t[2] as usize] - q[t[0] as usize])).sum();
+        // The scale that gives the island's outline its 3D length: the seams are what must
+        // match between neighbouring islands (an area scale leaves each panel's ease in its
+        // seams, millimetres apart).
+        let edges = boundary_edges(&panel.triangles);
+        let length = |e: &[u32; 2]| (p3[e[0] as usize].distance(p3[e[1] as usize]), q[e[0] as usize].distance(q[e[1] as usize]));
+        let (outline_3d, outline_uv) = edges.iter().map(length).fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+        if !(signed.abs() > 0.0 && outline_3d > 0.0 && outline_uv > 0.0) {
+            continue;
+        }
+        let s = outline_3d / outline_uv;
+        let mirror = if signed < 0.0 { -1.0 } else { 1.0 };
+        q.iter_mut().for_each(|t| *t = glam::DVec2::new(mirror * t.x, t.y) * s);
+        let stretch = l2_stretch(&q, &p3, &panel.triangles);
+        if stretch.flipped == 0 && stretch.l2_normalised <= ISLAND_MAX_STRETCH {
+            patterns += 1;
+        }
+        for (&v, t) in panel.vertices.iter().zip(&q) {
+            scaled[v as usize] = t.as_vec2();
+        }
+    }
+    garment.texture_uv = Some(uv);
+    garment.garment.uv = Some(scaled);
+    let skipped = if patterns < islands {
+        format!("; the other {} are not close to developable and get no pattern", islands - patterns)
+    } else {
+        String::new()
+    };
+    warnings.push(format!(
+        "garment '{}': its texture coordinates are no sewing pattern at true scale (their area is {scale:.3}² of the garment's: a texture atlas?); they are kept for the texture, and {patterns} of its {islands} UV islands, each brought to true scale, are graded as its patterns{skipped}",
+        garment.garment.name
+    ));
 }
 
 /// Drops degenerate and duplicate triangles of a garment (on its welded vertices).

@@ -17,6 +17,10 @@ pub struct JobGarment {
     /// The unit of the file's texture coordinates per metre (1 for metres, 100 for
     /// centimetres, …): `garment.uv` is in metres, the output's in the file's unit.
     pub uv_unit: f32,
+    /// The file's texture coordinates when they are no sewing pattern at true scale (a texture
+    /// atlas): written back unchanged, while `garment.uv` holds the islands at true scale
+    /// that the patterns are graded from.
+    pub texture_uv: Option<Vec<glam::Vec2>>,
     /// The glTF objects the garment was sewn from (`regrade_formats::sewing`), written back
     /// as separate objects; empty for a garment of one object.
     pub parts: Vec<MeshPart>,
@@ -25,7 +29,7 @@ pub struct JobGarment {
 impl JobGarment {
     /// A garment without material or extras.
     pub fn new(garment: Garment) -> JobGarment {
-        JobGarment { garment, material: None, material_color: None, extras: None, uv_unit: 1.0, parts: Vec::new() }
+        JobGarment { garment, material: None, material_color: None, extras: None, uv_unit: 1.0, texture_uv: None, parts: Vec::new() }
     }
 }
 
@@ -40,6 +44,7 @@ fn from_mesh(mesh: &GltfMesh) -> JobGarment {
         material_color: mesh.material_color,
         extras: mesh.extras.clone(),
         uv_unit: 1.0,
+        texture_uv: None,
         parts: mesh.parts.clone(),
     }
 }

@@ -2,7 +2,7 @@
 //! materials and patterns kept) and the graded patterns as SVG.
 
 use glam::{DVec3, Vec2, Vec3};
-use regrade_core::patterns::GradedPatterns;
+use regrade_core::patterns::{GradedPanel, GradedPatterns};
 use regrade_core::skeleton::garment_skin_weights;
 use regrade_core::transfer::TransferResult;
 use regrade_core::Character;
@@ -101,9 +101,12 @@ pub(crate) fn graded_glb(
     }
     for (index, garment) in garments.iter().enumerate() {
         let p = &positions[index];
-        // Graded patterns (metres) in the unit of the file's texture coordinates.
-        let uvs: Option<Vec<Vec2>> =
-            patterns[index].as_ref().map(|g| g.uv.clone()).or_else(|| garment.garment.uv.clone()).map(|uv| uv.iter().map(|&t| t * garment.uv_unit).collect());
+        // Graded patterns (metres) in the unit of the file's texture coordinates; a texture
+        // atlas as it was.
+        let uvs: Option<Vec<Vec2>> = match &garment.texture_uv {
+            Some(texture) => Some(texture.clone()),
+            None => patterns[index].as_ref().map(|g| g.uv.clone()).or_else(|| garment.garment.uv.clone()).map(|uv| uv.iter().map(|&t| t * garment.uv_unit).collect()),
+        };
         let regrade = json!({ "method": options.method.name(), "layer": index });
         let whole = GlbMesh {
             name: garment.garment.name.clone(),
@@ -154,8 +157,14 @@ pub(crate) fn patterns_svg(garments: &[JobGarment], patterns: &[Option<GradedPat
     let mut seams = Vec::new();
     for (g, (garment, graded)) in garments.iter().zip(patterns).enumerate() {
         let Some(graded) = graded else { continue };
-        let first_panel = panels.len();
+        // A texture atlas's islands that are no sewing pattern get none.
+        let drawn = |panel: &GradedPanel| garment.texture_uv.is_none() || panel.relative_to_source;
+        let mut svg_index = vec![None; graded.panels.len()];
         for (index, panel) in graded.panels.iter().enumerate() {
+            if !drawn(panel) {
+                continue;
+            }
+            svg_index[index] = Some(panels.len());
             panels.push(SvgPanel {
                 name: panel_name(garment, index),
                 vertices: panel.vertices.clone(),
@@ -165,9 +174,10 @@ pub(crate) fn patterns_svg(garments: &[JobGarment], patterns: &[Option<GradedPat
             });
         }
         for seam in &graded.seams {
+            let (Some(a), Some(b)) = (svg_index[seam.panels.0], svg_index[seam.panels.1]) else { continue };
             seams.push(SvgSeam {
                 label: format!("{}{}", (b'A' + (g % 26) as u8) as char, seam.id + 1),
-                panels: (first_panel + seam.panels.0, first_panel + seam.panels.1),
+                panels: (a, b),
                 edges: seam.edges.clone(),
                 notches: seam.notches.clone(),
             });

@@ -261,3 +261,74 @@ fn a_garment_that_starts_inside_the_source_is_settled_on_it_first() {
     let clean = job(&read("garments", "t-shirt"));
     assert!(clean.report.warnings.iter().all(|w| !w.contains("started inside")), "{:?}", clean.report.warnings);
 }
+
+/// A shipped garment whose texture coordinates are a texture atlas, as game assets come:
+/// every panel's pattern scaled into its own cell of a grid in [0, 1]², every other one
+/// mirrored; with `squash`, the first panel also squashed to half its width (then it is no
+/// sewing pattern of its panel). Returns the file and the atlas coordinates.
+fn garment_as_atlas(stem: &str, squash: bool) -> (Vec<u8>, Vec<Vec2>) {
+    let scene = read_gltf(&read("garments", stem)).expect("the shipped garment reads");
+    let m = &scene.meshes[0];
+    let uv = m.uv.as_ref().expect("patterns");
+    let panels = panels(&m.mesh);
+    let cells = (panels.len() as f32).sqrt().ceil();
+    let mut atlas = uv.clone();
+    for (p, triangles) in panels.iter().enumerate() {
+        let vertices: std::collections::BTreeSet<u32> = triangles.iter().flat_map(|&t| m.mesh.triangles[t]).collect();
+        let (lo, hi) = vertices.iter().fold((Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY)), |(lo, hi), &v| (lo.min(uv[v as usize]), hi.max(uv[v as usize])));
+        let fit = 0.9 / cells / (hi - lo).max_element();
+        let corner = Vec2::new((p as f32 % cells).floor(), (p as f32 / cells).floor()) / cells;
+        for &v in &vertices {
+            let mut t = (uv[v as usize] - lo) * fit;
+            if p % 2 == 1 {
+                t.x = 0.9 / cells - t.x;
+            }
+            if squash && p == 0 {
+                t.x *= 0.5;
+            }
+            atlas[v as usize] = corner + t;
+        }
+    }
+    let meshes = vec![GlbMesh {
+        name: m.name.clone(),
+        positions: m.mesh.positions.clone(),
+        normals: vec![Vec3::Y; m.mesh.positions.len()],
+        uvs: Some(atlas.clone()),
+        skin: None,
+        triangles: m.mesh.triangles.clone(),
+        material: GlbMaterial { name: "atlas".into(), base_color: [0.5; 4], ..Default::default() },
+        extras: m.extras.clone(),
+        node_extras: None,
+    }];
+    (write_glb(&GlbScene { name: stem.into(), meshes, ..GlbScene::default() }).expect("written"), atlas)
+}
+
+/// A garment whose texture coordinates are a texture atlas keeps them (they map its texture),
+/// and its patterns are graded from its UV islands brought to true scale, as from its own
+/// patterns; an island that is no sewing pattern of its panel gets no pattern, and the
+/// warning says so. (Before, the atlas was replaced by flattened patterns.)
+#[test]
+fn a_texture_atlas_is_kept_and_its_islands_graded_as_patterns() {
+    let metres = job(&read("garments", "a-line-skirt"));
+    let reference = metres.report.garments[0].patterns.as_ref().expect("patterns");
+    let panel_count = reference.panels.len();
+    for squash in [false, true] {
+        let (glb, atlas) = garment_as_atlas("a-line-skirt", squash);
+        let out = job(&glb);
+        let warning = out.report.warnings.iter().find(|w| w.contains("texture atlas")).unwrap_or_else(|| panic!("{:?}", out.report.warnings));
+        let graded = if squash { panel_count - 1 } else { panel_count };
+        assert!(warning.contains(&format!("{graded} of its {panel_count} UV islands")), "{warning}");
+        assert_eq!(texture_coordinates(&out.glb), atlas, "squash {squash}: the atlas is written back as it was");
+        let patterns = out.report.garments[0].patterns.as_ref().expect("patterns");
+        assert_eq!(patterns.panels.iter().filter(|p| p.relative_to_source).count(), graded, "squash {squash}");
+        let svg = out.svg.as_ref().expect("svg");
+        assert_eq!(svg.matches("data-panel=").count(), graded, "squash {squash}: panels in the SVG");
+        if !squash {
+            assert!((patterns.l2_stretch_max - reference.l2_stretch_max).abs() < 1e-3, "{} against {}", patterns.l2_stretch_max, reference.l2_stretch_max);
+            assert!(patterns.seam_length_mismatch_mm_max < 1.0, "seams {} mm (from the patterns {} mm)", patterns.seam_length_mismatch_mm_max, reference.seam_length_mismatch_mm_max);
+            for (a, b) in patterns.panels.iter().zip(&reference.panels) {
+                assert!((a.area_m2 - b.area_m2).abs() < 1e-3 * b.area_m2, "panel {}: {} m² against {} m²", a.index, a.area_m2, b.area_m2);
+            }
+        }
+    }
+}
