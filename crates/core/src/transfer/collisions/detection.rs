@@ -193,6 +193,10 @@ pub fn detect(x: &[DVec3], bone_points: &[DVec3], edges: &[[u32; 2]], surface: &
 /// than its bone's); a near vertex goes 2ε from its closest skin point, away from it. Inner
 /// layers as in [`detect`] (bone ray, then the closest-point backstop). Then every edge with
 /// both ends clear that still crosses the body ([`crossing_edges`]). Highest first.
+///
+/// With `clearance`, a vertex that was clear at the last full test and has stayed inside the
+/// surface-free ball found then ([`Clearance`]) is not tested again, nor an edge that stays in
+/// such a ball; the caller runs a test without skips before it trusts an empty result.
 pub fn detect_by_winding(
     x: &[DVec3],
     bone_points: &[DVec3],
@@ -200,6 +204,7 @@ pub fn detect_by_winding(
     surface: &CollisionSurface<'_>,
     margin: f64,
     up: DVec3,
+    mut clearance: Option<&mut Clearance>,
 ) -> Vec<Collision> {
     let Some(body) = surface.body else {
         return detect(x, bone_points, edges, surface, margin, up);
@@ -208,12 +213,26 @@ pub fn detect_by_winding(
     let mut hits = Vec::new();
     let mut out: Vec<Collision> = Vec::new();
     let mut colliding = vec![false; x.len()];
+    let mut skipped = vec![false; x.len()];
+    if let Some(c) = clearance.as_deref_mut() {
+        c.skipped = 0;
+    }
     for (v, (&p, &b)) in x.iter().zip(bone_points).enumerate() {
+        if let Some(c) = clearance.as_deref_mut() {
+            if c.holds(v, p, margin) {
+                skipped[v] = true;
+                c.skipped += 1;
+                continue;
+            }
+        }
         let resolved = body_collision(p, b, body, sign, margin, &mut hits).or_else(|| {
             let (layers, outward) = surface.layers?;
             layer_collision(p, b, surface, margin, &mut hits)
                 .or_else(|| behind_layer(p, layers, outward, margin))
         });
+        if let Some(c) = clearance.as_deref_mut() {
+            c.record(v, p, resolved.is_none().then(|| surface.bvh.closest_point(p)).flatten().map(|cp| cp.distance_squared.sqrt()));
+        }
         if let Some(resolved) = resolved {
             colliding[v] = true;
             out.push(Collision {
@@ -223,14 +242,61 @@ pub fn detect_by_winding(
             });
         }
     }
+    let in_ball = |v: u32, other: u32| {
+        let (v, other) = (v as usize, other as usize);
+        skipped[v] && clearance.as_deref().is_some_and(|c| c.contains_segment(v, x[v], x[other]))
+    };
     let clear: Vec<[u32; 2]> = edges
         .iter()
         .copied()
-        .filter(|&[a, b]| !colliding[a as usize] && !colliding[b as usize])
+        .filter(|&[a, b]| !colliding[a as usize] && !colliding[b as usize] && !in_ball(a, b) && !in_ball(b, a))
         .collect();
     out.extend(crossing_edges(x, &clear, body, sign, margin, up));
     out.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
     out
+}
+
+/// Per vertex, a ball free of the collision surface (body and inner layers) around where the
+/// vertex was last found clear: while the vertex stays more than ε inside its ball it cannot
+/// have reached the surface, so it is still clear (exact on closed surfaces; the winding number
+/// of an open body may pass ½ off its surface, which the final test without skips catches).
+#[derive(Clone, Debug, Default)]
+pub struct Clearance {
+    anchor: Vec<DVec3>,
+    /// The ball's radius; 0: test the vertex.
+    radius: Vec<f64>,
+    /// Vertices the last detection skipped.
+    pub skipped: usize,
+}
+
+impl Clearance {
+    pub fn new(vertices: usize) -> Clearance {
+        Clearance { anchor: vec![DVec3::ZERO; vertices], radius: vec![0.0; vertices], skipped: 0 }
+    }
+
+    /// Tests every vertex again at the next detection.
+    pub fn forget_all(&mut self) {
+        self.radius.iter_mut().for_each(|r| *r = 0.0);
+    }
+
+    /// Tests vertex `v` again at the next detection.
+    pub fn forget(&mut self, v: usize) {
+        self.radius[v] = 0.0;
+    }
+
+    fn holds(&self, v: usize, p: DVec3, margin: f64) -> bool {
+        self.radius[v] > 0.0 && p.distance(self.anchor[v]) < self.radius[v] - margin
+    }
+
+    /// The segment from `p` (vertex `v`) to `q` lies in `v`'s ball.
+    fn contains_segment(&self, v: usize, p: DVec3, q: DVec3) -> bool {
+        p.distance(self.anchor[v]) + p.distance(q) < self.radius[v]
+    }
+
+    fn record(&mut self, v: usize, p: DVec3, clear_distance: Option<f64>) {
+        self.anchor[v] = p;
+        self.radius[v] = clear_distance.unwrap_or(0.0);
+    }
 }
 
 fn outside(body: &Bvh, sign: f64, q: DVec3) -> bool {
@@ -372,6 +438,39 @@ mod tests {
         assert!(bvh.segment_hits(resolved[0], resolved[1], 1e-9).is_empty(), "{resolved:?} still crosses");
         assert!(resolved.iter().all(|r| r.y > 4.0), "pushed outward (up here): {resolved:?}");
         let _ = bone;
+    }
+
+    /// Detection with a clearance cache finds exactly what a full detection finds, step after
+    /// step, while points wander in and out of a sphere and along edges through it, and skips
+    /// the points that stayed well clear.
+    #[test]
+    fn detection_with_clearance_finds_what_full_detection_finds() {
+        let (p, t) = uv_sphere(5.0, 32, 24);
+        let n = t.len();
+        let bvh = Bvh::new(p, t);
+        let surface = CollisionSurface { bvh: &bvh, body_triangles: n, body: Some(&bvh), body_sign: 1.0, layers: None };
+        let mut state = 12345u64;
+        let mut next = move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut x: Vec<DVec3> = (0..200).map(|_| DVec3::new(next(), next(), next()) * 16.0).collect();
+        let edges: Vec<[u32; 2]> = (0..199).map(|i| [i, i + 1]).collect();
+        let bones = vec![DVec3::ZERO; x.len()];
+        let mut clearance = Clearance::new(x.len());
+        let mut skipped = 0;
+        for step in 0..30 {
+            let full = detect_by_winding(&x, &bones, &edges, &surface, 0.1, DVec3::Y, None);
+            let cached = detect_by_winding(&x, &bones, &edges, &surface, 0.1, DVec3::Y, Some(&mut clearance));
+            assert_eq!(cached, full, "step {step}");
+            skipped += clearance.skipped;
+            // Small moves for most points, a few large ones.
+            for (i, q) in x.iter_mut().enumerate() {
+                let scale = if i % 17 == step % 17 { 6.0 } else { 0.4 };
+                *q += DVec3::new(next(), next(), next()) * scale;
+            }
+        }
+        assert!(skipped > 1000, "{skipped} vertex tests skipped");
     }
 
     /// A vertex just inside the *other* thigh is invisible to its own bone ray; the

@@ -36,7 +36,7 @@ use std::ops::ControlFlow;
 
 use glam::DVec3;
 
-pub use detection::{detect, detect_by_winding, highest_adjacent_triangle, test_vertex, Collision, CollisionSurface};
+pub use detection::{detect, detect_by_winding, highest_adjacent_triangle, test_vertex, Clearance, Collision, CollisionSurface};
 
 use super::problem::{optimise, refresh_frames, EnergyTerms, OptimiseStop, Problem};
 use super::{EnergyRecord, Phase, TransferOptions};
@@ -203,6 +203,7 @@ pub(super) fn resolve_collisions(
     };
     // Whether the last optimisation ran to its tolerance (see `iterations_per_step`).
     let mut converged = true;
+    let mut clearance = Clearance::new(problem.x.len());
     loop {
         let bone_points: Vec<DVec3> = problem
             .frames
@@ -211,7 +212,21 @@ pub(super) fn resolve_collisions(
             .collect();
         let found = match o.method {
             CollisionMethod::Pin => detect(&problem.x, &bone_points, &edges, surface, margin, up),
-            CollisionMethod::Contact => detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up),
+            CollisionMethod::Contact => {
+                // Contact vertices move with their planes: always tested.
+                for (v, contact) in problem.contacts.iter().enumerate() {
+                    if contact.is_some() {
+                        clearance.forget(v);
+                    }
+                }
+                let mut found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance));
+                if found.is_empty() && clearance.skipped > 0 {
+                    // Nothing found with skips: look at every vertex before trusting it.
+                    clearance.forget_all();
+                    found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance));
+                }
+                found
+            }
         };
         out.left = found.len();
         let (steps, left) = (out.steps, out.left);
