@@ -332,3 +332,45 @@ fn a_texture_atlas_is_kept_and_its_islands_graded_as_patterns() {
         }
     }
 }
+
+/// A double-sided garment as game assets come: every triangle twice, the back copy on its own
+/// vertices (coincident with the front's) and wound the other way. It is read as the one
+/// surface it is: the back copies are dropped with a warning, and the result is the
+/// single-sided garment's, vertex for vertex (the back vertices follow their front twins).
+#[test]
+fn a_double_sided_garment_is_transferred_as_its_one_surface() {
+    let scene = read_gltf(&read("garments", "a-line-skirt")).expect("the shipped garment reads");
+    let m = &scene.meshes[0];
+    let n = m.mesh.positions.len() as u32;
+    let mut positions = m.mesh.positions.clone();
+    positions.extend_from_slice(&m.mesh.positions);
+    let mut triangles = m.mesh.triangles.clone();
+    triangles.extend(m.mesh.triangles.iter().map(|t| [t[0] + n, t[2] + n, t[1] + n]));
+    let uv = m.uv.as_ref().map(|uv| [uv.as_slice(), uv.as_slice()].concat());
+    let glb = write_glb(&GlbScene {
+        name: "double-sided".into(),
+        meshes: vec![GlbMesh {
+            name: m.name.clone(),
+            normals: vec![Vec3::Y; positions.len()],
+            positions,
+            uvs: uv,
+            skin: None,
+            triangles,
+            material: GlbMaterial { name: "cloth".into(), base_color: [0.5; 4], ..Default::default() },
+            extras: m.extras.clone(),
+            node_extras: None,
+        }],
+        ..GlbScene::default()
+    })
+    .expect("written");
+    let single = job(&read("garments", "a-line-skirt"));
+    let double = job(&glb);
+    assert!(double.report.warnings.iter().any(|w| w.contains(&format!("{} duplicate triangles", m.mesh.triangles.len()))), "{:?}", double.report.warnings);
+    let (s, d) = (&single.garments[0].positions, &double.garments[0].positions);
+    assert_eq!(d.len(), 2 * s.len());
+    let worst = (0..d.len()).map(|i| d[i].distance(s[i % s.len()])).fold(0.0f32, f32::max);
+    assert!(worst < 1e-4, "{:.3} mm from the single-sided result", worst * 1000.0);
+    let (ms, md) = (&single.report.garments[0].metrics, &double.report.garments[0].metrics);
+    assert!((ms.normal_deviation_deg.mean - md.normal_deviation_deg.mean).abs() < 0.01);
+    assert_eq!((md.penetrating_vertices, md.intersecting_edges), (0, 0));
+}
