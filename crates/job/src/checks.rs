@@ -275,8 +275,15 @@ pub(crate) fn repair_garment(garment: &mut JobGarment, weld_tolerance: f32, warn
     }
 }
 
-/// A garment's size and placement against the source body, and its triangle count.
-pub(crate) fn check_garment(garment: &JobGarment, body: &TriMesh, body_bvh: &Bvh, max_triangles: usize) -> Result<(), JobError> {
+/// The size of the largest garment against the body's: a small part (a button) is measured
+/// against the garments it belongs with, not alone.
+pub(crate) fn largest_garment_ratio(garments: &[JobGarment], body: &TriMesh) -> f64 {
+    garments.iter().map(|g| diagonal(&g.garment.mesh)).fold(0.0, f64::max) / diagonal(body).max(f64::MIN_POSITIVE)
+}
+
+/// A garment's size and placement against the source body, and its triangle count; `largest`
+/// is [`largest_garment_ratio`]: a garment is too small for the unit only when all are.
+pub(crate) fn check_garment(garment: &JobGarment, body: &TriMesh, body_bvh: &Bvh, max_triangles: usize, largest: f64) -> Result<(), JobError> {
     let name = &garment.garment.name;
     let mesh = &garment.garment.mesh;
     if mesh.triangle_count() > max_triangles {
@@ -288,7 +295,7 @@ pub(crate) fn check_garment(garment: &JobGarment, body: &TriMesh, body_bvh: &Bvh
     check_coordinates(&format!("garment '{name}'"), mesh)?;
     let body_size = diagonal(body);
     let ratio = diagonal(mesh) / body_size.max(f64::MIN_POSITIVE);
-    if ratio > MAX_SIZE_RATIO || ratio < 0.01 {
+    if ratio > MAX_SIZE_RATIO || largest.max(ratio) < 0.01 {
         return Err(JobError::ScaleMismatch(format!(
             "garment '{name}' is {ratio:.3}× the size of the source body{}: bring both to the same unit",
             unit_hint(ratio)

@@ -1,6 +1,6 @@
 //! The garment layers of a job: the source's garment meshes plus separate garment files,
-//! ordered inner to outer (§5.4) by `extras.layer` when given, else by their mean distance
-//! to the source body.
+//! ordered inner to outer (§5.4) by `extras.layer` when given, else by which lies outside
+//! which where they overlap, then by their mean distance to the source body.
 
 use glam::DVec3;
 use regrade_core::spatial::Bvh;
@@ -82,15 +82,50 @@ fn mean_distance(bvh: &Bvh, mesh: &TriMesh) -> f64 {
     distances.iter().sum::<f64>() / distances.len().max(1) as f64
 }
 
-/// Sorts inner to outer: declared layers first by their number, then by distance.
+/// Where two garments overlap (a vertex of one within this of the other's surface, metres),
+/// the one farther from the body there is the outer.
+const OVERLAP: f64 = 0.03;
+
+fn bvh_of(mesh: &TriMesh) -> Bvh {
+    Bvh::new(mesh.positions.iter().map(|p| p.as_dvec3()).collect::<Vec<DVec3>>(), mesh.triangles.clone())
+}
+
+/// Whether garment `a` lies outside garment `b` where they overlap: of `a`'s sampled vertices
+/// near `b`'s surface, more are farther from the body than that surface than nearer.
+fn outside_of(body: &Bvh, a: &TriMesh, b: &Bvh) -> bool {
+    let step = (a.positions.len() / 300).max(1);
+    let distance = |p: DVec3| body.closest_point(p).map_or(0.0, |c| c.distance_squared.sqrt());
+    let (mut outer, mut inner) = (0, 0);
+    for p in a.positions.iter().step_by(step).map(|p| p.as_dvec3()) {
+        let Some(near) = b.closest_point_within(p, OVERLAP) else { continue };
+        match distance(p) - distance(near.point) {
+            d if d > 5e-4 => outer += 1,
+            d if d < -5e-4 => inner += 1,
+            _ => {}
+        }
+    }
+    outer >= 3 && outer > inner
+}
+
+/// Sorts inner to outer: declared layers first by their number; then a garment lying outside
+/// more of the others where they overlap goes later (buttons on a dress, whose skirt is far
+/// from the body, are still outside it); then by mean distance to the body.
 pub(crate) fn order_inner_to_outer(garments: &mut [JobGarment], body: &TriMesh) {
-    let bvh = Bvh::new(body.positions.iter().map(|p| p.as_dvec3()).collect::<Vec<DVec3>>(), body.triangles.clone());
-    let mut keyed: Vec<(f64, f64, usize)> = garments
+    let bvh = bvh_of(body);
+    let undeclared: Vec<usize> = (0..garments.len()).filter(|&i| declared_layer(&garments[i]).is_none()).collect();
+    let mut outside_count = vec![0usize; garments.len()];
+    if undeclared.len() > 1 {
+        let bvhs: Vec<Bvh> = undeclared.iter().map(|&i| bvh_of(&garments[i].garment.mesh)).collect();
+        for (x, &i) in undeclared.iter().enumerate() {
+            outside_count[i] = (0..undeclared.len()).filter(|&y| y != x && outside_of(&bvh, &garments[i].garment.mesh, &bvhs[y])).count();
+        }
+    }
+    let mut keyed: Vec<(f64, usize, f64, usize)> = garments
         .iter()
         .enumerate()
-        .map(|(i, g)| (declared_layer(g).unwrap_or(f64::INFINITY), mean_distance(&bvh, &g.garment.mesh), i))
+        .map(|(i, g)| (declared_layer(g).unwrap_or(f64::INFINITY), outside_count[i], mean_distance(&bvh, &g.garment.mesh), i))
         .collect();
-    keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
-    let sorted: Vec<JobGarment> = keyed.iter().map(|&(_, _, i)| garments[i].clone()).collect();
+    keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.total_cmp(&b.2)).then(a.3.cmp(&b.3)));
+    let sorted: Vec<JobGarment> = keyed.iter().map(|&(_, _, _, i)| garments[i].clone()).collect();
     garments.clone_from_slice(&sorted);
 }

@@ -164,10 +164,11 @@ fn run_prepared(
         source.character.body.positions.iter().map(|p| p.as_dvec3()).collect(),
         source.character.body.triangles.clone(),
     );
+    let largest = checks::largest_garment_ratio(&garments, &source.character.body);
     for garment in &mut garments {
         checks::repair_garment(garment, options.transfer.weld_tolerance, &mut warnings);
         checks::normalise_uv_unit(garment, &mut warnings);
-        checks::check_garment(garment, &source.character.body, &body_bvh, options.limits.max_garment_triangles)?;
+        checks::check_garment(garment, &source.character.body, &body_bvh, options.limits.max_garment_triangles, largest)?;
         settle::settle_on_source(garment, &source.character, &body_bvh, &options.transfer, &mut warnings)?;
     }
     let budget = limits::Budget::start(&options.limits, options.transfer.clock, started);

@@ -374,3 +374,88 @@ fn a_double_sided_garment_is_transferred_as_its_one_surface() {
     assert!((ms.normal_deviation_deg.mean - md.normal_deviation_deg.mean).abs() < 0.01);
     assert_eq!((md.penetrating_vertices, md.intersecting_edges), (0, 0));
 }
+
+/// A closed sphere of `radius` around `centre`, outward wound (a button).
+fn button(centre: Vec3, radius: f32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    let (segments, rings) = (12u32, 8u32);
+    let mut positions = vec![centre - Vec3::Y * radius];
+    for i in 1..rings {
+        let phi = std::f32::consts::PI * i as f32 / rings as f32;
+        for j in 0..segments {
+            let theta = std::f32::consts::TAU * j as f32 / segments as f32;
+            positions.push(centre + radius * Vec3::new(phi.sin() * theta.cos(), -phi.cos(), phi.sin() * theta.sin()));
+        }
+    }
+    positions.push(centre + Vec3::Y * radius);
+    let ring = |i: u32, j: u32| 1 + (i - 1) * segments + j % segments;
+    let top = positions.len() as u32 - 1;
+    let mut triangles = Vec::new();
+    for j in 0..segments {
+        triangles.push([0, ring(1, j), ring(1, j + 1)]);
+        triangles.push([top, ring(rings - 1, j + 1), ring(rings - 1, j)]);
+        for i in 1..rings - 1 {
+            triangles.push([ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)]);
+            triangles.push([ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)]);
+        }
+    }
+    (positions, triangles)
+}
+
+/// Small parts attached to a garment (buttons on a dress front, separate closed objects)
+/// travel with it: each button is its own outer layer, ends outside the body and in front of
+/// the dress, and stays on the dress (its centre within 1 cm of where the dress surface moved).
+#[test]
+fn buttons_on_a_dress_stay_on_it() {
+    let dress = read_gltf(&read("garments", "dress")).expect("the shipped dress reads");
+    let d = &dress.meshes[0];
+    // Three dress vertices down the front of the bodice: the most forward at three heights.
+    let (low, high) = d.mesh.positions.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(l, h), p| (l.min(p.y), h.max(p.y)));
+    let anchors: Vec<usize> = [0.75, 0.82, 0.9]
+        .iter()
+        .map(|f| {
+            let y = low + f * (high - low);
+            (0..d.mesh.positions.len()).filter(|&v| (d.mesh.positions[v].y - y).abs() < 0.01 && d.mesh.positions[v].x.abs() < 0.03).max_by(|&a, &b| d.mesh.positions[a].z.total_cmp(&d.mesh.positions[b].z)).expect("a front vertex")
+        })
+        .collect();
+    let mut meshes = vec![GlbMesh {
+        name: "dress".into(),
+        positions: d.mesh.positions.clone(),
+        normals: vec![Vec3::Y; d.mesh.positions.len()],
+        uvs: d.uv.clone(),
+        skin: None,
+        triangles: d.mesh.triangles.clone(),
+        material: GlbMaterial { name: "cloth".into(), base_color: [0.5; 4], ..Default::default() },
+        extras: None,
+        node_extras: None,
+    }];
+    for (k, &v) in anchors.iter().enumerate() {
+        let (positions, triangles) = button(d.mesh.positions[v] + Vec3::Z * 0.006, 0.005);
+        meshes.push(GlbMesh {
+            name: format!("button-{k}"),
+            normals: vec![Vec3::Y; positions.len()],
+            positions,
+            uvs: None,
+            skin: None,
+            triangles,
+            material: GlbMaterial { name: "horn".into(), base_color: [0.2; 4], ..Default::default() },
+            extras: None,
+            node_extras: None,
+        });
+    }
+    let glb = write_glb(&GlbScene { name: "dress with buttons".into(), meshes, ..GlbScene::default() }).expect("written");
+    let out = job(&glb);
+    let names: Vec<&str> = out.report.garments.iter().map(|g| g.name.as_str()).collect();
+    assert_eq!(names[0], "dress", "the dress is the inner layer: {names:?}");
+    assert_eq!(names.len(), 4);
+    for g in &out.report.garments {
+        assert_eq!((g.metrics.penetrating_vertices, g.metrics.behind_inner_layer_vertices), (0, 0), "{}", g.name);
+    }
+    let dress_after = &out.garments[0].positions;
+    for (k, &v) in anchors.iter().enumerate() {
+        let b = out.garments.iter().find(|g| g.name == format!("button-{k}")).expect("the button");
+        let centre = b.positions.iter().copied().sum::<Vec3>() / b.positions.len() as f32;
+        let gap = centre.distance(dress_after[v]);
+        eprintln!("button {k}: {:.1} mm from its dress vertex", gap * 1000.0);
+        assert!(gap < 0.016, "button {k} is {:.1} mm from its place on the dress", gap * 1000.0);
+    }
+}
