@@ -684,6 +684,62 @@ fn level_hems_stay_level() {
     assert_none("level hems", failures);
 }
 
+/// Fair outlines (#24, `patterns::fairness`): each graded panel's outline runs against its
+/// source runs: how many wiggle more than 10° above their source run, and how many straight
+/// source runs bent more than 1.5 mm; the worst listed. Not yet met on every pair (#24): the
+/// test holds the counts at those measured when it was written (963 wiggly and 52 bent of 2960
+/// runs, 2026-12-20) with a 2 % allowance for other processors' rounding, so no change makes
+/// them worse unnoticed; lower the records as the outlines get fairer.
+#[test]
+fn graded_outlines_are_no_less_fair_than_recorded() {
+    use regrade_core::patterns::fairness::outline_runs;
+    const RECORDED_WIGGLY: usize = 982;
+    const RECORDED_BENT: usize = 54;
+    let (mut runs, mut wiggly, mut bent) = (0, 0, 0);
+    let mut worst: Vec<(f64, String)> = Vec::new();
+    let mut per_target: BTreeMap<String, (usize, usize, usize)> = BTreeMap::new();
+    for pair in shipped_pairs() {
+        let source = read_gltf(&read("garments", &pair.garment)).expect("the shipped garment reads");
+        let graded = read_gltf(&pair.output().glb).expect("the graded GLB reads back");
+        for mesh in &source.meshes {
+            let (Some(source_uv), Some(out)) = (&mesh.uv, graded.meshes.iter().find(|m| m.name == mesh.name)) else { continue };
+            let Some(graded_uv) = &out.uv else { continue };
+            for (index, panel) in panels(mesh.mesh.positions.len(), &mesh.mesh.triangles).iter().enumerate() {
+                let local = |uv: &[Vec2]| panel.vertices.iter().map(|&v| uv[v as usize]).collect::<Vec<Vec2>>();
+                for run in outline_runs(&panel.triangles, &local(source_uv), &local(graded_uv)) {
+                    runs += 1;
+                    let entry = per_target.entry(pair.target.clone()).or_default();
+                    entry.0 += 1;
+                    if run.wiggly() {
+                        wiggly += 1;
+                        entry.1 += 1;
+                    }
+                    if run.bent() {
+                        bent += 1;
+                        entry.2 += 1;
+                    }
+                    worst.push((
+                        run.wiggle_deg - run.source_wiggle_deg,
+                        format!(
+                            "{} / {} panel {}: a {:.0} mm run wiggles {:.0}° (source {:.0}°), {:.1} mm off its chord (source {:.1} mm)",
+                            pair.name(), mesh.name, index + 1, run.length * 1000.0, run.wiggle_deg, run.source_wiggle_deg, run.straightness * 1000.0, run.source_straightness * 1000.0
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let table: Vec<String> = per_target.iter().map(|(t, (r, w, b))| format!("{t}: {r} runs, {w} wiggly, {b} straight runs bent")).collect();
+    eprintln!(
+        "outline runs: {runs}, wiggly {wiggly}, straight runs bent {bent}\n{}\nworst:\n{}",
+        table.join("\n"),
+        worst.iter().take(8).map(|w| w.1.as_str()).collect::<Vec<_>>().join("\n")
+    );
+    assert!(runs > 500, "{runs} runs measured");
+    assert!(wiggly <= RECORDED_WIGGLY && bent <= RECORDED_BENT, "wiggly runs {wiggly} (recorded {RECORDED_WIGGLY}), bent {bent} (recorded {RECORDED_BENT})");
+}
+
 /// No vertex of an outer layer behind an inner one (§5.4).
 #[test]
 fn no_garment_vertex_is_behind_an_inner_layer() {

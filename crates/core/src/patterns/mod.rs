@@ -20,6 +20,7 @@ pub mod align;
 pub mod arap;
 pub mod charts;
 pub mod curvature;
+pub mod fairness;
 pub mod grade;
 pub mod least_stretch;
 pub mod lscm;
