@@ -28,7 +28,10 @@ describe('transferGarment (wasm in node)', () => {
       expect(deviation).toBeLessThan(garment.baselines.skinning.normal_deviation_all_deg.mean);
       // The per-triangle normal deviation the job hands out for the heat map is the report's
       // measure: its area-weighted mean over the source triangles is the report's, for the
-      // result and for each baseline.
+      // result and for each baseline. MakeHuman's skirt starts with a few vertices inside the
+      // woman and is first settled on her (the warning says so): the report weights by the
+      // settled triangles, this by the file's, a few thousandths of a degree apart.
+      expect(result.report.warnings.some((w) => w.includes('started inside the source body'))).toBe(true);
       const skirtGlb = parseGlb(skirt);
       const primitive = skirtGlb.json.meshes![0].primitives[0];
       const [positions, indices] = [readVec3(skirtGlb, primitive.attributes.POSITION), readIndices(skirtGlb, primitive.indices!)];
@@ -42,9 +45,9 @@ describe('transferGarment (wasm in node)', () => {
       };
       const out = result.garments[0];
       expect(out.deviationDeg.length).toBe(indices.length / 3);
-      expect(weightedMean(out.deviationDeg)).toBeCloseTo(deviation, 2);
+      expect(weightedMean(out.deviationDeg)).toBeCloseTo(deviation, 1);
       for (const method of ['proportional', 'skinning'] as const) {
-        expect(weightedMean(out.baselines![method].deviationDeg)).toBeCloseTo(garment.baselines[method].normal_deviation_all_deg.mean, 2);
+        expect(weightedMean(out.baselines![method].deviationDeg)).toBeCloseTo(garment.baselines[method].normal_deviation_all_deg.mean, 1);
       }
       // The graded GLB holds the garment with as many vertices as the source garment.
       const glb = parseGlb(result.glb);
