@@ -321,8 +321,9 @@ describe('the app: parameters, views, comparison, patterns', () => {
     expect(paper.garments[0].penetrating_vertices).toBe(0);
     expect(paper.garments[0].iterations).toBeGreaterThanOrEqual(wide.garments[0].iterations);
     await page.selectOption('[data-testid="param-collision-steps"]', 'default');
+    // The summary is the result on screen: the paper preset's, the last run.
     const summary = await page.locator('[data-testid="result-summary"]').textContent();
-    expect(summary).toContain(`${wide.garments[0].tight_triangles} tight triangles`);
+    expect(summary).toContain(`${paper.garments[0].iterations} iterations, ${paper.garments[0].tight_triangles} tight triangles`);
     expect(summary).toMatch(/Bones matched by name: \d+ source and \d+ target joints/);
     await page.click('[data-testid="parameters-reset"]');
     expect(await page.locator('[data-testid="param-tight-threshold-cm"]').inputValue()).toBe('auto');
