@@ -11,6 +11,21 @@ use regrade_job::{run_job, JobInput, JobOptions, JobOutput};
 mod shipped_files;
 use shipped_files::read;
 
+/// An unskinned garment mesh for a fixture file (the reader ignores the flat normals).
+fn cloth(name: &str, positions: Vec<Vec3>, uvs: Option<Vec<Vec2>>, triangles: Vec<[u32; 3]>, material: &str, extras: Option<serde_json::Value>) -> GlbMesh {
+    GlbMesh {
+        name: name.into(),
+        normals: vec![Vec3::Y; positions.len()],
+        positions,
+        uvs,
+        skin: None,
+        triangles,
+        material: GlbMaterial { name: material.into(), base_color: [0.5; 4], ..Default::default() },
+        extras,
+        node_extras: None,
+    }
+}
+
 /// A shipped garment rewritten with its texture coordinates times `unit` (CLO3D and
 /// Marvelous Designer write their patterns in centimetres).
 fn garment_with_uv_unit(stem: &str, unit: f32) -> Vec<u8> {
@@ -18,17 +33,7 @@ fn garment_with_uv_unit(stem: &str, unit: f32) -> Vec<u8> {
     let meshes = scene
         .meshes
         .iter()
-        .map(|m| GlbMesh {
-            name: m.name.clone(),
-            positions: m.mesh.positions.clone(),
-            normals: vec![glam::Vec3::Y; m.mesh.positions.len()],
-            uvs: m.uv.as_ref().map(|uv| uv.iter().map(|&t| t * unit).collect()),
-            skin: None,
-            triangles: m.mesh.triangles.clone(),
-            material: GlbMaterial { name: m.material.clone().unwrap_or_default(), base_color: [0.5; 4], ..Default::default() },
-            extras: m.extras.clone(),
-            node_extras: None,
-        })
+        .map(|m| cloth(&m.name, m.mesh.positions.clone(), m.uv.as_ref().map(|uv| uv.iter().map(|&t| t * unit).collect()), m.mesh.triangles.clone(), &m.material.clone().unwrap_or_default(), m.extras.clone()))
         .collect();
     write_glb(&GlbScene { name: stem.into(), meshes, ..GlbScene::default() }).expect("written")
 }
@@ -118,17 +123,7 @@ fn garment_per_panel(stem: &str) -> (Vec<u8>, Vec<usize>, usize) {
                 })
                 .collect();
             original_of.extend(&vertices);
-            GlbMesh {
-                name: format!("{stem}-panel-{:02}", p + 1),
-                positions: vertices.iter().map(|&v| m.mesh.positions[v]).collect(),
-                normals: vec![glam::Vec3::Y; vertices.len()],
-                uvs: Some(vertices.iter().map(|&v| uv[v] * 100.0).collect()),
-                skin: None,
-                triangles,
-                material: GlbMaterial { name: format!("fabric-{}", p % 3), base_color: [0.5; 4], ..Default::default() },
-                extras: None,
-                node_extras: None,
-            }
+            cloth(&format!("{stem}-panel-{:02}", p + 1), vertices.iter().map(|&v| m.mesh.positions[v]).collect(), Some(vertices.iter().map(|&v| uv[v] * 100.0).collect()), triangles, &format!("fabric-{}", p % 3), None)
         })
         .collect();
     let glb = write_glb(&GlbScene { name: stem.into(), meshes, ..GlbScene::default() }).expect("written");
@@ -222,17 +217,7 @@ fn garment_drawn_in(stem: &str, factor: f32) -> Vec<u8> {
         .iter()
         .map(|m| {
             let centre = m.mesh.positions.iter().copied().sum::<Vec3>() / m.mesh.positions.len() as f32;
-            GlbMesh {
-                name: m.name.clone(),
-                positions: m.mesh.positions.iter().map(|p| Vec3::new(centre.x + (p.x - centre.x) * factor, p.y, centre.z + (p.z - centre.z) * factor)).collect(),
-                normals: vec![Vec3::Y; m.mesh.positions.len()],
-                uvs: m.uv.clone(),
-                skin: None,
-                triangles: m.mesh.triangles.clone(),
-                material: GlbMaterial { name: m.material.clone().unwrap_or_default(), base_color: [0.5; 4], ..Default::default() },
-                extras: m.extras.clone(),
-                node_extras: None,
-            }
+            cloth(&m.name, m.mesh.positions.iter().map(|p| Vec3::new(centre.x + (p.x - centre.x) * factor, p.y, centre.z + (p.z - centre.z) * factor)).collect(), m.uv.clone(), m.mesh.triangles.clone(), &m.material.clone().unwrap_or_default(), m.extras.clone())
         })
         .collect();
     write_glb(&GlbScene { name: stem.into(), meshes, ..GlbScene::default() }).expect("written")
@@ -289,17 +274,7 @@ fn garment_as_atlas(stem: &str, squash: bool) -> (Vec<u8>, Vec<Vec2>) {
             atlas[v as usize] = corner + t;
         }
     }
-    let meshes = vec![GlbMesh {
-        name: m.name.clone(),
-        positions: m.mesh.positions.clone(),
-        normals: vec![Vec3::Y; m.mesh.positions.len()],
-        uvs: Some(atlas.clone()),
-        skin: None,
-        triangles: m.mesh.triangles.clone(),
-        material: GlbMaterial { name: "atlas".into(), base_color: [0.5; 4], ..Default::default() },
-        extras: m.extras.clone(),
-        node_extras: None,
-    }];
+    let meshes = vec![cloth(&m.name, m.mesh.positions.clone(), Some(atlas.clone()), m.mesh.triangles.clone(), "atlas", m.extras.clone())];
     (write_glb(&GlbScene { name: stem.into(), meshes, ..GlbScene::default() }).expect("written"), atlas)
 }
 
@@ -349,17 +324,7 @@ fn a_double_sided_garment_is_transferred_as_its_one_surface() {
     let uv = m.uv.as_ref().map(|uv| [uv.as_slice(), uv.as_slice()].concat());
     let glb = write_glb(&GlbScene {
         name: "double-sided".into(),
-        meshes: vec![GlbMesh {
-            name: m.name.clone(),
-            normals: vec![Vec3::Y; positions.len()],
-            positions,
-            uvs: uv,
-            skin: None,
-            triangles,
-            material: GlbMaterial { name: "cloth".into(), base_color: [0.5; 4], ..Default::default() },
-            extras: m.extras.clone(),
-            node_extras: None,
-        }],
+        meshes: vec![cloth(&m.name, positions, uv, triangles, "cloth", m.extras.clone())],
         ..GlbScene::default()
     })
     .expect("written");
@@ -417,30 +382,10 @@ fn buttons_on_a_dress_stay_on_it() {
             (0..d.mesh.positions.len()).filter(|&v| (d.mesh.positions[v].y - y).abs() < 0.01 && d.mesh.positions[v].x.abs() < 0.03).max_by(|&a, &b| d.mesh.positions[a].z.total_cmp(&d.mesh.positions[b].z)).expect("a front vertex")
         })
         .collect();
-    let mut meshes = vec![GlbMesh {
-        name: "dress".into(),
-        positions: d.mesh.positions.clone(),
-        normals: vec![Vec3::Y; d.mesh.positions.len()],
-        uvs: d.uv.clone(),
-        skin: None,
-        triangles: d.mesh.triangles.clone(),
-        material: GlbMaterial { name: "cloth".into(), base_color: [0.5; 4], ..Default::default() },
-        extras: None,
-        node_extras: None,
-    }];
+    let mut meshes = vec![cloth("dress", d.mesh.positions.clone(), d.uv.clone(), d.mesh.triangles.clone(), "cloth", None)];
     for (k, &v) in anchors.iter().enumerate() {
         let (positions, triangles) = button(d.mesh.positions[v] + Vec3::Z * 0.006, 0.005);
-        meshes.push(GlbMesh {
-            name: format!("button-{k}"),
-            normals: vec![Vec3::Y; positions.len()],
-            positions,
-            uvs: None,
-            skin: None,
-            triangles,
-            material: GlbMaterial { name: "horn".into(), base_color: [0.2; 4], ..Default::default() },
-            extras: None,
-            node_extras: None,
-        });
+        meshes.push(cloth(&format!("button-{k}"), positions, None, triangles, "horn", None));
     }
     let glb = write_glb(&GlbScene { name: "dress with buttons".into(), meshes, ..GlbScene::default() }).expect("written");
     let out = job(&glb);
