@@ -1,5 +1,6 @@
 #!/usr/bin/env node
-// `npm run bench [-- --garments a,b --targets x,y --skip-cg --skip-refactor --skip-wasm]`:
+// `npm run bench [-- --garments a,b --targets x,y --skip-cg --skip-refactor --skip-wasm]`
+// (`--presets`, `--peer DIR` and `--scaling` run only their own section, below):
 // not a test. For each shipped garment × target it runs, in this one process run and on this machine:
 //   - the native `regrade` (release build) with the sparse Cholesky solver (low-rank updates
 //     on, the default), with it refactorising on every change (`low_rank_max_dofs: 0`), and
@@ -148,6 +149,40 @@ if (option('--peer')) {
     print(`| ${name} | peer (reported) | | ${peer.static_intersections ?? '–'} | | | | | | ${peer.wall_s ?? '–'} (${peer.threads ?? '?'} threads) |`);
   }
   writeSection('peer', 'The peer\'s public cases (Intersection-free Garment Retargeting, SIGGRAPH 2025)', `${header(`${cases.length} cases from ${dir}; Regrade natively on one thread, the whole job without patterns`)}\n${printed.join('\n')}\n`);
+  process.exit(0);
+}
+
+// How the transfer time grows with the garment (`--scaling`): the dress made by the wardrobe
+// at 0.5–2× its linear density (4k to 67k triangles, the same design), each onto the man with
+// the defaults, natively, one after the other; the exponent is the least-squares slope of
+// log time against log triangles.
+if (args.includes('--scaling')) {
+  run('cargo', ['build', '--release', '-q', '-p', 'regrade-assets', '--bin', 'wardrobe'], { what: 'cargo build --release (wardrobe)' });
+  const densities = [0.5, 0.7, 1, 1.4, 2];
+  const dresses = join(work, 'dresses');
+  run(join(root, 'target', 'release', 'wardrobe'), ['--body', join(root, 'public', source.file), '--out', dresses, '--dress-density', densities.join(',')], { what: 'wardrobe --dress-density' });
+  const files = readdirSync(dresses).filter((f) => /^dress-\d+\.glb$/.test(f)).sort((a, b) => parseInt(a.slice(6)) - parseInt(b.slice(6)));
+  print('| dress triangles | transfer s | whole job s | iterations | collision steps | normal deviation ° (loose, mean) | inside | crossing edges |');
+  print('|---|---|---|---|---|---|---|---|');
+  const points = [];
+  for (const file of files) {
+    const report = join(work, 'scaling.json');
+    const argv = ['transfer', '--quiet', '--source', join(root, 'public', source.file), '--garment', join(dresses, file), '--target', join(root, 'public', 'characters', 'man.glb'),
+      '--out', join(work, 'out.glb'), '--report', report, '--options', JSON.stringify({ baselines: false, patterns: false })];
+    const result = spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
+    if (result.status !== 0) throw new Error(`${file}: ${result.stderr}`);
+    const r = JSON.parse(readFileSync(report, 'utf8'));
+    const g = r.garments[0];
+    const triangles = parseInt(file.slice(6));
+    points.push([Math.log(triangles), Math.log(r.timings_ms.transfer)]);
+    print(`| ${triangles} | ${fmt(r.timings_ms.transfer / 1000, 2)} | ${fmt(r.timings_ms.total / 1000, 2)} | ${g.iterations} | ${g.collision_steps} | ${fmt(g.normal_deviation_deg.mean, 2)} | ${g.penetrating_vertices} | ${g.intersecting_edges} |`);
+  }
+  const mean = (k) => points.reduce((a, p) => a + p[k], 0) / points.length;
+  const [mx, my] = [mean(0), mean(1)];
+  const slope = points.reduce((a, [x, y]) => a + (x - mx) * (y - my), 0) / points.reduce((a, [x]) => a + (x - mx) ** 2, 0);
+  print();
+  print(`transfer time ∝ triangles^${fmt(slope, 2)} (least squares over ${points.length} sizes)`);
+  writeSection('scaling', 'How the transfer time grows with the garment', `${header('the dress at 0.5–2× its density onto the man, natively on one thread, the defaults, baselines and patterns off')}\n${printed.join('\n')}\n`);
   process.exit(0);
 }
 

@@ -61,23 +61,62 @@ use error::WardrobeError;
 struct Arguments {
     body: PathBuf,
     out: PathBuf,
+    /// `--dress-density D…`: only the dress, at each D times the shipped linear density, as
+    /// `dress-<triangles>.glb` (for the scaling benchmark; the manifest is not touched).
+    dress_densities: Vec<f64>,
 }
+
+const USAGE: &str = "usage: wardrobe --body woman.glb --out dir [--dress-density D,…]";
 
 fn arguments() -> Result<Arguments, WardrobeError> {
     let mut body = None;
     let mut out = None;
+    let mut dress_densities = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--body" => body = args.next().map(PathBuf::from),
             "--out" => out = args.next().map(PathBuf::from),
-            other => return Err(WardrobeError::Arguments(format!("unknown argument {other}; usage: wardrobe --body woman.glb --out dir"))),
+            "--dress-density" => {
+                let list = args.next().unwrap_or_default();
+                for d in list.split(',') {
+                    match d.parse::<f64>() {
+                        Ok(d) if d > 0.0 => dress_densities.push(d),
+                        _ => return Err(WardrobeError::Arguments(format!("--dress-density: {d:?} is no positive number; {USAGE}"))),
+                    }
+                }
+            }
+            other => return Err(WardrobeError::Arguments(format!("unknown argument {other}; {USAGE}"))),
         }
     }
     Ok(Arguments {
         body: body.ok_or_else(|| WardrobeError::Arguments("--body is required".into()))?,
         out: out.ok_or_else(|| WardrobeError::Arguments("--out is required".into()))?,
+        dress_densities,
     })
+}
+
+/// One garment as its `.glb`, with its triangle and vertex counts.
+fn garment_glb(garment: &garments::Garment) -> Result<(Vec<u8>, usize, usize), WardrobeError> {
+    let mut meshes = Vec::new();
+    let (mut triangles, mut vertices) = (0, 0);
+    for (k, layer) in garment.layers.iter().enumerate() {
+        let mut mesh = panels::cut(&layer.tube, &layer.cuts);
+        for extra in &layer.extra_panels {
+            mesh.push_grid(extra);
+        }
+        for (name, grids) in &layer.joined_panels {
+            mesh.push_joined(name, grids);
+        }
+        let flat = flatten::flatten(&mesh)?;
+        for ((name, _, _), s) in mesh.panels.iter().zip(&flat.stretch) {
+            eprintln!("{} {}: L2 {:.5} normalised {:.5} flipped {}", layer.name, name, s.l2, s.l2_normalised, s.flipped);
+        }
+        triangles += mesh.triangles.len();
+        vertices += mesh.positions.len();
+        meshes.push(output::layer_mesh(garment, k, layer, &mesh, &flat));
+    }
+    Ok((output::write(garment, meshes)?, triangles, vertices))
 }
 
 fn run() -> Result<(), WardrobeError> {
@@ -86,6 +125,15 @@ fn run() -> Result<(), WardrobeError> {
     let bytes = std::fs::read(&args.body).map_err(io(&args.body))?;
     let body = body::Body::from_glb(&bytes)?;
     std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
+    if !args.dress_densities.is_empty() {
+        for &density in &args.dress_densities {
+            let (glb, triangles, _) = garment_glb(&garments::dress_at_density(&body, density)?)?;
+            let path = args.out.join(format!("dress-{triangles}.glb"));
+            std::fs::write(&path, &glb).map_err(io(&path))?;
+            eprintln!("wrote {} ({triangles} triangles)", path.display());
+        }
+        return Ok(());
+    }
     let builders: [fn(&body::Body) -> Result<garments::Garment, WardrobeError>; 8] = [
         garments::a_line_skirt,
         garments::dress,
@@ -99,25 +147,7 @@ fn run() -> Result<(), WardrobeError> {
     let mut index = Vec::new();
     for build in builders {
         let garment = build(&body)?;
-        let mut meshes = Vec::new();
-        let (mut triangles, mut vertices) = (0, 0);
-        for (k, layer) in garment.layers.iter().enumerate() {
-            let mut mesh = panels::cut(&layer.tube, &layer.cuts);
-            for extra in &layer.extra_panels {
-                mesh.push_grid(extra);
-            }
-            for (name, grids) in &layer.joined_panels {
-                mesh.push_joined(name, grids);
-            }
-            let flat = flatten::flatten(&mesh)?;
-            for ((name, _, _), s) in mesh.panels.iter().zip(&flat.stretch) {
-                eprintln!("{} {}: L2 {:.5} normalised {:.5} flipped {}", layer.name, name, s.l2, s.l2_normalised, s.flipped);
-            }
-            triangles += mesh.triangles.len();
-            vertices += mesh.positions.len();
-            meshes.push(output::layer_mesh(&garment, k, layer, &mesh, &flat));
-        }
-        let glb = output::write(&garment, meshes)?;
+        let (glb, triangles, vertices) = garment_glb(&garment)?;
         let file = format!("{}.glb", garment.id);
         let path = args.out.join(&file);
         std::fs::write(&path, &glb).map_err(io(&path))?;

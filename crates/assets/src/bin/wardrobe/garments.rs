@@ -106,14 +106,20 @@ pub fn a_line_skirt(body: &Body) -> Result<Garment, WardrobeError> {
 }
 
 pub fn dress(body: &Body) -> Result<Garment, WardrobeError> {
+    dress_at_density(body, 1.0)
+}
+
+/// The dress with `density` times its vertices per metre along and around it (the triangle
+/// count goes with its square; columns a multiple of 16 for the panels).
+pub fn dress_at_density(body: &Body, density: f64) -> Result<Garment, WardrobeError> {
     let l = body.levels;
-    let n = 128;
+    let n = ((128.0 * density / 16.0).round() as usize).max(1) * 16;
     let top = l.bust + 0.012;
     let hem = l.knee - 0.05;
     let ease = 0.004;
     let profile = Profile {
         breaks: vec![top, l.waist, hem],
-        step: 0.012,
+        step: 0.012 / density,
         columns: n,
         ease: vec![(top, ease), (l.waist, ease), (l.hip, 0.012)],
         flare_from: l.hip,
