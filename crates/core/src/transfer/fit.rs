@@ -246,6 +246,99 @@ pub fn smooth_loose_targets(
     moved
 }
 
+/// Fair feature curves (beyond the paper, #24): the §4.2 targets of the seam and boundary
+/// curves smoothed along the curves themselves. Proportional scaling offsets each curve vertex
+/// from its own skin point, so a seam copies every bump of the target skin along it, and its
+/// strong relative location locks that in: graded, a straight side seam comes out as an
+/// S-curve. Here each curve vertex's displacement p̂ − s diffuses along its curve over about
+/// `radius` (cm): a fair source curve plus a smooth displacement is a fair curve, at the same
+/// place on the body at the scale of `radius`. Curve ends and junctions (not exactly two curve
+/// neighbours: corners, where seams meet hems) keep theirs. A tight vertex keeps its own
+/// displacement along `outward[v]` (its bone-to-vertex direction, unit or zero): it slides
+/// along the body and keeps its fit. The change of the curves' targets then fades into the
+/// fabric beside them over about `radius` (along `edges`, the garment's), so no crease runs
+/// along a seam; tight fabric off the curves takes half of it, along the body only (it keeps
+/// its fit). Returns the vertices moved.
+pub fn smooth_feature_curves(
+    p_hat: &mut [DVec3],
+    source: &[DVec3],
+    curve_edges: &[[u32; 2]],
+    edges: &[([u32; 2], u32)],
+    tight_vertex: &[bool],
+    outward: &[DVec3],
+    radius: f64,
+) -> Vec<usize> {
+    let n = p_hat.len();
+    if !(radius > 0.0) || curve_edges.is_empty() || source.len() != n {
+        return Vec::new();
+    }
+    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for &[a, b] in curve_edges {
+        if !neighbours[a as usize].contains(&b) {
+            neighbours[a as usize].push(b);
+            neighbours[b as usize].push(a);
+        }
+    }
+    let moving: Vec<usize> = (0..n).filter(|&v| neighbours[v].len() == 2).collect();
+    let mean_edge = curve_edges.iter().map(|e| source[e[0] as usize].distance(source[e[1] as usize])).sum::<f64>() / curve_edges.len() as f64;
+    if moving.is_empty() || !(mean_edge > 0.0) {
+        return Vec::new();
+    }
+    // k steps of rate ½ spread over about edge·√(k/2).
+    let iterations = ((2.0 * (radius / mean_edge).powi(2)).round() as usize).clamp(1, 2000);
+    let mut d: Vec<DVec3> = p_hat.iter().zip(source).map(|(p, s)| *p - *s).collect();
+    for _ in 0..iterations {
+        let before = d.clone();
+        for &v in &moving {
+            let [a, b] = [neighbours[v][0] as usize, neighbours[v][1] as usize];
+            d[v] = 0.5 * before[v] + 0.25 * (before[a] + before[b]);
+        }
+    }
+    let original: Vec<DVec3> = p_hat.iter().zip(source).map(|(p, s)| *p - *s).collect();
+    for &v in &moving {
+        if tight_vertex.get(v).copied().unwrap_or(false) {
+            if let Some(&q) = outward.get(v) {
+                let restore = q * (original[v] - d[v]).dot(q);
+                d[v] += restore;
+            }
+        }
+    }
+    // The change δ on the curves, held there, diffused into the rest with a decay that halves
+    // it about every `radius`.
+    let on_curve: Vec<bool> = (0..n).map(|v| !neighbours[v].is_empty()).collect();
+    let tight: Vec<bool> = (0..n).map(|v| tight_vertex.get(v).copied().unwrap_or(false)).collect();
+    let mut delta: Vec<DVec3> = (0..n).map(|v| if on_curve[v] { d[v] - original[v] } else { DVec3::ZERO }).collect();
+    let Some(fabric_edge) = mean_edge_length(source, edges) else { return moving };
+    let steps = ((radius / fabric_edge).powi(2).round() as usize).clamp(1, 400);
+    let decay = 0.5f64.powf(1.0 / steps as f64);
+    let (mut sum, mut count) = (vec![DVec3::ZERO; n], vec![0.0f64; n]);
+    for _ in 0..steps {
+        sum.iter_mut().for_each(|x| *x = DVec3::ZERO);
+        count.iter_mut().for_each(|c| *c = 0.0);
+        add_neighbours(edges, &delta, &mut sum, &mut count);
+        for v in 0..n {
+            if !on_curve[v] && count[v] > 0.0 {
+                delta[v] = sum[v] * (decay / count[v]);
+                // Tight fabric slides along the body only, and takes half, keeping its fit.
+                if tight[v] {
+                    if let Some(&q) = outward.get(v) {
+                        let normal = q * delta[v].dot(q);
+                        delta[v] = 0.5 * (delta[v] - normal);
+                    }
+                }
+            }
+        }
+    }
+    let mut moved = Vec::new();
+    for v in 0..n {
+        if delta[v] != DVec3::ZERO {
+            p_hat[v] += delta[v];
+            moved.push(v);
+        }
+    }
+    moved
+}
+
 /// The mean edge length of `source` over `edges`, when positive.
 fn mean_edge_length(source: &[DVec3], edges: &[([u32; 2], u32)]) -> Option<f64> {
     let mean = edges.iter().map(|(e, _)| source[e[0] as usize].distance(source[e[1] as usize])).sum::<f64>() / edges.len() as f64;
@@ -344,6 +437,31 @@ mod tests {
         }
         assert!((TightThreshold::default().resolve(&d) - 2.5).abs() < 1e-12);
         assert_eq!(TightThreshold::Fixed { cm: 0.7 }.resolve(&d), 0.7);
+    }
+
+    /// A straight seam (a line of 41 vertices, 1 cm apart) whose targets copy a bumpy skin:
+    /// smoothed along itself, the bumps go (the target curve's second differences shrink
+    /// tenfold), its two ends stay, a rigid shift stays as it is, and targets equal to the
+    /// source are left alone.
+    #[test]
+    fn feature_curves_lose_their_copied_bumps_and_keep_their_ends_and_a_rigid_shift() {
+        let source: Vec<DVec3> = (0..41).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
+        let edges: Vec<[u32; 2]> = (0..40).map(|i| [i, i + 1]).collect();
+        let fabric: Vec<([u32; 2], u32)> = edges.iter().map(|&e| (e, 1)).collect();
+        let (tight, outward) = (vec![false; 41], vec![DVec3::ZERO; 41]);
+        let shift = DVec3::new(0.5, 2.0, -1.0);
+        let bumpy: Vec<DVec3> = source.iter().enumerate().map(|(i, s)| *s + shift + DVec3::Y * if i % 2 == 0 { 0.3 } else { -0.3 }).collect();
+        let mut p = bumpy.clone();
+        smooth_feature_curves(&mut p, &source, &edges, &fabric, &tight, &outward, 4.0);
+        let roughness = |q: &[DVec3]| (1..40).map(|i| (q[i - 1] - 2.0 * q[i] + q[i + 1]).length()).fold(0.0, f64::max);
+        assert!(roughness(&p) < 0.1 * roughness(&bumpy), "{} against {}", roughness(&p), roughness(&bumpy));
+        assert_eq!((p[0], p[40]), (bumpy[0], bumpy[40]), "the ends keep their targets");
+        let mut rigid: Vec<DVec3> = source.iter().map(|s| *s + shift).collect();
+        smooth_feature_curves(&mut rigid, &source, &edges, &fabric, &tight, &outward, 4.0);
+        assert!(rigid.iter().zip(&source).all(|(p, s)| (*p - *s - shift).length() < 1e-9));
+        let mut same = source.clone();
+        smooth_feature_curves(&mut same, &source, &edges, &fabric, &tight, &outward, 4.0);
+        assert_eq!(same, source);
     }
 
     #[test]

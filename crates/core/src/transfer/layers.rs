@@ -375,6 +375,7 @@ fn transfer_layer(
         tight: &tight.tight,
         distances: &tight.distances,
         topology: &prepared.topology,
+        seam_edges: &prepared.welded.seam_edges,
         up: ctx.up,
     };
     let mut problem = Problem::for_layer(layer_problem, options);

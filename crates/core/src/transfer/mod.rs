@@ -80,6 +80,9 @@ pub struct TransferOptions {
     /// Radius (cm) over which the tight vertices' §4.2 targets are smoothed before §5
     /// (`fit::smooth_tight_targets`, beyond the paper); 0 = off.
     pub tight_target_smoothing_cm: f64,
+    /// Radius over which the seam and boundary curves' targets are smoothed along the curves
+    /// (cm; 0: off; `fit::smooth_feature_curves`).
+    pub feature_curve_smoothing_cm: f64,
     /// Loose vertices' §4.2 targets are smoothed over this many times their distance to the
     /// source body (`fit::smooth_loose_targets`, beyond the paper); 0 = off.
     pub loose_target_smoothing: f64,
@@ -129,7 +132,7 @@ impl TransferOptions {
     /// proportional-scaling targets as they are, no level-hem term, and collisions resolved
     /// two at a time by pinning, each step to convergence (the `paper` preset of a job).
     pub fn paper() -> TransferOptions {
-        TransferOptions { loose_target_smoothing: 0.0, collisions: CollisionOptions::paper(), hem: HemOptions::default(), ..TransferOptions::default() }
+        TransferOptions { loose_target_smoothing: 0.0, collisions: CollisionOptions::paper(), hem: HemOptions::default(), feature_curve_smoothing_cm: 0.0, ..TransferOptions::default() }
     }
 }
 
@@ -147,6 +150,7 @@ impl Default for TransferOptions {
             tight_min_up: 0.0,
             shape_area_weights: true,
             tight_target_smoothing_cm: 1.0,
+            feature_curve_smoothing_cm: 4.0,
             loose_target_smoothing: 4.0,
             loose_target_smoothing_max_cm: 25.0,
             tight_min_island_cm2: 2.0,

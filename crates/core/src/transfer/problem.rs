@@ -350,6 +350,8 @@ pub(super) struct LayerProblem<'a> {
     pub tight: &'a [bool],
     pub distances: &'a [f64],
     pub topology: &'a TopologyInfo,
+    /// Seam edges (welded vertices), for the fair feature curves.
+    pub seam_edges: &'a [[u32; 2]],
     pub up: DVec3,
 }
 
@@ -358,7 +360,7 @@ impl Problem {
     /// smoothed (beyond the paper, `fit::smooth_tight_targets`; only when optimising) and the
     /// level-hem term when enabled.
     pub(super) fn for_layer(layer: LayerProblem<'_>, options: &TransferOptions) -> Problem {
-        let LayerProblem { source, triangles, shape, p_hat, mut frames, feature_vertex, tight, distances, topology, up } = layer;
+        let LayerProblem { source, triangles, shape, p_hat, mut frames, feature_vertex, tight, distances, topology, seam_edges, up } = layer;
         let weights = Weights { alpha_loose: options.alpha_loose, alpha_strong: options.alpha_strong, beta: options.beta, regularisation: options.regularisation };
         let mut targets = p_hat.to_vec();
         if options.optimise {
@@ -390,6 +392,11 @@ impl Problem {
                 factor,
                 radius,
             ) {
+                refresh_frames(&mut frames[v], targets[v]);
+            }
+            let curves: Vec<[u32; 2]> = topology.edges.iter().filter(|(_, count)| *count == 1).map(|(e, _)| *e).chain(seam_edges.iter().copied()).collect();
+            let outward: Vec<DVec3> = frames.iter().map(|f| f.iter().map(|f| f.d_q * f.weight).sum::<DVec3>().normalize_or_zero()).collect();
+            for v in super::fit::smooth_feature_curves(&mut targets, source, &curves, &topology.edges, &tight_v, &outward, options.feature_curve_smoothing_cm) {
                 refresh_frames(&mut frames[v], targets[v]);
             }
         }
