@@ -179,6 +179,17 @@ fn run_prepared(
         progress(p)
     })
     .map_err(|e| budget.explain(e))?;
+    // A result that is not intersection-free says so (the collision handling stopped with
+    // collisions left: its step limit, or a body it cannot get the garment out of).
+    for g in &output.report.garments {
+        let m = &g.metrics;
+        if m.penetrating_vertices + m.intersecting_edges + m.behind_inner_layer_vertices > 0 {
+            warnings.push(format!(
+                "garment '{}' is not intersection-free: {} vertices inside the target body, {} edges through it, {} vertices behind an inner layer ({} collisions left when the collision handling stopped)",
+                g.name, m.penetrating_vertices, m.intersecting_edges, m.behind_inner_layer_vertices, g.collisions_left
+            ));
+        }
+    }
     output.report.warnings = warnings;
     Ok(output)
 }

@@ -404,3 +404,23 @@ fn buttons_on_a_dress_stay_on_it() {
         assert!(gap < 0.016, "button {k} is {:.1} mm from its place on the dress", gap * 1000.0);
     }
 }
+
+/// A result that is not intersection-free says so: with the collision handling off, the
+/// dress onto the fat man ends inside him and the report's warnings name the counts; with
+/// the defaults it is clear and no such warning is given.
+#[test]
+fn a_result_that_is_not_intersection_free_says_so() {
+    let (source, target, garment) = (read("characters", "woman"), read("characters", "fat-man"), read("garments", "dress"));
+    let run = |options: serde_json::Value| {
+        let options = JobOptions::from_json(&options).expect("options");
+        run_job(&JobInput { source: &source, target: &target, garments: &[&garment] }, &options, &mut |_| ControlFlow::Continue(())).expect("the job runs")
+    };
+    let off = run(serde_json::json!({ "baselines": false, "patterns": false, "max_collision_steps": 0 }));
+    let m = &off.report.garments[0].metrics;
+    assert!(m.penetrating_vertices > 0, "the fixture needs collisions");
+    let warning = off.report.warnings.iter().find(|w| w.contains("is not intersection-free")).unwrap_or_else(|| panic!("{:?}", off.report.warnings));
+    assert!(warning.contains(&format!("{} vertices inside the target body", m.penetrating_vertices)), "{warning}");
+    let on = run(serde_json::json!({ "baselines": false, "patterns": false }));
+    assert_eq!(on.report.garments[0].metrics.penetrating_vertices, 0);
+    assert!(on.report.warnings.iter().all(|w| !w.contains("intersection-free")), "{:?}", on.report.warnings);
+}
