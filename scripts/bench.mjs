@@ -1,6 +1,6 @@
 #!/usr/bin/env node
 // `npm run bench [-- --garments a,b --targets x,y --skip-cg --skip-refactor --skip-wasm]`
-// (`--presets`, `--peer DIR` and `--scaling` run only their own section, below):
+// (`--presets`, `--peer DIR`, `--scaling` and `--app` run only their own section, below):
 // not a test. For each shipped garment × target it runs, in this one process run and on this machine:
 //   - the native `regrade` (release build) with the sparse Cholesky solver (low-rank updates
 //     on, the default), with it refactorising on every change (`low_rank_max_dofs: 0`), and
@@ -149,6 +149,63 @@ if (option('--peer')) {
     print(`| ${name} | peer (reported) | | ${peer.static_intersections ?? '–'} | | | | | | ${peer.wall_s ?? '–'} (${peer.threads ?? '?'} threads) |`);
   }
   writeSection('peer', 'The peer\'s public cases (Intersection-free Garment Retargeting, SIGGRAPH 2025)', `${header(`${cases.length} cases from ${dir}; Regrade natively on one thread, the whole job without patterns`)}\n${printed.join('\n')}\n`);
+  process.exit(0);
+}
+
+// The demo in the app (`--app`): the built app (dist/, `vite preview`) in Chromium as the
+// browser tests launch it; the time from opening the page until the demo's files are loaded,
+// from the Transfer button to the result on screen (the dress onto the man, the app's default
+// options: baselines and patterns on), and that again, beside the native job with the same
+// options in this run.
+if (args.includes('--app')) {
+  const { spawn } = await import('node:child_process');
+  const { chromium } = await import('playwright-core');
+  const port = 4000 + Math.floor(Math.random() * 1000);
+  const preview = spawn(process.execPath, [join(root, 'node_modules', 'vite', 'bin', 'vite.js'), 'preview', '--port', String(port), '--strictPort', '--host', '127.0.0.1'], { cwd: root, stdio: 'ignore' });
+  const url = `http://127.0.0.1:${port}/`;
+  for (let tries = 0; ; tries++) {
+    try {
+      if ((await fetch(url)).ok) break;
+    } catch {
+      if (tries > 150) throw new Error('vite preview did not start');
+      await new Promise((r) => setTimeout(r, 200));
+    }
+  }
+  const flags = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+  const context = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'regrade-bench-chromium-')), { executablePath: '/usr/bin/chromium', headless: true, args: flags, viewport: { width: 1280, height: 800 } });
+  const page = context.pages()[0] ?? (await context.newPage());
+  const runs = (n) => page.waitForFunction((k) => Number(document.body.dataset.runs ?? 0) >= k, n, { timeout: 300_000 });
+  const ready = () => page.waitForFunction(() => !document.querySelector('[data-testid="transfer-button"]').disabled, null, { timeout: 120_000 });
+  const opened = performance.now();
+  await page.goto(url);
+  await ready();
+  const loaded = (performance.now() - opened) / 1000;
+  const clickedFirst = performance.now();
+  await page.click('[data-testid="transfer-button"]');
+  await runs(1);
+  const first = (performance.now() - clickedFirst) / 1000;
+  await ready();
+  const clicked = performance.now();
+  await page.click('[data-testid="transfer-button"]');
+  await runs(2);
+  const again = (performance.now() - clicked) / 1000;
+  const state = await page.evaluate(() => document.body.dataset.state);
+  await context.close();
+  preview.kill('SIGTERM');
+  const argv = ['transfer', '--quiet', '--source', join(root, 'public', source.file), '--garment', join(root, 'public', 'garments', 'dress.glb'), '--target', join(root, 'public', 'characters', 'man.glb'),
+    '--out', join(work, 'out.glb'), '--svg', join(work, 'out.svg'), '--report', join(work, 'app.json')];
+  const started = performance.now();
+  if (spawnSync(regrade, argv, { cwd: root }).status !== 0) throw new Error('the native job failed');
+  const nativeSeconds = (performance.now() - started) / 1000;
+  print('| the demo (dress → man, baselines and patterns) | seconds | against native |');
+  print('|---|---|---|');
+  print(`| app: page opened → the demo's files loaded | ${fmt(loaded, 2)} | |`);
+  print(`| app: first Transfer click → result on screen | ${fmt(first, 2)} | ${fmt(first / nativeSeconds, 1)}× |`);
+  print(`| app: Transfer again → result on screen | ${fmt(again, 2)} | ${fmt(again / nativeSeconds, 1)}× |`);
+  print(`| native \`regrade transfer\` | ${fmt(nativeSeconds, 2)} | 1× |`);
+  print();
+  print(`the app's last run ended: ${state}`);
+  writeSection('app', 'The demo in the app', `${header('the built app in Chromium (SwiftShader WebGL), one worker, beside the native job in the same run')}\n${printed.join('\n')}\n`);
   process.exit(0);
 }
 
