@@ -56,10 +56,6 @@ fn unit_hint(ratio: f64) -> &'static str {
     }
 }
 
-fn bvh_of(mesh: &TriMesh) -> Bvh {
-    Bvh::new(mesh.positions.iter().map(|p| p.as_dvec3()).collect(), mesh.triangles.clone())
-}
-
 /// Coordinates beyond this (metres) are no model in metres, and overflow squared distances.
 const MAX_COORDINATE: f32 = 1e5;
 
@@ -138,7 +134,7 @@ fn check_closed(which: &str, character: &Character, warnings: &mut Vec<String>) 
         }
         return Ok(());
     }
-    let bvh = bvh_of(&character.body);
+    let bvh = Bvh::of_mesh(&character.body);
     let mut enclosure: Vec<f64> = character.skeleton.joints.iter().map(|j| bvh.winding_number(j.position.as_dvec3(), 2.0).abs()).collect();
     enclosure.sort_by(f64::total_cmp);
     let median = enclosure.get(enclosure.len() / 2).copied().unwrap_or(0.0);

@@ -86,10 +86,6 @@ fn mean_distance(bvh: &Bvh, mesh: &TriMesh) -> f64 {
 /// the one farther from the body there is the outer.
 const OVERLAP: f64 = 0.03;
 
-fn bvh_of(mesh: &TriMesh) -> Bvh {
-    Bvh::new(mesh.positions.iter().map(|p| p.as_dvec3()).collect::<Vec<DVec3>>(), mesh.triangles.clone())
-}
-
 /// Whether garment `a` lies outside garment `b` where they overlap: of `a`'s sampled vertices
 /// near `b`'s surface, more are farther from the body than that surface than nearer.
 fn outside_of(body: &Bvh, a: &TriMesh, b: &Bvh) -> bool {
@@ -110,20 +106,21 @@ fn outside_of(body: &Bvh, a: &TriMesh, b: &Bvh) -> bool {
 /// Sorts inner to outer: declared layers first by their number; then a garment lying outside
 /// more of the others where they overlap goes later (buttons on a dress, whose skirt is far
 /// from the body, are still outside it); then by mean distance to the body.
-pub(crate) fn order_inner_to_outer(garments: &mut [JobGarment], body: &TriMesh) {
-    let bvh = bvh_of(body);
+/// `body` is the source body's tree.
+pub(crate) fn order_inner_to_outer(garments: &mut [JobGarment], body: &Bvh) {
+    let bvh = body;
     let undeclared: Vec<usize> = (0..garments.len()).filter(|&i| declared_layer(&garments[i]).is_none()).collect();
     let mut outside_count = vec![0usize; garments.len()];
     if undeclared.len() > 1 {
-        let bvhs: Vec<Bvh> = undeclared.iter().map(|&i| bvh_of(&garments[i].garment.mesh)).collect();
+        let bvhs: Vec<Bvh> = undeclared.iter().map(|&i| Bvh::of_mesh(&garments[i].garment.mesh)).collect();
         for (x, &i) in undeclared.iter().enumerate() {
-            outside_count[i] = (0..undeclared.len()).filter(|&y| y != x && outside_of(&bvh, &garments[i].garment.mesh, &bvhs[y])).count();
+            outside_count[i] = (0..undeclared.len()).filter(|&y| y != x && outside_of(bvh, &garments[i].garment.mesh, &bvhs[y])).count();
         }
     }
     let mut keyed: Vec<(f64, usize, f64, usize)> = garments
         .iter()
         .enumerate()
-        .map(|(i, g)| (declared_layer(g).unwrap_or(f64::INFINITY), outside_count[i], mean_distance(&bvh, &g.garment.mesh), i))
+        .map(|(i, g)| (declared_layer(g).unwrap_or(f64::INFINITY), outside_count[i], mean_distance(bvh, &g.garment.mesh), i))
         .collect();
     keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.total_cmp(&b.2)).then(a.3.cmp(&b.3)));
     let sorted: Vec<JobGarment> = keyed.iter().map(|&(_, _, _, i)| garments[i].clone()).collect();

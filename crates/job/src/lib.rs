@@ -160,10 +160,7 @@ fn run_prepared(
         return Err(JobError::NoGarment);
     }
     checks::check_characters(&source.character, &target.character, &mut warnings)?;
-    let body_bvh = regrade_core::spatial::Bvh::new(
-        source.character.body.positions.iter().map(|p| p.as_dvec3()).collect(),
-        source.character.body.triangles.clone(),
-    );
+    let body_bvh = regrade_core::spatial::Bvh::of_mesh(&source.character.body);
     let largest = checks::largest_garment_ratio(&garments, &source.character.body);
     for garment in &mut garments {
         checks::repair_garment(garment, options.transfer.weld_tolerance, &mut warnings);
@@ -171,6 +168,7 @@ fn run_prepared(
         checks::check_garment(garment, &source.character.body, &body_bvh, options.limits.max_garment_triangles, largest)?;
         settle::settle_on_source(garment, &source.character, &body_bvh, &options.transfer, &mut warnings)?;
     }
+    layers::order_inner_to_outer(&mut garments, &body_bvh);
     let budget = limits::Budget::start(&options.limits, options.transfer.clock, started);
     let mut output = run_checked(source, target, garments, started, options, &mut |p| {
         if budget.check().is_break() {
@@ -197,13 +195,12 @@ fn run_prepared(
 fn run_checked(
     source: DressedCharacter,
     target: DressedCharacter,
-    mut garments: Vec<JobGarment>,
+    garments: Vec<JobGarment>,
     started: Option<f64>,
     options: &JobOptions,
     progress: &mut dyn FnMut(&JobProgress<'_>) -> ControlFlow<()>,
 ) -> Result<JobOutput, JobError> {
     let clock = options.transfer.clock;
-    layers::order_inner_to_outer(&mut garments, &source.character.body);
     let layer_inputs: Vec<Garment> = garments.iter().map(|g| g.garment.clone()).collect();
     let mut display: Vec<Vec3> = Vec::new();
 

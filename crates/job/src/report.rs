@@ -399,7 +399,9 @@ pub(crate) struct ReportInputs<'a> {
 fn garment_report(r: &ReportInputs<'_>, index: usize, layer: &LayerResult) -> GarmentReport {
     let (source, target) = (&r.source.character, &r.target.character);
     let inner: Vec<&LayerResult> = r.result.layers[..index].iter().collect();
-    let measure = |positions: &[Vec3]| Metrics::from(&layer_metrics(source, target, layer, Some(&weld(positions, layer)), &inner, &r.options.transfer, r.result.rigid.rotation));
+    let measure_all = |positions: &[Vec3]| layer_metrics(source, target, layer, Some(&weld(positions, layer)), &inner, &r.options.transfer, r.result.rigid.rotation);
+    let measure = |positions: &[Vec3]| Metrics::from(&measure_all(positions));
+    let chosen = measure_all(&r.chosen[index]);
     let t = &layer.timings;
     let collision_added: Vec<bool> = layer.tight_final.iter().zip(&layer.tight_initial).map(|(&f, &i)| f && !i).collect();
     let flags = r.options.vertex_flags;
@@ -409,7 +411,7 @@ fn garment_report(r: &ReportInputs<'_>, index: usize, layer: &LayerResult) -> Ga
         parts: (parts.len() > 1).then(|| parts.iter().map(|p| p.name.clone()).collect()),
         triangles: r.garments[index].garment.mesh.triangle_count(),
         vertices: r.garments[index].garment.mesh.vertex_count(),
-        metrics: measure(&r.chosen[index]),
+        metrics: Metrics::from(&chosen),
         iterations: layer.iterations,
         collision_steps: layer.collision_steps,
         collisions_resolved: layer.collisions_resolved,
@@ -417,7 +419,7 @@ fn garment_report(r: &ReportInputs<'_>, index: usize, layer: &LayerResult) -> Ga
         factorisations: layer.factorisations,
         low_rank_updates: layer.low_rank_updates,
         tight_threshold_mm: layer.tight_threshold as f64 * 1000.0,
-        source_hem_spread_mm: regrade_core::metrics::hem_spread(&layer.welded_source, &layer.welded_source, &layer.welded_triangles).source_mm,
+        source_hem_spread_mm: chosen.hem.source_mm,
         tight_triangles: layer.tight_initial.iter().filter(|&&t| t).count(),
         energy: layer.energy_history.iter().map(|e| (e.collision_step, e.iteration, e.energy.total)).collect(),
         timings_ms: LayerTimings {

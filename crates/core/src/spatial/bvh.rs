@@ -39,6 +39,11 @@ pub struct Bvh {
 }
 
 impl Bvh {
+    /// The tree of a mesh's triangles (its `f32` positions widened).
+    pub fn of_mesh(mesh: &crate::mesh::TriMesh) -> Bvh {
+        Bvh::new(mesh.positions.iter().map(|p| p.as_dvec3()).collect(), mesh.triangles.clone())
+    }
+
     /// Builds the tree. Triangles with an out-of-range index are skipped (callers validate).
     pub fn new(positions: Vec<DVec3>, triangles: Vec<[u32; 3]>) -> Bvh {
         let n = positions.len() as u32;

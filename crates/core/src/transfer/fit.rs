@@ -148,7 +148,7 @@ pub fn smooth_tight_targets(
     if !(radius > 0.0) || edges.is_empty() || source.len() != n {
         return Vec::new();
     }
-    let Some(mean_edge) = mean_edge_length(source, edges) else {
+    let Some(mean_edge) = mean_edge_length(source, edges.iter().map(|(e, _)| e)) else {
         return Vec::new();
     };
     let iterations = ((radius / mean_edge).powi(2).round() as usize).clamp(1, 400);
@@ -201,7 +201,7 @@ pub fn smooth_loose_targets(
     if !(factor > 0.0 && max_radius > 0.0) || edges.is_empty() || source.len() != n || distances.len() != n {
         return Vec::new();
     }
-    let Some(mean_edge) = mean_edge_length(source, edges) else {
+    let Some(mean_edge) = mean_edge_length(source, edges.iter().map(|(e, _)| e)) else {
         return Vec::new();
     };
     let iterations = ((max_radius / mean_edge).powi(2).round() as usize).clamp(1, 400);
@@ -280,13 +280,14 @@ pub fn smooth_feature_curves(
         }
     }
     let moving: Vec<usize> = (0..n).filter(|&v| neighbours[v].len() == 2).collect();
-    let mean_edge = curve_edges.iter().map(|e| source[e[0] as usize].distance(source[e[1] as usize])).sum::<f64>() / curve_edges.len() as f64;
-    if moving.is_empty() || !(mean_edge > 0.0) {
+    let Some(mean_edge) = mean_edge_length(source, curve_edges.iter()) else { return Vec::new() };
+    if moving.is_empty() {
         return Vec::new();
     }
     // k steps of rate ½ spread over about edge·√(k/2).
     let iterations = ((2.0 * (radius / mean_edge).powi(2)).round() as usize).clamp(1, 2000);
-    let mut d: Vec<DVec3> = p_hat.iter().zip(source).map(|(p, s)| *p - *s).collect();
+    let original: Vec<DVec3> = p_hat.iter().zip(source).map(|(p, s)| *p - *s).collect();
+    let mut d = original.clone();
     for _ in 0..iterations {
         let before = d.clone();
         for &v in &moving {
@@ -294,21 +295,20 @@ pub fn smooth_feature_curves(
             d[v] = 0.5 * before[v] + 0.25 * (before[a] + before[b]);
         }
     }
-    let original: Vec<DVec3> = p_hat.iter().zip(source).map(|(p, s)| *p - *s).collect();
-    for &v in &moving {
-        if tight_vertex.get(v).copied().unwrap_or(false) {
-            if let Some(&q) = outward.get(v) {
-                let restore = q * (original[v] - d[v]).dot(q);
-                d[v] += restore;
-            }
-        }
-    }
-    // The change δ on the curves, held there, diffused into the rest with a decay that halves
-    // it about every `radius`.
+    let tight = |v: usize| tight_vertex.get(v).copied().unwrap_or(false);
+    // The part of a change of a tight vertex's target along the body (across `outward`).
+    let along_body = |v: usize, change: DVec3| outward.get(v).map_or(change, |&q| change - q * change.dot(q));
+    // The change δ on the curves (a tight vertex's along the body only), held there, diffused
+    // into the rest with a decay that halves it about every `radius`.
     let on_curve: Vec<bool> = (0..n).map(|v| !neighbours[v].is_empty()).collect();
-    let tight: Vec<bool> = (0..n).map(|v| tight_vertex.get(v).copied().unwrap_or(false)).collect();
-    let mut delta: Vec<DVec3> = (0..n).map(|v| if on_curve[v] { d[v] - original[v] } else { DVec3::ZERO }).collect();
-    let Some(fabric_edge) = mean_edge_length(source, edges) else { return moving };
+    let mut delta: Vec<DVec3> = (0..n)
+        .map(|v| match (on_curve[v], outward.get(v).filter(|_| neighbours[v].len() == 2 && tight(v))) {
+            (true, Some(&q)) => d[v] + q * (original[v] - d[v]).dot(q) - original[v],
+            (true, None) => d[v] - original[v],
+            (false, _) => DVec3::ZERO,
+        })
+        .collect();
+    let Some(fabric_edge) = mean_edge_length(source, edges.iter().map(|(e, _)| e)) else { return moving };
     let steps = ((radius / fabric_edge).powi(2).round() as usize).clamp(1, 400);
     let decay = 0.5f64.powf(1.0 / steps as f64);
     let (mut sum, mut count) = (vec![DVec3::ZERO; n], vec![0.0f64; n]);
@@ -320,11 +320,8 @@ pub fn smooth_feature_curves(
             if !on_curve[v] && count[v] > 0.0 {
                 delta[v] = sum[v] * (decay / count[v]);
                 // Tight fabric slides along the body only, and takes half, keeping its fit.
-                if tight[v] {
-                    if let Some(&q) = outward.get(v) {
-                        let normal = q * delta[v].dot(q);
-                        delta[v] = 0.5 * (delta[v] - normal);
-                    }
+                if tight(v) {
+                    delta[v] = 0.5 * along_body(v, delta[v]);
                 }
             }
         }
@@ -340,8 +337,9 @@ pub fn smooth_feature_curves(
 }
 
 /// The mean edge length of `source` over `edges`, when positive.
-fn mean_edge_length(source: &[DVec3], edges: &[([u32; 2], u32)]) -> Option<f64> {
-    let mean = edges.iter().map(|(e, _)| source[e[0] as usize].distance(source[e[1] as usize])).sum::<f64>() / edges.len() as f64;
+fn mean_edge_length<'a>(source: &[DVec3], edges: impl Iterator<Item = &'a [u32; 2]>) -> Option<f64> {
+    let (sum, count) = edges.fold((0.0, 0usize), |(sum, count), e| (sum + source[e[0] as usize].distance(source[e[1] as usize]), count + 1));
+    let mean = sum / count as f64;
     (mean > 0.0).then_some(mean)
 }
 
