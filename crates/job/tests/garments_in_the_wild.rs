@@ -281,7 +281,7 @@ fn garment_as_atlas(stem: &str, squash: bool) -> (Vec<u8>, Vec<Vec2>) {
 /// A garment whose texture coordinates are a texture atlas keeps them (they map its texture),
 /// and its patterns are graded from its UV islands brought to true scale, as from its own
 /// patterns; an island that is no sewing pattern of its panel gets no pattern, and the
-/// warning says so. (Before, the atlas was replaced by flattened patterns.)
+/// warning says so. (Replaced by flattened patterns, the texture would no longer map.)
 #[test]
 fn a_texture_atlas_is_kept_and_its_islands_graded_as_patterns() {
     let metres = job(&read("garments", "a-line-skirt"));
