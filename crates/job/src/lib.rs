@@ -180,6 +180,12 @@ fn run_prepared(
     // A result that is not intersection-free says so (the collision handling stopped with
     // collisions left: its step limit, or a body it cannot get the garment out of).
     for g in &output.report.garments {
+        if g.collisions_projected > 0 {
+            warnings.push(format!(
+                "garment '{}': the collision handling stalled with collisions left; as a last resort {} vertices were moved straight out of the body (at most {:.1} mm), without the design terms",
+                g.name, g.collisions_projected, g.collisions_projected_max_mm
+            ));
+        }
         let m = &g.metrics;
         if m.penetrating_vertices + m.intersecting_edges + m.behind_inner_layer_vertices > 0 {
             warnings.push(format!(

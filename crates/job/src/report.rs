@@ -213,6 +213,10 @@ pub struct GarmentReport {
     pub collision_steps: usize,
     pub collisions_resolved: usize,
     pub collisions_left: usize,
+    /// Vertices moved straight out of the body as the collision handling's last resort (it
+    /// stalled with collisions left), and the longest such move in millimetres.
+    pub collisions_projected: usize,
+    pub collisions_projected_max_mm: f64,
     pub factorisations: usize,
     pub low_rank_updates: usize,
     pub tight_threshold_mm: f64,
@@ -416,6 +420,8 @@ fn garment_report(r: &ReportInputs<'_>, index: usize, layer: &LayerResult) -> Ga
         collision_steps: layer.collision_steps,
         collisions_resolved: layer.collisions_resolved,
         collisions_left: layer.collisions_left,
+        collisions_projected: layer.collisions_projected,
+        collisions_projected_max_mm: layer.collisions_projected_max as f64 * 1000.0,
         factorisations: layer.factorisations,
         low_rank_updates: layer.low_rank_updates,
         tight_threshold_mm: layer.tight_threshold as f64 * 1000.0,

@@ -455,6 +455,8 @@ impl SolvedLayer {
             collision_steps: counts.collisions.steps,
             collisions_resolved: counts.collisions.resolved,
             collisions_left: counts.collisions.left,
+            collisions_projected: counts.collisions.projected,
+            collisions_projected_max: (counts.collisions.projected_max / SCALE) as f32,
             factorisations: counts.factorisations,
             low_rank_updates: counts.low_rank_updates,
             energy_history: history,

@@ -305,6 +305,10 @@ pub struct LayerResult {
     pub collision_steps: usize,
     pub collisions_resolved: usize,
     pub collisions_left: usize,
+    /// Vertices the collision handling's last resort moved straight out of the body (the
+    /// contact loop stalled with collisions left) and the longest such move, metres.
+    pub collisions_projected: usize,
+    pub collisions_projected_max: f32,
     pub factorisations: usize,
     /// Matrix changes absorbed by a low-rank update of the factorisation (Cholesky).
     pub low_rank_updates: usize,

@@ -589,3 +589,34 @@ fn loose_target_smoothing_keeps_the_identity_and_lowers_the_deviation() {
     eprintln!("pregnant: loose normal deviation smoothed {ns:.3}°, as proportional scaling gives the targets {nr:.3}°");
     assert!(ns < nr, "{ns} vs {nr}");
 }
+
+/// The last resort (collisions::project_out): a contact loop stopped early with collisions
+/// left (here by a step limit of 0; on bodies in the wild, a stall) still ends with no vertex
+/// inside the body and no edge through it, reports how many vertices it moved and how far, and
+/// moves nothing when the loop ends clean.
+#[test]
+fn a_stopped_contact_loop_is_still_intersection_free() {
+    let g = skirt();
+    let target = pregnant_params().character();
+    let body = crate::spatial::Bvh::new(target.body.positions.iter().map(|p| p.as_dvec3()).collect(), target.body.triangles.clone());
+    let intersections = |l: &LayerResult| {
+        let garment: Vec<DVec3> = l.positions.iter().map(|p| p.as_dvec3()).collect();
+        let inside = penetrating_vertices(&target.body.positions, &target.body.triangles, &l.positions).len();
+        (inside, crate::metrics::intersecting_edges(&body, &garment, &g.mesh.triangles))
+    };
+    let mut stopped = TransferOptions::default();
+    stopped.collisions.max_steps = 0;
+    let mut pinned = TransferOptions::paper();
+    pinned.collisions.max_steps = 0;
+    let (s, p, full) = (run(&target, &[g.clone()], &stopped), run(&target, &[g.clone()], &pinned), run(&target, &[g.clone()], &TransferOptions::default()));
+    let (s, p, full) = (&s.layers[0], &p.layers[0], &full.layers[0]);
+    // Without the last resort (the paper's pinning has none) the skirt stays inside.
+    let (p_inside, p_edges) = intersections(p);
+    assert!(p_inside + p_edges > 0, "the test needs a loop stopped with collisions ({p_inside} inside, {p_edges} edges)");
+    assert_eq!(intersections(s), (0, 0), "{} vertices moved, at most {} m", s.collisions_projected, s.collisions_projected_max);
+    assert_eq!(s.collisions_left, 0);
+    assert!(s.collisions_projected > 0);
+    assert!(s.collisions_projected_max > 0.0 && s.collisions_projected_max < 0.1, "{} m", s.collisions_projected_max);
+    assert_eq!((full.collisions_projected, full.collisions_projected_max), (0, 0.0));
+    assert_eq!(intersections(full), (0, 0));
+}

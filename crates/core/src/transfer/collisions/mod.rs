@@ -113,6 +113,10 @@ pub(super) struct CollisionOutcome {
     /// Colliding vertices at the last detection.
     pub left: usize,
     pub iterations: usize,
+    /// Vertices the last resort moved straight out (see [`project_out`]) and the longest
+    /// such move (internal units).
+    pub projected: usize,
+    pub projected_max: f64,
 }
 
 /// Where the active set is now: its constraint batch and the stall check.
@@ -180,6 +184,39 @@ fn constrain(problem: &mut Problem, c: &Collision, found: &[Collision], vertex_t
     problem.tight[t] = true;
 }
 
+/// Rounds of [`project_out`].
+const PROJECTION_ROUNDS: usize = 16;
+
+/// The last resort when the contact loop stops with collisions left (a stall or the step
+/// limit): each colliding vertex is moved straight to its resolved point (outside the skin, or
+/// the inner layer, by 2ε) and detection runs again, for at most [`PROJECTION_ROUNDS`]
+/// rounds; the optimisation does not run again, so nothing pulls the vertices back in. The
+/// second half of the rounds uses ε/10, for gaps narrower than 2ε between two body parts,
+/// where a push of 2ε off one lands in the other. Every vertex is tested (no clearance
+/// skips). Sets `out`'s collisions left (at ε/10), vertices moved and longest move.
+fn project_out(problem: &mut Problem, bone_points: &[DVec3], edges: &[[u32; 2]], surface: &CollisionSurface<'_>, margin: f64, up: DVec3, out: &mut CollisionOutcome) {
+    let narrow = 0.1 * margin;
+    let start = problem.x.clone();
+    out.left = 0;
+    for round in 0..=PROJECTION_ROUNDS {
+        let margin = if round < PROJECTION_ROUNDS / 2 { margin } else { narrow };
+        let found = detect_by_winding(&problem.x, bone_points, edges, surface, margin, up, None);
+        if found.is_empty() || round == PROJECTION_ROUNDS {
+            out.left = found.len();
+            break;
+        }
+        for c in &found {
+            problem.x[c.vertex] = c.resolved;
+        }
+    }
+    for (a, b) in problem.x.iter().zip(&start) {
+        if a != b {
+            out.projected += 1;
+            out.projected_max = out.projected_max.max(a.distance(*b));
+        }
+    }
+}
+
 /// The §5.3 loop on an optimised `problem`: detect, constrain a batch, optimise, until nothing
 /// collides (or a limit). `history` gets every iteration's energy.
 #[allow(clippy::too_many_arguments)]
@@ -244,6 +281,13 @@ pub(super) fn resolve_collisions(
             continue;
         }
         if found.is_empty() || steps >= o.max_steps || !active.keep_going(found.len(), o) {
+            if !found.is_empty() && o.method == CollisionMethod::Contact {
+                project_out(problem, &bone_points, &edges, surface, margin, up, &mut out);
+                let energy = problem.energy();
+                if report(Phase::Collisions, 0, steps, &problem.x, energy, out.left).is_break() {
+                    return Err(OptimiseStop::Cancelled);
+                }
+            }
             break;
         }
         let batch = active.batch(&found, o);
