@@ -405,9 +405,10 @@ fn buttons_on_a_dress_stay_on_it() {
     }
 }
 
-/// A result that is not intersection-free says so: with the collision handling off, the
-/// dress onto the fat man ends inside him and the report's warnings name the counts; with
-/// the defaults it is clear and no such warning is given.
+/// A result that is not intersection-free says so: proportional scaling alone (no collision
+/// handling) leaves the dress inside the fat man and the report's warnings name the counts.
+/// With the contact loop stopped before its first step, the last resort moves the garment out
+/// and says so; with the defaults it is clear and neither warning is given.
 #[test]
 fn a_result_that_is_not_intersection_free_says_so() {
     let (source, target, garment) = (read("characters", "woman"), read("characters", "fat-man"), read("garments", "dress"));
@@ -415,12 +416,19 @@ fn a_result_that_is_not_intersection_free_says_so() {
         let options = JobOptions::from_json(&options).expect("options");
         run_job(&JobInput { source: &source, target: &target, garments: &[&garment] }, &options, &mut |_| ControlFlow::Continue(())).expect("the job runs")
     };
-    let off = run(serde_json::json!({ "baselines": false, "patterns": false, "max_collision_steps": 0 }));
+    let off = run(serde_json::json!({ "baselines": false, "patterns": false, "method": "proportional" }));
     let m = &off.report.garments[0].metrics;
     assert!(m.penetrating_vertices > 0, "the fixture needs collisions");
     let warning = off.report.warnings.iter().find(|w| w.contains("is not intersection-free")).unwrap_or_else(|| panic!("{:?}", off.report.warnings));
     assert!(warning.contains(&format!("{} vertices inside the target body", m.penetrating_vertices)), "{warning}");
+    let stopped = run(serde_json::json!({ "baselines": false, "patterns": false, "max_collision_steps": 0 }));
+    let g = &stopped.report.garments[0];
+    assert_eq!((g.metrics.penetrating_vertices, g.metrics.intersecting_edges), (0, 0));
+    assert!(g.collisions_projected > 0);
+    let warning = stopped.report.warnings.iter().find(|w| w.contains("as a last resort")).unwrap_or_else(|| panic!("{:?}", stopped.report.warnings));
+    assert!(warning.contains(&format!("{} vertices were moved", g.collisions_projected)), "{warning}");
     let on = run(serde_json::json!({ "baselines": false, "patterns": false }));
     assert_eq!(on.report.garments[0].metrics.penetrating_vertices, 0);
-    assert!(on.report.warnings.iter().all(|w| !w.contains("intersection-free")), "{:?}", on.report.warnings);
+    assert_eq!(on.report.garments[0].collisions_projected, 0);
+    assert!(on.report.warnings.iter().all(|w| !w.contains("intersection-free") && !w.contains("last resort")), "{:?}", on.report.warnings);
 }
