@@ -175,6 +175,7 @@ if (args.includes('--app')) {
   const context = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'regrade-bench-chromium-')), { executablePath: '/usr/bin/chromium', headless: true, args: flags, viewport: { width: 1280, height: 800 } });
   const page = context.pages()[0] ?? (await context.newPage());
   const runs = (n) => page.waitForFunction((k) => Number(document.body.dataset.runs ?? 0) >= k, n, { timeout: 300_000 });
+  const graded = (n) => page.waitForFunction((k) => Number(document.body.dataset.graded ?? 0) >= k, n, { timeout: 300_000 });
   const ready = () => page.waitForFunction(() => !document.querySelector('[data-testid="transfer-button"]').disabled, null, { timeout: 120_000 });
   const opened = performance.now();
   await page.goto(url);
@@ -182,11 +183,15 @@ if (args.includes('--app')) {
   const loaded = (performance.now() - opened) / 1000;
   const clickedFirst = performance.now();
   await page.click('[data-testid="transfer-button"]');
+  await graded(1);
+  const firstGraded = (performance.now() - clickedFirst) / 1000;
   await runs(1);
   const first = (performance.now() - clickedFirst) / 1000;
   await ready();
   const clicked = performance.now();
   await page.click('[data-testid="transfer-button"]');
+  await graded(2);
+  const againGraded = (performance.now() - clicked) / 1000;
   await runs(2);
   const again = (performance.now() - clicked) / 1000;
   const state = await page.evaluate(() => document.body.dataset.state);
@@ -194,15 +199,25 @@ if (args.includes('--app')) {
   preview.kill('SIGTERM');
   const argv = ['transfer', '--quiet', '--source', join(root, 'public', source.file), '--garment', join(root, 'public', 'garments', 'dress.glb'), '--target', join(root, 'public', 'characters', 'man.glb'),
     '--out', join(work, 'out.glb'), '--svg', join(work, 'out.svg'), '--report', join(work, 'app.json')];
+  // The native job with its progress lines, timed to its `graded` line and to its exit.
   const started = performance.now();
-  if (spawnSync(regrade, argv, { cwd: root }).status !== 0) throw new Error('the native job failed');
+  const nativeGradedSeconds = await new Promise((resolve, reject) => {
+    const child = spawn(regrade, argv.filter((a) => a !== '--quiet'), { cwd: root, stdio: ['ignore', 'ignore', 'pipe'] });
+    let at = null;
+    let text = '';
+    child.stderr.on('data', (chunk) => {
+      text += chunk;
+      if (at === null && /: graded 1\/1/.test(text)) at = (performance.now() - started) / 1000;
+    });
+    child.on('exit', (code) => (code === 0 && at !== null ? resolve(at) : reject(new Error(`the native job failed (${code})`))));
+  });
   const nativeSeconds = (performance.now() - started) / 1000;
-  print('| the demo (dress → man, baselines and patterns) | seconds | against native |');
-  print('|---|---|---|');
-  print(`| app: page opened → the demo's files loaded | ${fmt(loaded, 2)} | |`);
-  print(`| app: first Transfer click → result on screen | ${fmt(first, 2)} | ${fmt(first / nativeSeconds, 1)}× |`);
-  print(`| app: Transfer again → result on screen | ${fmt(again, 2)} | ${fmt(again / nativeSeconds, 1)}× |`);
-  print(`| native \`regrade transfer\` | ${fmt(nativeSeconds, 2)} | 1× |`);
+  print('| the demo (dress → man, baselines and patterns) | graded garment on screen, s | against native | whole job (report, patterns, downloads), s | against native |');
+  print('|---|---|---|---|---|');
+  print(`| app: page opened → the demo's files loaded | | | ${fmt(loaded, 2)} | |`);
+  print(`| app: first Transfer click → | ${fmt(firstGraded, 2)} | ${fmt(firstGraded / nativeGradedSeconds, 1)}× | ${fmt(first, 2)} | ${fmt(first / nativeSeconds, 1)}× |`);
+  print(`| app: Transfer again → | ${fmt(againGraded, 2)} | ${fmt(againGraded / nativeGradedSeconds, 1)}× | ${fmt(again, 2)} | ${fmt(again / nativeSeconds, 1)}× |`);
+  print(`| native \`regrade transfer\` | ${fmt(nativeGradedSeconds, 2)} | 1× | ${fmt(nativeSeconds, 2)} | 1× |`);
   print();
   print(`the app's last run ended: ${state}`);
   writeSection('app', 'The demo in the app', `${header('the built app in Chromium (SwiftShader WebGL), one worker, beside the native job in the same run')}\n${printed.join('\n')}\n`);

@@ -257,7 +257,7 @@ function describe(p: TransferProgress): string {
   return `${layer}${garment}${phase}${iteration}${collisions}`;
 }
 
-const phaseOrder = ['prepare', 'reference_points', 'proportional_scaling', 'optimisation', 'collisions', 'done', 'patterns'];
+const phaseOrder = ['prepare', 'reference_points', 'proportional_scaling', 'optimisation', 'collisions', 'done', 'graded', 'patterns'];
 
 /** Shows a garment's positions on a stage, adding it (with the source's triangles) if new. */
 function showGarment(stage: string, name: string, positions: Float32Array): void {
@@ -267,11 +267,15 @@ function showGarment(stage: string, name: string, positions: Float32Array): void
 }
 
 function onProgress(p: TransferProgress): void {
-  progressText.textContent = describe(p);
+  progressText.textContent = p.phase === 'graded' ? `${p.garment ?? 'garment'} graded · measuring and grading its patterns…` : describe(p);
   const within = phaseOrder.indexOf(p.phase) / (phaseOrder.length - 1);
-  progressBar.value = p.phase === 'patterns' ? 0.97 : (p.layer + Math.max(0, within)) / Math.max(1, p.layerCount);
+  progressBar.value = p.phase === 'patterns' || p.phase === 'graded' ? 0.97 : (p.layer + Math.max(0, within)) / Math.max(1, p.layerCount);
   if (p.energy && (p.phase === 'optimisation' || p.phase === 'collisions')) plot.add(p.layer, p.energy.total);
   if (p.positions && p.positions.length > 0 && p.garment) showGarment('target', p.garment, p.positions);
+  if (p.phase === 'graded' && p.layer === p.layerCount - 1) {
+    // Every graded garment is on screen; the report, patterns and downloads follow.
+    document.body.dataset.graded = String(Number(document.body.dataset.graded ?? 0) + 1);
+  }
 }
 
 function setDownload(id: string, data: BlobPart | null, type: string): void {

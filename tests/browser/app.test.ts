@@ -32,8 +32,16 @@ const runsFinished = (page: Page, count: number) =>
 async function transfer(page: Page): Promise<Report> {
   await enabled(page, 'transfer-button');
   const before = await finishedRuns(page);
+  // The graded garment is shown before the report, patterns and downloads: the job still runs
+  // when it appears (a mutation observer sees the state in the same task).
+  await page.evaluate(() => {
+    const seen: string[] = [];
+    (window as unknown as { gradedStates: string[] }).gradedStates = seen;
+    new MutationObserver(() => seen.push(document.body.dataset.state ?? '')).observe(document.body, { attributeFilter: ['data-graded'] });
+  });
   await page.click('[data-testid="transfer-button"]');
   await runsFinished(page, before + 1);
+  expect(await page.evaluate(() => (window as unknown as { gradedStates: string[] }).gradedStates)).toEqual(['running']);
   expect(await page.locator('[data-testid="error"]').isHidden(), (await page.locator('[data-testid="error"]').textContent()) ?? '').toBe(true);
   expect(await page.evaluate(() => document.body.dataset.state)).toBe('done');
   return downloadedReport(page);

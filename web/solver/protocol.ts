@@ -31,7 +31,9 @@ export interface Inspection {
 
 /** One progress report of a transfer (see `transferGarment` in crates/wasm). */
 export interface TransferProgress {
-  phase: 'prepare' | 'reference_points' | 'proportional_scaling' | 'optimisation' | 'collisions' | 'done' | 'patterns';
+  /** `graded`: the transfer is done and `positions` are a garment's result (sent before the
+   * baselines and patterns, which the final output waits for). */
+  phase: 'prepare' | 'reference_points' | 'proportional_scaling' | 'optimisation' | 'collisions' | 'done' | 'graded' | 'patterns';
   layer: number;
   layerCount: number;
   /** Name of the garment of this layer. */

@@ -68,7 +68,7 @@ function throttle(intervalMs: number, onProgress?: (progress: TransferProgress) 
   let lastPositionsAt = -Infinity;
   return (progress: TransferProgress) => {
     const t = now();
-    const changing = progress.phase === 'done' || progress.phase === 'patterns' || progress.phase === 'collisions';
+    const changing = progress.phase === 'done' || progress.phase === 'graded' || progress.phase === 'patterns' || progress.phase === 'collisions';
     if (progress.positions && !changing && t - lastPositionsAt < intervalMs) delete progress.positions;
     else if (progress.positions) lastPositionsAt = t;
     return onProgress(progress) !== false;

@@ -136,6 +136,7 @@ fn transfer(args: &[String]) -> Result<(), Failure> {
         if !quiet {
             let line = match p {
                 JobProgress::Transfer { progress: t, .. } => format!("layer {}/{}: {}", t.layer + 1, t.layer_count, t.phase.name()),
+                JobProgress::Graded { garment, garment_count, name, .. } => format!("graded {}/{}: {name}", garment + 1, garment_count),
                 JobProgress::Patterns { garment, garment_count } => format!("patterns {}/{}", garment + 1, garment_count),
             };
             if line != last_phase {

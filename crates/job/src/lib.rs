@@ -86,6 +86,10 @@ pub enum JobProgress<'a> {
     /// `garment_positions` are the current layer's positions in the garment's own vertex
     /// order (the order of its glTF mesh), ready to display.
     Transfer { progress: &'a Progress<'a>, garment_name: &'a str, garment_positions: &'a [Vec3] },
+    /// The transfer is done: a garment's graded positions (the result's, in the garment's own
+    /// vertex order), sent before the baselines and patterns are measured and graded so that
+    /// a viewer can show the result first.
+    Graded { garment: usize, garment_count: usize, name: &'a str, positions: &'a [Vec3] },
     Patterns { garment: usize, garment_count: usize },
 }
 
@@ -223,6 +227,19 @@ fn run_checked(
             progress(&JobProgress::Transfer { progress: p, garment_name, garment_positions: &display })
         })?
     };
+    let mut graded = |chosen: &[&[Vec3]]| -> Result<(), JobError> {
+        for (index, positions) in chosen.iter().enumerate() {
+            let name = layer_inputs[index].name.as_str();
+            if progress(&JobProgress::Graded { garment: index, garment_count: chosen.len(), name, positions }).is_break() {
+                return Err(JobError::Cancelled);
+            }
+        }
+        Ok(())
+    };
+    let own_result = matches!(options.method, Method::Regrade | Method::Proportional);
+    if own_result {
+        graded(&result.layers.iter().map(|l| l.positions.as_slice()).collect::<Vec<_>>())?;
+    }
     // Baselines replace the positions of every layer for their method, and are measured
     // beside the method's own result in the report.
     let baselines = if options.baselines || options.method != Method::Regrade {
@@ -235,6 +252,9 @@ fn run_checked(
         Method::Skinning => baselines.as_ref().map(|b| b.skinning.clone()).unwrap_or_default(),
         Method::Axis => baselines.as_ref().map(|b| b.axis.clone()).unwrap_or_default(),
     };
+    if !own_result {
+        graded(&chosen.iter().map(Vec::as_slice).collect::<Vec<_>>())?;
+    }
 
     let patterns_started = clock.map(|c| c());
     let mut patterns: Vec<Option<GradedPatterns>> = Vec::with_capacity(garments.len());

@@ -38,6 +38,13 @@ fn progress_object(p: &JobProgress<'_>) -> Object {
             set(&o, "energy", energy);
             set(&o, "positions", flat(garment_positions));
         }
+        JobProgress::Graded { garment, garment_count, name, positions } => {
+            set(&o, "phase", "graded");
+            set(&o, "garment", *name);
+            set(&o, "layer", *garment as u32);
+            set(&o, "layerCount", *garment_count as u32);
+            set(&o, "positions", flat(positions));
+        }
         JobProgress::Patterns { garment, garment_count } => {
             set(&o, "phase", "patterns");
             set(&o, "layer", *garment as u32);
