@@ -75,6 +75,8 @@ export interface JobOptions {
   pattern_rest?: 'source' | 'garment';
   /** A panel whose L² stretch exceeds this, or that folds, is refined for the least stretch with its seams and area kept; null = never. Default: `1.003`. */
   pattern_stretch_limit?: number | null;
+  /** How strongly each graded outline keeps its source outline's turning from edge to edge (scaled by the grading), so that ripples of the 3D result do not become bumps in the pattern; 0 = off. Default: `30.0`. */
+  pattern_bend_weight?: number;
   /** Where holding every boundary edge leaves a panel above the limit, hold runs of the boundary of at most a quarter, half and all of this length; 0 = every edge only. (mm) Default: `200.0`. */
   pattern_held_run_mm?: number;
   /** Grade the sewing patterns (§5.5) of garments that have source patterns (UVs) and write the SVG. Default: `true`. */
@@ -158,6 +160,7 @@ export const OPTIONS: readonly OptionInfo[] = [
   { key: 'pattern_start', label: "Pattern start", stage: "patterns (§5.5)", unit: '', doc: "Where each panel's flattening starts: the source panel, a conformal map of the graded panel, or both keeping the better (`best`).", kind: { type: 'choice', choices: ['best', 'source', 'lscm'] }, defaultValue: "best" },
   { key: 'pattern_rest', label: "Pattern rest shape", stage: "patterns (§5.5)", unit: '', doc: "What each pattern triangle tends to: its source pattern triangle under the garment's in-plane strain (`source`: keeps the ease), or an isometry of the graded garment (`garment`, the paper).", kind: { type: 'choice', choices: ['source', 'garment'] }, defaultValue: "source" },
   { key: 'pattern_stretch_limit', label: "Pattern stretch limit", stage: "patterns (§5.5)", unit: '', doc: "A panel whose L² stretch exceeds this, or that folds, is refined for the least stretch with its seams and area kept; null = never.", kind: { type: 'number', min: 1, max: Infinity, integer: false, word: null, nullable: true }, defaultValue: 1.003 },
+  { key: 'pattern_bend_weight', label: "Pattern outline fairness", stage: "patterns (§5.5)", unit: '', doc: "How strongly each graded outline keeps its source outline's turning from edge to edge (scaled by the grading), so that ripples of the 3D result do not become bumps in the pattern; 0 = off.", kind: { type: 'number', min: 0, max: Infinity, integer: false, word: null, nullable: false }, defaultValue: 30.0 },
   { key: 'pattern_held_run_mm', label: "Held seam runs", stage: "patterns (§5.5)", unit: 'mm', doc: "Where holding every boundary edge leaves a panel above the limit, hold runs of the boundary of at most a quarter, half and all of this length; 0 = every edge only.", kind: { type: 'number', min: 0, max: Infinity, integer: false, word: null, nullable: false }, defaultValue: 200.0 },
   { key: 'patterns', label: "Grade patterns", stage: "output", unit: '', doc: "Grade the sewing patterns (§5.5) of garments that have source patterns (UVs) and write the SVG.", kind: { type: 'bool' }, defaultValue: true },
   { key: 'baselines', label: "Baselines", stage: "output", unit: '', doc: "Measure the baselines (proportional scaling, skinning, axis-aligned scaling) beside the result.", kind: { type: 'bool' }, defaultValue: true },

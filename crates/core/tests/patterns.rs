@@ -104,7 +104,12 @@ fn two_panel_tube(radius_x: f64, radius_z: f64) -> (Vec<Vec3>, Vec<[u32; 3]>, Ve
 
 /// The same two-panel tube with the cross-section point of each (angle, height) given.
 fn tube_with_radius(section: &dyn Fn(f64, f64) -> (f64, f64)) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
-    let (rows, cols) = (12, 24);
+    tube(12, 24, section)
+}
+
+/// A two-panel tube 0.5 m tall of `rows` × `cols` quads per panel, welded at its two side
+/// seams (angles 0 and π).
+fn tube(rows: usize, cols: usize, section: &dyn Fn(f64, f64) -> (f64, f64)) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<u32>) {
     let mut positions = Vec::new();
     let mut triangles = Vec::new();
     let mut weld = Vec::new();
@@ -350,4 +355,45 @@ fn holding_boundary_runs_instead_of_edges_stretches_less_and_still_sews() {
     // Hems keep their length too (one run each, the whole hem).
     let hem = |g: &regrade_core::patterns::GradedPatterns| g.panels.iter().map(|p| p.perimeter).sum::<f64>();
     assert!((hem(&runs) - hem(&edges)).abs() < 1e-3, "perimeters {} vs {}", hem(&runs), hem(&edges));
+}
+
+/// Grading keeps the outline fair (the bends of `ArapOptions::bend_weight`): a tube graded
+/// onto one whose side seams ripple along the surface (±6 mm, 12.5 cm waves, the fabric next to
+/// them sheared along) gets straight side seams in its patterns, its source's, within a few
+/// degrees of wiggle where the flattening without bends copies the ripple; the seams still sew
+/// and the stretch stays low.
+#[test]
+fn a_rippled_seam_grades_to_a_fair_outline() {
+    use regrade_core::patterns::fairness::outline_runs;
+    let (rows, cols) = (48, 24);
+    let (source, triangles, weld) = tube(rows, cols, &|angle, _| (0.16 * angle.cos(), 0.16 * angle.sin()));
+    let flat = grade_patterns(&source, &triangles, &weld, None, &GradeOptions { start: PatternStart::Lscm, ..Default::default() }).unwrap();
+    let source_uv = flat.uv.clone();
+    let rippled = |angle: f64, y: f64| {
+        let to_seam = (angle % PI).min(PI - angle % PI);
+        let shifted = angle + 0.04 * (2.0 * PI * y / 0.125).sin() * (-to_seam.powi(2) / 0.02).exp();
+        (0.17 * shifted.cos(), 0.17 * shifted.sin())
+    };
+    let (graded_3d, _, _) = tube(rows, cols, &rippled);
+    let outline = |bend_weight: f64| {
+        let options = GradeOptions { arap: ArapOptions { bend_weight, ..Default::default() }, ..Default::default() };
+        let graded = grade_patterns_from_source(&graded_3d, &triangles, &weld, Some(&source_uv), Some(&source), &options).unwrap();
+        let mut wiggle = 0.0f64;
+        for panel in &graded.panels {
+            let local = |uv: &[Vec2]| panel.vertices.iter().map(|&v| uv[v as usize]).collect::<Vec<Vec2>>();
+            for run in outline_runs(&panel.triangles, &local(&source_uv), &local(&graded.uv)) {
+                wiggle = wiggle.max(run.wiggle_deg - run.source_wiggle_deg);
+            }
+        }
+        let mismatch = graded.seams.iter().map(|s| s.mismatch).fold(0.0, f64::max);
+        let stretch = graded.panels.iter().map(|p| p.stretch.l2_normalised).fold(1.0, f64::max);
+        (wiggle, mismatch, stretch)
+    };
+    let (without, _, _) = outline(0.0);
+    let (with, mismatch, stretch) = outline(ArapOptions::default().bend_weight);
+    eprintln!("largest extra wiggle of a run: {without:.1}° without bends, {with:.1}° with; seams {:.3} mm, L² {stretch:.5}", mismatch * 1000.0);
+    assert!(without > 20.0, "the ripple must reach the outline without bends ({without:.1}°)");
+    assert!(with < 0.5 * without, "{with:.1}° against {without:.1}°");
+    assert!(mismatch < 2e-4, "seams {mismatch} m");
+    assert!(stretch < 1.01, "L² {stretch}");
 }

@@ -13,12 +13,32 @@
 //! length and can be sewn together. Each adds w_e |u_i − u_j − ℓ_e d_e|² with ℓ_e the 3D
 //! length and d_e the current direction (a local step like R_t's), w_e =
 //! `held_edge_weight` × the mean triangle stiffness, so the matrix still never changes.
+//!
+//! Outline bends (beyond Liu et al.; [`Bend`], `bend_weight`): along a panel's outline, away
+//! from its corners, w_b |u_a − 2u_b + u_c − R_t d_b|², d_b the source outline's edges at b
+//! under the garment's strain and at their held lengths, R_t the rotation of the triangle on
+//! edge (a, b) from the local step. A quadratic term with a constant matrix again; the
+//! outline keeps the source's turning and the ripples of the 3D result stay out of it
+//! (docs/decisions/0026-fair-outlines-by-held-bends.md). The local step does not minimise the
+//! bend terms over R_t, so the energy may rise slightly between iterations.
 
 use glam::{DMat2, DVec2, DVec3};
 
 use super::triangle_frame::{dirichlet_entries, TriangleFrame};
 use super::PatternError;
 use crate::linalg::SparseSpd;
+
+/// A bend of a panel's outline held to its source's (beyond Liu et al.): three consecutive
+/// boundary vertices a, b, c and the second difference u_a − 2u_b + u_c they should have in
+/// the rest frame of `triangle` (one touching b); the term is w_b |u_a − 2u_b + u_c − R_t d|²
+/// with R_t that triangle's current rotation, so the outline keeps the source's turning,
+/// scaled by the grading, instead of taking up ripples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bend {
+    pub vertices: [u32; 3],
+    pub triangle: u32,
+    pub target: DVec2,
+}
 
 /// Options of the refinement.
 #[derive(Clone, Copy, Debug)]
@@ -29,11 +49,13 @@ pub struct ArapOptions {
     /// Weight of the held edges' length term, relative to one triangle's stiffness
     /// (docs/decisions/0017-patterns-graded-relative-to-the-source.md).
     pub held_edge_weight: f64,
+    /// Weight of the outline bends ([`Bend`]), on the same scale as `held_edge_weight`; 0 = none.
+    pub bend_weight: f64,
 }
 
 impl Default for ArapOptions {
     fn default() -> Self {
-        Self { max_iterations: 200, relative_tolerance: 1e-9, held_edge_weight: 1500.0 }
+        Self { max_iterations: 200, relative_tolerance: 1e-9, held_edge_weight: 1500.0, bend_weight: 30.0 }
     }
 }
 
@@ -74,7 +96,7 @@ pub fn refine_arap(
         .filter(|e| (e[0] as usize) < positions.len() && (e[1] as usize) < positions.len() && e[0] != e[1])
         .map(|e| (e[0] as usize, e[1] as usize, positions[e[0] as usize].distance(positions[e[1] as usize])))
         .collect();
-    refine(positions.len(), &frames, triangles, start, &held, options, panel)
+    refine(positions.len(), &frames, triangles, start, &held, &[], options, panel)
 }
 
 /// Refines `start` towards given 2D rest shapes of the triangles (`rest[t]`: the corners of
@@ -85,6 +107,7 @@ pub fn refine_arap_to_shapes(
     triangles: &[[u32; 3]],
     start: &[DVec2],
     held_edges: &[([u32; 2], f64)],
+    bends: &[Bend],
     options: &ArapOptions,
     panel: usize,
 ) -> Result<ArapResult, PatternError> {
@@ -97,7 +120,12 @@ pub fn refine_arap_to_shapes(
         .map(|&(e, length)| (e[0] as usize, e[1] as usize, length))
         .filter(|&(i, j, length)| i != j && i < start.len() && j < start.len() && length.is_finite())
         .collect();
-    refine(start.len(), &frames, triangles, start, &held, options, panel)
+    let bends: Vec<Bend> = bends
+        .iter()
+        .copied()
+        .filter(|b| b.vertices.iter().all(|&v| (v as usize) < start.len()) && (b.triangle as usize) < triangles.len() && b.target.is_finite())
+        .collect();
+    refine(start.len(), &frames, triangles, start, &held, &bends, options, panel)
 }
 
 fn refine(
@@ -106,6 +134,7 @@ fn refine(
     triangles: &[[u32; 3]],
     start: &[DVec2],
     held: &[(usize, usize, f64)],
+    bends: &[Bend],
     options: &ArapOptions,
     panel: usize,
 ) -> Result<ArapResult, PatternError> {
@@ -121,6 +150,16 @@ fn refine(
     for &(i, j, _) in held {
         entries.extend([(i, i, edge_weight), (j, j, edge_weight), (i, j, -edge_weight), (j, i, -edge_weight)]);
     }
+    // Bends: w (u_a − 2u_b + u_c)², the second-difference stencil (1, −2, 1) squared.
+    let bend_weight = options.bend_weight * diagonal_scale / (3.0 * triangles.len().max(1) as f64);
+    const STENCIL: [f64; 3] = [1.0, -2.0, 1.0];
+    for b in bends {
+        for (k, &vk) in b.vertices.iter().enumerate() {
+            for (l, &vl) in b.vertices.iter().enumerate() {
+                entries.push((vk as usize, vl as usize, bend_weight * STENCIL[k] * STENCIL[l]));
+            }
+        }
+    }
     // Vertices only in degenerate triangles keep their start through a vanishing spring.
     for i in 0..n {
         entries.push((i, i, 1e-14 * diagonal_scale / n as f64));
@@ -132,8 +171,13 @@ fn refine(
     let edge_energy = |uv: &[DVec2]| -> f64 {
         held.iter().map(|&(i, j, length)| edge_weight * ((uv[i] - uv[j]).length() - length).powi(2)).sum()
     };
+    let second_difference = |uv: &[DVec2], b: &Bend| -> DVec2 { b.vertices.iter().zip(STENCIL).map(|(&v, s)| uv[v as usize] * s).sum() };
+    let bend_energy = |uv: &[DVec2], rotations: &[DMat2]| -> f64 {
+        bends.iter().map(|b| bend_weight * (second_difference(uv, b) - rotations[b.triangle as usize] * b.target).length_squared()).sum()
+    };
     let energy_of = |uv: &[DVec2], rotations: &[DMat2]| -> f64 {
         edge_energy(uv)
+            + bend_energy(uv, rotations)
             + triangles
             .iter()
             .zip(frames)
@@ -174,6 +218,13 @@ fn refine(
             rhs[n + i] += d.y;
             rhs[j] -= d.x;
             rhs[n + j] -= d.y;
+        }
+        for b in bends {
+            let d = rotations[b.triangle as usize] * b.target * bend_weight;
+            for (&v, s) in b.vertices.iter().zip(STENCIL) {
+                rhs[v as usize] += s * d.x;
+                rhs[n + v as usize] += s * d.y;
+            }
         }
         rhs[0] += anchor_weight * anchor.x;
         rhs[n] += anchor_weight * anchor.y;

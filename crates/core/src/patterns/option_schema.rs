@@ -49,6 +49,19 @@ impl GradeOptions {
             },
         },
         OptionSpec {
+            key: "pattern_bend_weight",
+            label: "Pattern outline fairness",
+            stage: Stage::Patterns,
+            unit: Unit::None,
+            kind: OptionKind::NON_NEGATIVE,
+            doc: "How strongly each graded outline keeps its source outline's turning from edge to edge (scaled by the grading), so that ripples of the 3D result do not become bumps in the pattern; 0 = off.",
+            get: |o| OptionValue::Number(o.arap.bend_weight),
+            set: |o, v| {
+                o.arap.bend_weight = v.number();
+                Ok(())
+            },
+        },
+        OptionSpec {
             key: "pattern_held_run_mm",
             label: "Held seam runs",
             stage: Stage::Patterns,
