@@ -252,8 +252,11 @@ function describe(p: TransferProgress): string {
   const layer = p.layerCount > 1 ? `layer ${p.layer + 1}/${p.layerCount} · ` : '';
   const garment = p.garment ? `${p.garment} · ` : '';
   const phase = p.phase.replace('_', ' ');
-  const iteration = p.iteration !== undefined ? ` · iteration ${p.iteration}` : '';
-  const collisions = p.collisionsLeft !== undefined && p.phase === 'collisions' ? ` · collisions left ${p.collisionsLeft}` : '';
+  const count = p.totalIterations ?? p.iteration;
+  const iteration = count !== undefined ? ` · iteration ${count}` : '';
+  const estimate = p.collisionStepsLeft !== undefined && p.collisionStepsLeft > 0 ? ` (about ${p.collisionStepsLeft} steps to go)` : '';
+  const collisions =
+    p.collisionsLeft !== undefined && p.phase === 'collisions' ? ` · step ${p.collisionStep ?? 0} · collisions left ${p.collisionsLeft}${estimate}` : '';
   return `${layer}${garment}${phase}${iteration}${collisions}`;
 }
 

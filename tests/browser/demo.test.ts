@@ -180,7 +180,15 @@ describe('the app in Chromium', () => {
     await page.waitForFunction(() => !(document.querySelector('[data-testid="transfer-button"]') as HTMLButtonElement).disabled);
     await page.click('[data-testid="transfer-button"]');
     await page.waitForSelector('body[data-state="running"]');
-    await page.click('[data-testid="cancel-button"]');
+    // Cancel while it runs; if the button never becomes clickable, say what the app shows.
+    await page.click('[data-testid="cancel-button"]', { timeout: 60_000 }).catch(async (error: Error) => {
+      const shown = await page.evaluate(() => ({
+        state: document.body.dataset.state,
+        progress: document.querySelector('[data-testid="progress"]')?.textContent,
+        error: document.querySelector('[data-testid="error"]')?.textContent,
+      }));
+      throw new Error(`${error.message}\nthe app shows ${JSON.stringify(shown)}`);
+    });
     await page.waitForSelector('body[data-state="cancelled"]');
     expect(await page.locator('[data-testid="progress"]').textContent()).toContain('Cancelled');
     await page.click('[data-testid="transfer-button"]');

@@ -74,18 +74,29 @@ describe('transferGarment (wasm in node)', () => {
   }
 
   it('reports every iteration in order and its last positions are the result', async () => {
-    const reports: { phase: string; iteration?: number; positions?: Float32Array }[] = [];
+    const reports: { phase: string; iteration?: number; total?: number; left?: number; stepsLeft?: number; positions?: Float32Array }[] = [];
     const result = await transferGarment({
       source,
       target: publicFile('characters/man.glb'),
       garments: [skirt],
       options: { baselines: false },
       wasm,
-      onIteration: (p) => reports.push({ phase: p.phase, iteration: p.iteration, positions: p.positions }),
+      onIteration: (p) =>
+        reports.push({ phase: p.phase, iteration: p.iteration, total: p.totalIterations, left: p.collisionsLeft, stepsLeft: p.collisionStepsLeft, positions: p.positions }),
     });
     const optimising = reports.filter((r) => r.phase === 'optimisation');
     expect(optimising.length).toBeGreaterThan(3);
     for (let i = 1; i < optimising.length; i++) expect(optimising[i].iteration!).toBeGreaterThan(optimising[i - 1].iteration!);
+    // The layer's iteration count never goes back, across the optimisation and every
+    // collision step, and ends at the report's count.
+    const counted = reports.filter((r) => r.phase === 'optimisation' || r.phase === 'collisions');
+    for (let i = 1; i < counted.length; i++) expect(counted[i].total!).toBeGreaterThanOrEqual(counted[i - 1].total!);
+    expect(counted.at(-1)!.total).toBe(result.report.garments[0].iterations);
+    // Once nothing collides, no steps are left to come.
+    const lastCollisions = reports.filter((r) => r.phase === 'collisions').at(-1);
+    if (lastCollisions) expect([lastCollisions.left, lastCollisions.stepsLeft]).toEqual([0, 0]);
+    // The graded positions come before the end.
+    expect(reports.some((r) => r.phase === 'graded')).toBe(true);
     const last = reports.filter((r) => r.positions && r.positions.length > 0).at(-1)!.positions!;
     const glb = parseGlb(result.glb);
     const mesh = glb.json.meshes!.find((m) => m.name === 'helper-skirt')!;

@@ -38,9 +38,14 @@ export interface TransferProgress {
   layerCount: number;
   /** Name of the garment of this layer. */
   garment?: string;
+  /** Iteration within the current optimisation. */
   iteration?: number;
+  /** Iterations of this layer so far, over all its optimisations (never goes back). */
+  totalIterations?: number;
   collisionStep?: number;
   collisionsLeft?: number;
+  /** Collision steps still to come, estimated from the rate so far. */
+  collisionStepsLeft?: number;
   energy?: { shape: number; relativeLocation: number; fit: number; total: number };
   /** The current layer's positions (metres, the garment's own vertex order). Attached at
    * most every `positionsIntervalMs`, and always to the last report of a phase. */

@@ -29,7 +29,11 @@ fn progress_object(p: &JobProgress<'_>) -> Object {
             set(&o, "layerCount", progress.layer_count as u32);
             set(&o, "iteration", progress.iteration as u32);
             set(&o, "collisionStep", progress.collision_step as u32);
+            set(&o, "totalIterations", progress.total_iterations as u32);
             set(&o, "collisionsLeft", progress.collisions_left as u32);
+            if let Some(steps) = progress.collision_steps_left {
+                set(&o, "collisionStepsLeft", steps as u32);
+            }
             let energy = Object::new();
             set(&energy, "shape", progress.energy.shape);
             set(&energy, "relativeLocation", progress.energy.relative_location);

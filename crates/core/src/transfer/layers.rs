@@ -296,7 +296,9 @@ pub(super) fn transfer_layers(
         positions: &[],
         welded_from: &[],
         energy: EnergyTerms::default(),
+        total_iterations: results.iter().map(|r: &LayerResult| r.iterations).sum(),
         collisions_left: results.iter().map(|r: &LayerResult| r.collisions_left).sum(),
+        collision_steps_left: Some(0),
     };
     let _ = progress(&done);
     let registered_body = (!surfaces.identity).then(|| surfaces.registered.iter().map(|&p| to_output(p)).collect());
@@ -319,6 +321,16 @@ struct LayerContext<'a> {
     to_output: &'a dyn Fn(DVec3) -> Vec3,
 }
 
+/// The collision steps still to come, estimated from the rate so far: `first` collisions at
+/// the first detection, `left` now, after `step` steps; `None` before there is a rate.
+fn steps_left_estimate(first: usize, left: usize, step: usize) -> Option<usize> {
+    match left {
+        0 => Some(0),
+        _ if step == 0 || first <= left => None,
+        _ => Some((left * step).div_ceil(first - left)),
+    }
+}
+
 /// One layer through the stages of the paper: prepare → §4.1 reference points → §4.2
 /// proportional scaling → §5.2 tight set → §5.1–5.2 optimisation → §5.3 collisions.
 fn transfer_layer(
@@ -334,16 +346,25 @@ fn transfer_layer(
     let (source, triangles) = (&prepared.source, &prepared.welded.mesh.triangles);
     let source_bvh = Bvh::new(surfaces.source_positions.clone(), surfaces.source_triangles.clone());
     let target_bvh = Bvh::new(surfaces.target_positions.clone(), surfaces.target_triangles.clone());
-    let mut report = |phase: Phase, iteration: usize, step: usize, x: &[DVec3], energy: EnergyTerms, left: usize| {
+    // The collisions found at the first detection, for the estimate of the steps left.
+    let mut first_found: Option<usize> = None;
+    let mut report = |phase: Phase, iteration: usize, total_iterations: usize, step: usize, x: &[DVec3], energy: EnergyTerms, left: usize| {
         let positions: Vec<Vec3> = x.iter().map(|&p| (ctx.to_output)(p)).collect();
         let welded_from = &prepared.welded.welded_from;
-        progress(&Progress { phase, layer: k, layer_count: ctx.layer_count, iteration, collision_step: step, positions: &positions, welded_from, energy, collisions_left: left })
+        let collision_steps_left = match phase {
+            Phase::Collisions => {
+                let first = *first_found.get_or_insert(left);
+                steps_left_estimate(first, left, step)
+            }
+            _ => None,
+        };
+        progress(&Progress { phase, layer: k, layer_count: ctx.layer_count, iteration, total_iterations, collision_step: step, positions: &positions, welded_from, energy, collisions_left: left, collision_steps_left })
     };
     let cancelled = |flow: ControlFlow<()>| if flow.is_break() { Err(TransferError::Cancelled) } else { Ok(()) };
     let t1 = clock.now();
     timings.prepare = t1 - t0;
 
-    cancelled(report(Phase::ReferencePoints, 0, 0, source, EnergyTerms::default(), 0))?;
+    cancelled(report(Phase::ReferencePoints, 0, 0, 0, source, EnergyTerms::default(), 0))?;
     let surface = ReferenceSurface { bvh: &source_bvh, body_triangles: surfaces.body_triangles };
     let references = reference_points(source, &surface, ctx.source_bones, &options.references).ok_or(TransferError::NoBones)?;
     let t2 = clock.now();
@@ -359,7 +380,7 @@ fn transfer_layer(
     if options.frame_smoothing_cm > 0.0 {
         smooth_frames(&mut frames, &p_hat, source, &prepared.topology.edges, options.frame_smoothing_cm);
     }
-    cancelled(report(Phase::ProportionalScaling, 0, 0, &p_hat, EnergyTerms::default(), 0))?;
+    cancelled(report(Phase::ProportionalScaling, 0, 0, 0, &p_hat, EnergyTerms::default(), 0))?;
     let shape = ShapeTerm::for_layer(source, triangles, &p_hat, options.shape_area_weights, options.shape_min_stretch);
     let tight = tight_set(source, triangles, &shape.normal, &source_bvh, &surfaces.source_outward, ctx.up, options);
     let t3 = clock.now();
@@ -382,7 +403,7 @@ fn transfer_layer(
     let mut history = Vec::new();
     let mut iterations = 0;
     if options.optimise {
-        let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Optimisation, it, 0, x, e, 0);
+        let mut cb = |it: usize, total: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Optimisation, it, total, 0, x, e, 0);
         iterations += optimise(&mut problem, options, usize::MAX, 0, 0, &mut history, &mut cb).map_err(|e| e.into_error(k))?.0;
     }
     let t4 = clock.now();

@@ -206,6 +206,8 @@ pub struct Progress<'a> {
     pub layer_count: usize,
     /// Iteration within the current optimisation; collision step within collisions.
     pub iteration: usize,
+    /// Local/global iterations of this layer so far, over all its optimisations (monotone).
+    pub total_iterations: usize,
     pub collision_step: usize,
     /// Current welded garment positions of this layer, metres.
     pub positions: &'a [Vec3],
@@ -215,6 +217,9 @@ pub struct Progress<'a> {
     pub energy: EnergyTerms,
     /// Colliding vertices at the last detection.
     pub collisions_left: usize,
+    /// Collision steps still to come, estimated from the rate so far (`None` before there is
+    /// one, or outside the collision phase).
+    pub collision_steps_left: Option<usize>,
 }
 
 /// Typed failures; `code()` is stable for the bindings.

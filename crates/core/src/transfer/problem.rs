@@ -309,7 +309,8 @@ impl OptimiseStop {
 
 /// Local/global iterations until the relative energy decrease is below the tolerance, at
 /// most `cap` (and `max_iterations`), numbered from `first`; the iterations done and whether
-/// the tolerance was met.
+/// the tolerance was met. `report` gets the iteration's number, the layer's iterations so far
+/// (`history`'s length: monotone over all its optimisations), the energy and positions.
 pub(super) fn optimise(
     problem: &mut Problem,
     options: &TransferOptions,
@@ -317,7 +318,7 @@ pub(super) fn optimise(
     collision_step: usize,
     first: usize,
     history: &mut Vec<EnergyRecord>,
-    report: &mut dyn FnMut(usize, EnergyTerms, &[DVec3]) -> ControlFlow<()>,
+    report: &mut dyn FnMut(usize, usize, EnergyTerms, &[DVec3]) -> ControlFlow<()>,
 ) -> Result<(usize, bool), OptimiseStop> {
     let mut previous = f64::INFINITY;
     let mut done = 0;
@@ -326,7 +327,7 @@ pub(super) fn optimise(
         let e = problem.iterate().map_err(|_| OptimiseStop::Solver)?;
         history.push(EnergyRecord { collision_step, iteration: first + it, energy: e });
         done = it + 1;
-        if report(first + it, e, &problem.x).is_break() {
+        if report(first + it, history.len(), e, &problem.x).is_break() {
             return Err(OptimiseStop::Cancelled);
         }
         let decrease = previous - e.total;

@@ -101,9 +101,9 @@ impl CollisionOptions {
     }
 }
 
-/// A layer's progress: phase, iteration, collision step, positions (internal units), energy
-/// and the collisions left.
-pub(super) type LayerProgress<'a> = dyn FnMut(Phase, usize, usize, &[DVec3], EnergyTerms, usize) -> ControlFlow<()> + 'a;
+/// A layer's progress: phase, iteration, the layer's iterations so far, collision step,
+/// positions (internal units), energy and the collisions left.
+pub(super) type LayerProgress<'a> = dyn FnMut(Phase, usize, usize, usize, &[DVec3], EnergyTerms, usize) -> ControlFlow<()> + 'a;
 
 /// What the active set did.
 #[derive(Clone, Copy, Debug, Default)]
@@ -268,14 +268,14 @@ pub(super) fn resolve_collisions(
         out.left = found.len();
         let (steps, left) = (out.steps, out.left);
         let energy = problem.energy();
-        if report(Phase::Collisions, 0, steps, &problem.x, energy, left).is_break() {
+        if report(Phase::Collisions, 0, history.len(), steps, &problem.x, energy, left).is_break() {
             return Err(OptimiseStop::Cancelled);
         }
         if found.is_empty() && !converged && steps < o.max_steps {
             // The last step's optimisation was cut short: finish it (its iterations numbered on
             // from the step's), then look again.
             let first = history.iter().rev().take_while(|r| r.collision_step == steps).count();
-            let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
+            let mut cb = |it: usize, total: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, total, steps, x, e, left);
             out.iterations += optimise(problem, options, usize::MAX, steps, first, history, &mut cb)?.0;
             converged = true;
             continue;
@@ -284,7 +284,7 @@ pub(super) fn resolve_collisions(
             if !found.is_empty() && o.method == CollisionMethod::Contact {
                 project_out(problem, &bone_points, &edges, surface, margin, up, &mut out);
                 let energy = problem.energy();
-                if report(Phase::Collisions, 0, steps, &problem.x, energy, out.left).is_break() {
+                if report(Phase::Collisions, 0, history.len(), steps, &problem.x, energy, out.left).is_break() {
                     return Err(OptimiseStop::Cancelled);
                 }
             }
@@ -309,7 +309,7 @@ pub(super) fn resolve_collisions(
         }
         out.steps += 1;
         let steps = out.steps;
-        let mut cb = |it: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, steps, x, e, left);
+        let mut cb = |it: usize, total: usize, e: EnergyTerms, x: &[DVec3]| report(Phase::Collisions, it, total, steps, x, e, left);
         let (done, finished) = optimise(problem, options, cap, steps, 0, history, &mut cb)?;
         out.iterations += done;
         converged = finished;
