@@ -52,7 +52,7 @@ const work = mkdtempSync(join(tmpdir(), 'regrade-bench-'));
 
 function native(garment, target, solver, options = {}) {
   const report = join(work, 'report.json');
-  const argv = ['transfer', '--quiet', '--source', `public/${source.file}`, '--target', `public/${target.file}`, '--garment', `public/${garment.file}`, '--out', join(work, 'out.glb'), '--report', report, '--solver', solver, '--options', JSON.stringify({ baselines: false, ...options })];
+  const argv = ['transfer', '--source', `public/${source.file}`, '--target', `public/${target.file}`, '--garment', `public/${garment.file}`, '--out', join(work, 'out.glb'), '--report', report, '--solver', solver, '--options', JSON.stringify({ baselines: false, ...options })];
   // CPU seconds of the child through GNU time when present (robust on a loaded machine).
   const timed = existsSync('/usr/bin/time');
   const once = () => {
@@ -181,19 +181,18 @@ if (args.includes('--app')) {
   await page.goto(url);
   await ready();
   const loaded = (performance.now() - opened) / 1000;
-  const clickedFirst = performance.now();
-  await page.click('[data-testid="transfer-button"]');
-  await graded(1);
-  const firstGraded = (performance.now() - clickedFirst) / 1000;
-  await runs(1);
-  const first = (performance.now() - clickedFirst) / 1000;
-  await ready();
-  const clicked = performance.now();
-  await page.click('[data-testid="transfer-button"]');
-  await graded(2);
-  const againGraded = (performance.now() - clicked) / 1000;
-  await runs(2);
-  const again = (performance.now() - clicked) / 1000;
+  // Transfer run `n`: seconds from the click to the graded garment on screen and to the end.
+  const timeTransfer = async (n) => {
+    await ready();
+    const clicked = performance.now();
+    await page.click('[data-testid="transfer-button"]');
+    await graded(n);
+    const shown = (performance.now() - clicked) / 1000;
+    await runs(n);
+    return [shown, (performance.now() - clicked) / 1000];
+  };
+  const [firstGraded, first] = await timeTransfer(1);
+  const [againGraded, again] = await timeTransfer(2);
   const state = await page.evaluate(() => document.body.dataset.state);
   await context.close();
   preview.kill('SIGTERM');
@@ -202,7 +201,7 @@ if (args.includes('--app')) {
   // The native job with its progress lines, timed to its `graded` line and to its exit.
   const started = performance.now();
   const nativeGradedSeconds = await new Promise((resolve, reject) => {
-    const child = spawn(regrade, argv.filter((a) => a !== '--quiet'), { cwd: root, stdio: ['ignore', 'ignore', 'pipe'] });
+    const child = spawn(regrade, argv, { cwd: root, stdio: ['ignore', 'ignore', 'pipe'] });
     let at = null;
     let text = '';
     child.stderr.on('data', (chunk) => {

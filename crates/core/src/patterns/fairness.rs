@@ -61,6 +61,15 @@ fn turn(a: DVec2, b: DVec2) -> f64 {
     a.perp_dot(b).atan2(a.dot(b))
 }
 
+/// Whether an outline turns at `here` (between prev → here and here → next) by more than
+/// [`CORNER_DEGREES`]; false where an edge has no length.
+pub fn is_corner(prev: DVec2, here: DVec2, next: DVec2) -> bool {
+    match ((here - prev).try_normalize(), (next - here).try_normalize()) {
+        (Some(a), Some(b)) => turn(a, b).abs().to_degrees() > CORNER_DEGREES,
+        _ => false,
+    }
+}
+
 /// Σ|Δθ| − |ΣΔθ| of a polyline resampled every `spacing` of arc length, degrees.
 pub fn wiggle_deg(points: &[DVec2], spacing: f64) -> f64 {
     let samples = resample(points, spacing);
@@ -109,15 +118,7 @@ pub fn outline_runs(triangles: &[[u32; 3]], source: &[Vec2], graded: &[Vec2]) ->
     let mut runs = Vec::new();
     for l in loops.iter().filter(|l| l.len() >= 3) {
         let n = l.len();
-        let corner: Vec<bool> = (0..n)
-            .map(|k| {
-                let (prev, here, next) = (s[l[(k + n - 1) % n] as usize], s[l[k] as usize], s[l[(k + 1) % n] as usize]);
-                match ((here - prev).try_normalize(), (next - here).try_normalize()) {
-                    (Some(a), Some(b)) => turn(a, b).abs().to_degrees() > CORNER_DEGREES,
-                    _ => false,
-                }
-            })
-            .collect();
+        let corner: Vec<bool> = (0..n).map(|k| is_corner(s[l[(k + n - 1) % n] as usize], s[l[k] as usize], s[l[(k + 1) % n] as usize])).collect();
         let corners: Vec<usize> = (0..n).filter(|&k| corner[k]).collect();
         let spans: Vec<(usize, usize)> = match corners.as_slice() {
             [] => vec![(0, n)],

@@ -113,44 +113,33 @@ fn source_relative_shapes(graded: &[DVec3], source: &[DVec3], source_uv: &[DVec2
 }
 
 /// The bends of a panel's outline for [`refine_arap_to_shapes`]: at every boundary vertex b
-/// that is no corner of the source outline (it turns by at most
-/// [`super::fairness::CORNER_DEGREES`]), with its neighbours a and c along the loop, the source
+/// that is no corner of the source outline ([`super::fairness::is_corner`]), with its neighbours a and c along the loop, the source
 /// pattern's edges a→b and b→c under the strain of the triangle on edge (a, b), in that
 /// triangle's rest frame (`rest`, from [`source_relative_shapes`]), each at its held length
 /// (`held`, where held): the second difference that turns as the source does between edges
 /// as long as the flattening holds them.
 fn outline_bends(triangles: &[[u32; 3]], source_uv: &[DVec2], rest: &[[DVec2; 3]], held: &BTreeMap<(u32, u32), f64>) -> Vec<Bend> {
     let positions = source_uv.iter().map(|p| p.as_vec2().extend(0.0)).collect();
-    let loops = crate::mesh::topology(&crate::mesh::TriMesh::new(positions, triangles.to_vec())).boundary_loops;
-    let mut on_edge: BTreeMap<(u32, u32), u32> = BTreeMap::new();
-    for (t, tri) in triangles.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (tri[k], tri[(k + 1) % 3]);
-            on_edge.insert((a.min(b), a.max(b)), t as u32);
-        }
-    }
+    let topology = crate::mesh::topology(&crate::mesh::TriMesh::new(positions, triangles.to_vec()));
     let edges = |q: [DVec2; 3]| DMat2::from_cols(q[1] - q[0], q[2] - q[0]);
+    let at_length = |e: DVec2, (p, q): (u32, u32)| held.get(&(p.min(q), p.max(q))).map_or(e, |&l| e.normalize_or_zero() * l);
     let mut bends = Vec::new();
-    for l in loops.iter().filter(|l| l.len() >= 3) {
+    for l in topology.boundary_loops.iter().filter(|l| l.len() >= 3) {
         let n = l.len();
         for k in 0..n {
             let (a, b, c) = (l[(k + n - 1) % n], l[k], l[(k + 1) % n]);
             let (sa, sb, sc) = (source_uv[a as usize], source_uv[b as usize], source_uv[c as usize]);
-            let turn = match ((sb - sa).try_normalize(), (sc - sb).try_normalize()) {
-                (Some(u), Some(v)) => u.perp_dot(v).atan2(u.dot(v)).abs().to_degrees(),
-                _ => continue,
-            };
-            if turn > super::fairness::CORNER_DEGREES {
+            if sa == sb || sb == sc || super::fairness::is_corner(sa, sb, sc) {
                 continue;
             }
-            let Some(&t) = on_edge.get(&(a.min(b), a.max(b))) else { continue };
+            // The triangle on the boundary edge (a, b).
+            let Some(&t) = topology.vertex_triangles[a as usize].iter().find(|&&t| triangles[t as usize].contains(&b)) else { continue };
             let source = edges(triangles[t as usize].map(|v| source_uv[v as usize]));
             if source.determinant().abs() < 1e-24 {
                 continue;
             }
             let strain = edges(rest[t as usize]) * source.inverse();
             let (ab, bc) = (strain * (sb - sa), strain * (sc - sb));
-            let at_length = |e: DVec2, (p, q): (u32, u32)| held.get(&(p.min(q), p.max(q))).map_or(e, |&l| e.normalize_or_zero() * l);
             bends.push(Bend { vertices: [a, b, c], triangle: t, target: at_length(bc, (b, c)) - at_length(ab, (a, b)) });
         }
     }
