@@ -6,10 +6,14 @@
 //!                  [--method regrade|proportional|skinning|axis] [--solver cholesky|cg]
 //!                  [--tight-threshold-cm CM|auto] [--seam-allowance-mm MM] [--with-body]
 //!                  [--options JSON] [--quiet]
+//! regrade batch MANIFEST.json --out DIR [--jobs N] [--retry-failed] [--shipped DIR] [--quiet]
 //! regrade inspect FILE.glb
 //! ```
-//! Errors print one line (`regrade: …`) and exit with status 1 (2 for a usage error);
-//! never a panic trace.
+//! Errors print one line (`regrade: …`) and exit with status 1 (2 for a usage error, 3 for a
+//! batch that finished with failed pairs); never a panic trace.
+
+mod batch;
+mod picture;
 
 use std::ops::ControlFlow;
 use std::path::PathBuf;
@@ -19,16 +23,16 @@ use std::time::Instant;
 
 use regrade_job::{run_job, JobInput, JobOptions, JobProgress, Method};
 
-const USAGE: &str = "usage: regrade transfer --source DRESSED.glb --target BODY.glb --out GRADED.glb [--svg PATTERNS.svg] [--report REPORT.json] [--garment FILE.glb]... [--method regrade|proportional|skinning|axis] [--solver cholesky|cg] [--tight-threshold-cm CM|auto] [--seam-allowance-mm MM] [--with-body] [--options JSON] [--quiet]\n       regrade inspect FILE.glb";
+const USAGE: &str = "usage: regrade transfer --source DRESSED.glb --target BODY.glb --out GRADED.glb [--svg PATTERNS.svg] [--report REPORT.json] [--garment FILE.glb]... [--method regrade|proportional|skinning|axis] [--solver cholesky|cg] [--tight-threshold-cm CM|auto] [--seam-allowance-mm MM] [--with-body] [--options JSON] [--quiet]\n       regrade batch MANIFEST.json --out DIR [--jobs N] [--retry-failed] [--shipped DIR] [--quiet]\n       regrade inspect FILE.glb";
 
 /// A failure: the message, and whether it is a usage error (exit status 2).
-struct Failure(String, bool);
+pub(crate) struct Failure(pub(crate) String, pub(crate) bool);
 
-fn usage(message: impl Into<String>) -> Failure {
+pub(crate) fn usage(message: impl Into<String>) -> Failure {
     Failure(message.into(), true)
 }
 
-fn fail(message: impl Into<String>) -> Failure {
+pub(crate) fn fail(message: impl Into<String>) -> Failure {
     Failure(message.into(), false)
 }
 
@@ -37,11 +41,11 @@ fn seconds() -> f64 {
     START.get_or_init(Instant::now).elapsed().as_secs_f64()
 }
 
-fn read(path: &PathBuf, what: &str) -> Result<Vec<u8>, Failure> {
+pub(crate) fn read(path: &PathBuf, what: &str) -> Result<Vec<u8>, Failure> {
     std::fs::read(path).map_err(|e| fail(format!("cannot read the {what} file '{}': {e}", path.display())))
 }
 
-fn write(path: &PathBuf, bytes: &[u8], what: &str) -> Result<(), Failure> {
+pub(crate) fn write(path: &std::path::Path, bytes: &[u8], what: &str) -> Result<(), Failure> {
     std::fs::write(path, bytes).map_err(|e| fail(format!("cannot write the {what} file '{}': {e}", path.display())))
 }
 
@@ -206,6 +210,14 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("transfer") => std::panic::catch_unwind(|| transfer(&args[1..])).unwrap_or_else(|_| Err(fail("internal error"))),
+        Some("batch") => match std::panic::catch_unwind(|| batch::batch(&args[1..])).unwrap_or_else(|_| Err(fail("internal error"))) {
+            Ok(0) => Ok(()),
+            Ok(failed) => {
+                eprintln!("regrade: {failed} pairs failed (their errors are in the summary)");
+                return ExitCode::from(3);
+            }
+            Err(e) => Err(e),
+        },
         Some("inspect") => std::panic::catch_unwind(|| inspect(&args[1..])).unwrap_or_else(|_| Err(fail("internal error"))),
         Some("--help" | "-h" | "help") => {
             println!("{USAGE}");
