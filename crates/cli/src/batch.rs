@@ -47,7 +47,7 @@ pub struct Manifest {
 
 /// Where shipped ids are looked up: `public/` beside or above the manifest, or above the
 /// working directory.
-fn find_shipped(start: &Path) -> Option<PathBuf> {
+pub(crate) fn find_shipped(start: &Path) -> Option<PathBuf> {
     let cwd = std::env::current_dir().ok();
     let starts = [Some(start.to_path_buf()), cwd];
     starts.into_iter().flatten().flat_map(|s| s.ancestors().map(Path::to_path_buf).collect::<Vec<_>>()).map(|d| d.join("public")).find(|p| p.join("garments/index.json").is_file())
@@ -57,12 +57,12 @@ fn looks_like_file(entry: &str) -> bool {
     entry.contains('/') || entry.contains('\\') || [".glb", ".gltf", ".vrm"].iter().any(|e| entry.to_ascii_lowercase().ends_with(e))
 }
 
-fn stem(path: &Path) -> String {
+pub(crate) fn stem(path: &Path) -> String {
     path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "item".into())
 }
 
 /// A name safe in a folder name: letters, digits, `-`, `_` and `.`.
-fn safe(name: &str) -> String {
+pub(crate) fn safe(name: &str) -> String {
     let s: String = name.chars().map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' }).collect();
     if s.is_empty() { "item".into() } else { s }
 }

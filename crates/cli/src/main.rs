@@ -7,6 +7,8 @@
 //!                  [--tight-threshold-cm CM|auto] [--seam-allowance-mm MM] [--with-body]
 //!                  [--options JSON] [--quiet]
 //! regrade batch MANIFEST.json --out DIR [--jobs N] [--retry-failed] [--shipped DIR] [--quiet]
+//! regrade sizes --source DRESSED.glb --garment GARMENT.glb --out DIR [--target BODY.glb]...
+//!               [--name STYLE] [--jobs N] [--options JSON] [--quiet]
 //! regrade inspect FILE.glb
 //! ```
 //! Errors print one line (`regrade: …`) and exit with status 1 (2 for a usage error, 3 for a
@@ -14,6 +16,7 @@
 
 mod batch;
 mod picture;
+mod sizes;
 
 use std::ops::ControlFlow;
 use std::path::PathBuf;
@@ -23,7 +26,7 @@ use std::time::Instant;
 
 use regrade_job::{run_job, JobInput, JobOptions, JobProgress, Method};
 
-const USAGE: &str = "usage: regrade transfer --source DRESSED.glb --target BODY.glb --out GRADED.glb [--svg PATTERNS.svg] [--report REPORT.json] [--garment FILE.glb]... [--method regrade|proportional|skinning|axis] [--solver cholesky|cg] [--tight-threshold-cm CM|auto] [--seam-allowance-mm MM] [--with-body] [--options JSON] [--quiet]\n       regrade batch MANIFEST.json --out DIR [--jobs N] [--retry-failed] [--shipped DIR] [--quiet]\n       regrade inspect FILE.glb";
+const USAGE: &str = "usage: regrade transfer --source DRESSED.glb --target BODY.glb --out GRADED.glb [--svg PATTERNS.svg] [--report REPORT.json] [--garment FILE.glb]... [--method regrade|proportional|skinning|axis] [--solver cholesky|cg] [--tight-threshold-cm CM|auto] [--seam-allowance-mm MM] [--with-body] [--options JSON] [--quiet]\n       regrade batch MANIFEST.json --out DIR [--jobs N] [--retry-failed] [--shipped DIR] [--quiet]\n       regrade sizes --source DRESSED.glb --garment GARMENT.glb --out DIR [--target BODY.glb]... [--name STYLE] [--jobs N] [--options JSON] [--quiet]\n       regrade inspect FILE.glb";
 
 /// A failure: the message, and whether it is a usage error (exit status 2).
 pub(crate) struct Failure(pub(crate) String, pub(crate) bool);
@@ -36,7 +39,7 @@ pub(crate) fn fail(message: impl Into<String>) -> Failure {
     Failure(message.into(), false)
 }
 
-fn seconds() -> f64 {
+pub(crate) fn seconds() -> f64 {
     static START: OnceLock<Instant> = OnceLock::new();
     START.get_or_init(Instant::now).elapsed().as_secs_f64()
 }
@@ -210,14 +213,18 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("transfer") => std::panic::catch_unwind(|| transfer(&args[1..])).unwrap_or_else(|_| Err(fail("internal error"))),
-        Some("batch") => match std::panic::catch_unwind(|| batch::batch(&args[1..])).unwrap_or_else(|_| Err(fail("internal error"))) {
-            Ok(0) => Ok(()),
-            Ok(failed) => {
-                eprintln!("regrade: {failed} pairs failed (their errors are in the summary)");
-                return ExitCode::from(3);
+        Some(command @ ("batch" | "sizes")) => {
+            let run = || if command == "batch" { batch::batch(&args[1..]) } else { sizes::sizes(&args[1..]) };
+            match std::panic::catch_unwind(run).unwrap_or_else(|_| Err(fail("internal error"))) {
+                Ok(0) => Ok(()),
+                Ok(failed) => {
+                    let what = if command == "batch" { "pairs failed (their errors are in the summary)" } else { "sizes failed and were left out of the run" };
+                    eprintln!("regrade: {failed} {what}");
+                    return ExitCode::from(3);
+                }
+                Err(e) => Err(e),
             }
-            Err(e) => Err(e),
-        },
+        }
         Some("inspect") => std::panic::catch_unwind(|| inspect(&args[1..])).unwrap_or_else(|_| Err(fail("internal error"))),
         Some("--help" | "-h" | "help") => {
             println!("{USAGE}");

@@ -6,6 +6,7 @@ mod error;
 pub mod character;
 pub mod gltf_read;
 pub mod gltf_write;
+pub mod nest;
 pub mod sewing;
 pub mod svg;
 pub mod validate;

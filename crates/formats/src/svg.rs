@@ -109,7 +109,7 @@ fn signed_area(points: &[DVec2]) -> f64 {
 
 /// The polygon offset outwards by `distance`: miter joins at convex corners (limited to 3×
 /// the distance), plain bisector offsets at reflex ones (a miter there would loop back).
-fn offset_polygon(points: &[DVec2], distance: f64) -> Vec<DVec2> {
+pub(crate) fn offset_polygon(points: &[DVec2], distance: f64) -> Vec<DVec2> {
     let n = points.len();
     let orientation = signed_area(points).signum();
     (0..n)
@@ -131,7 +131,7 @@ fn offset_polygon(points: &[DVec2], distance: f64) -> Vec<DVec2> {
 
 /// The cutting line: the sewing line offset by the allowance, without self-crossings as
 /// printed (twice: the crossing points the first pass adds are rounded by the second).
-fn cutting_line(sewing: &[DVec2], allowance: f64) -> Vec<DVec2> {
+pub(crate) fn cutting_line(sewing: &[DVec2], allowance: f64) -> Vec<DVec2> {
     let once = without_self_crossings(as_printed(offset_polygon(sewing, allowance)));
     without_self_crossings(as_printed(once))
 }

@@ -70,6 +70,23 @@ pub struct OutputGarment {
     pub deviation_deg: Vec<f32>,
     /// The baselines' results, when they were measured (`baselines`).
     pub baselines: Option<BaselineGarment>,
+    /// The graded sewing patterns, when they were graded (`patterns` and source UVs).
+    pub patterns: Option<OutputPatterns>,
+}
+
+/// A garment's graded patterns with what a pattern room needs beside them.
+#[derive(Clone, Debug)]
+pub struct OutputPatterns {
+    /// Panels (metres, aligned onto their source panels) and seams with their notches.
+    pub graded: GradedPatterns,
+    /// Each panel's name, as the SVG labels it.
+    pub panel_names: Vec<String>,
+    /// The source pattern of every split vertex, metres (the base size).
+    pub source_uv: Vec<glam::Vec2>,
+    /// Whether each panel is a sewing pattern (false: a texture atlas's island, not drawn).
+    pub sewing: Vec<bool>,
+    /// The output glTF's `TEXCOORD_0` units per metre (the garment file's own unit).
+    pub file_uv_per_metre: f32,
 }
 
 /// One garment dressed by each baseline: positions, and each triangle's normal deviation.
@@ -308,8 +325,9 @@ fn run_checked(
     let garments = garments
         .iter()
         .zip(chosen)
+        .zip(patterns)
         .enumerate()
-        .map(|(index, (g, positions))| {
+        .map(|(index, ((g, positions), graded))| {
             let mesh = &g.garment.mesh;
             let with_deviation = |p: &[Vec3]| (p.to_vec(), triangle_deviations(&mesh.positions, p, &mesh.triangles));
             OutputGarment {
@@ -321,6 +339,16 @@ fn run_checked(
                     skinning: with_deviation(&b.skinning[index]),
                     axis: with_deviation(&b.axis[index]),
                 }),
+                patterns: match (graded, &g.garment.uv) {
+                    (Some(graded), Some(source_uv)) => Some(OutputPatterns {
+                        panel_names: (0..graded.panels.len()).map(|i| output::panel_name(g, i)).collect(),
+                        sewing: graded.panels.iter().map(|p| g.texture_uv.is_none() || p.relative_to_source).collect(),
+                        source_uv: source_uv.clone(),
+                        file_uv_per_metre: g.uv_unit,
+                        graded,
+                    }),
+                    _ => None,
+                },
             }
         })
         .collect();

@@ -141,7 +141,7 @@ pub(crate) fn graded_glb(
     Ok(write_glb(&scene)?)
 }
 
-fn panel_name(garment: &JobGarment, index: usize) -> String {
+pub(crate) fn panel_name(garment: &JobGarment, index: usize) -> String {
     garment
         .extras
         .as_ref()

@@ -49,6 +49,63 @@ fn hip_section(body: &TriMesh) -> (f64, DVec3, f64, f64) {
     (best.0, best.1, lo, hi)
 }
 
+/// The perimeter of the longest closed piece of the section of `body` by y = `height`: the
+/// section's segments joined where they share a mesh edge, so hands or arms beside the hips
+/// are pieces of their own.
+pub fn longest_section_loop(body: &TriMesh, height: f64) -> f64 {
+    use std::collections::HashMap;
+    let mut edge_ids: HashMap<(u32, u32), usize> = HashMap::new();
+    let mut parent: Vec<usize> = Vec::new();
+    fn find(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let mut segments = Vec::new();
+    for (t, tri) in body.triangles.iter().enumerate() {
+        let c = body.corners(t).map(|p| p.as_dvec3());
+        let mut crossing = Vec::with_capacity(2);
+        for k in 0..3 {
+            let (a, b) = (c[k], c[(k + 1) % 3]);
+            let (da, db) = (a.y - height, b.y - height);
+            if (da < 0.0) != (db < 0.0) {
+                let key = (tri[k].min(tri[(k + 1) % 3]), tri[k].max(tri[(k + 1) % 3]));
+                let id = *edge_ids.entry(key).or_insert_with(|| {
+                    parent.push(parent.len());
+                    parent.len() - 1
+                });
+                crossing.push((id, a + da / (da - db) * (b - a)));
+            }
+        }
+        if let [(i, p), (j, q)] = crossing[..] {
+            let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
+            parent[ri] = rj;
+            segments.push((i, p.distance(q)));
+        }
+    }
+    let mut lengths: HashMap<usize, f64> = HashMap::new();
+    for (i, l) in segments {
+        *lengths.entry(find(&mut parent, i)).or_default() += l;
+    }
+    lengths.into_values().fold(0.0, f64::max)
+}
+
+/// The hip girth of a body, metres, for ordering size series: the longest closed piece of
+/// its horizontal sections ([`longest_section_loop`]) from 2 % of its height above the crotch
+/// up to 60 % of its height. The crotch is the lowest level between 35 % and 60 % where the
+/// longest piece grows 1.5 times over the level below (the legs join); the section just
+/// above it runs along the inner thighs' fold and would overstate the hips. A body whose
+/// legs never join there is measured over the whole band.
+pub fn hip_girth(body: &TriMesh) -> f64 {
+    let b = body.bounds();
+    let (lo, hi) = (b.min.y as f64, b.max.y as f64);
+    let levels: Vec<f64> = (35..=60).map(|k| longest_section_loop(body, lo + (hi - lo) * k as f64 / 100.0)).collect();
+    let crotch = (1..levels.len()).find(|&k| levels[k] > 1.5 * levels[k - 1]);
+    levels[crotch.map_or(0, |k| (k + 2).min(levels.len() - 1))..].iter().fold(0.0, |a: f64, &b| a.max(b))
+}
+
 /// The garment scaled from the source body to the target body.
 pub fn axis_aligned_scaling(source_body: &TriMesh, target_body: &TriMesh, garment: &[Vec3]) -> Vec<Vec3> {
     let (gs, cs, ls, hs) = hip_section(source_body);
@@ -62,4 +119,31 @@ pub fn axis_aligned_scaling(source_body: &TriMesh, target_body: &TriMesh, garmen
             DVec3::new(ct.x + sh * (p.x - cs.x), lt + sy * (p.y - ls), ct.z + sh * (p.z - cs.z)).as_vec3()
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_support::uv_sphere;
+
+    fn sphere(radius: f64, at: DVec3) -> TriMesh {
+        let (p, t) = uv_sphere(radius, 64, 32);
+        TriMesh { positions: p.iter().map(|q| (*q + at).as_vec3()).collect(), triangles: t }
+    }
+
+    #[test]
+    fn the_hip_girth_is_the_longest_piece_not_the_sum_of_the_section() {
+        // A "torso" sphere of radius 0.2 and a "hand" of radius 0.05 beside it at its middle,
+        // merged into one mesh of two shells.
+        let (torso, hand) = (sphere(0.2, DVec3::new(0.0, 1.0, 0.0)), sphere(0.05, DVec3::new(0.4, 1.0, 0.0)));
+        let mut both = torso.clone();
+        let n = both.positions.len() as u32;
+        both.positions.extend(&hand.positions);
+        both.triangles.extend(hand.triangles.iter().map(|t| t.map(|v| v + n)));
+        let whole_section = girth_at(&both, 1.0).0;
+        let longest = longest_section_loop(&both, 1.0);
+        assert!((longest - 2.0 * std::f64::consts::PI * 0.2).abs() < 0.005, "{longest}");
+        assert!((whole_section - longest - 2.0 * std::f64::consts::PI * 0.05).abs() < 0.005, "{whole_section}");
+        assert!(hip_girth(&both) <= longest + 1e-9 && hip_girth(&both) > 0.9 * longest);
+    }
 }

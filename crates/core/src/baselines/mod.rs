@@ -11,7 +11,7 @@
 mod axis_scaling;
 mod skinning;
 
-pub use axis_scaling::{axis_aligned_scaling, girth_at};
+pub use axis_scaling::{axis_aligned_scaling, girth_at, hip_girth, longest_section_loop};
 pub use skinning::skinning_transfer;
 
 use std::ops::ControlFlow;
