@@ -40,7 +40,10 @@ export interface TransferGarmentRequest {
 /** Owned copies: the request's buffers are transferred to the worker, so copy them first. */
 function copy(bytes: Bytes): ArrayBuffer {
   const view = bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes);
-  return view.slice().buffer as ArrayBuffer;
+  // Not `view.slice()`: a node Buffer's slice is a view of the same memory.
+  const owned = new Uint8Array(view.byteLength);
+  owned.set(view);
+  return owned.buffer;
 }
 
 const inBrowser = typeof window !== 'undefined' && typeof Worker !== 'undefined';
@@ -132,4 +135,123 @@ export async function matchBones(request: MatchBonesRequest): Promise<BoneMatch>
   }
   const { matchBones: run } = await import('../solver/worker.js');
   return run(copy(request.source), copy(request.target), request.options ?? {}, request.wasm ?? (await nodeWasm()));
+}
+
+export interface TransferManyRequest {
+  /** The dressed source character (`.glb`). */
+  source: Bytes;
+  /** The target characters (`.glb`), one pair each with every garment. */
+  targets: Bytes[];
+  /** Garments on the source (`.glb` each), one pair each with every target; none: the
+   * source's own garments, one pair per target. */
+  garments?: Bytes[];
+  /** Job options for every pair. */
+  options?: JobOptions;
+  /** Every pair's iterations, and each pair's result as it finishes. */
+  onProgress?: (event: TransferManyProgress) => void;
+  /** Cancels every pair; the promise rejects with a RegradeError of code `cancelled`. */
+  signal?: AbortSignal;
+  /** Size of the worker pool (default: the cores, at most 4 in a browser). */
+  workers?: number;
+}
+
+/** One pair of `transferMany`: its garment (index into `garments`, or null for the source's
+ * own) and target, and its output or, when it failed, its error (a failed pair fails alone). */
+export interface TransferManyResult {
+  garment: number | null;
+  target: number;
+  output?: TransferOutput;
+  error?: RegradeError;
+}
+
+export interface TransferManyProgress {
+  garment: number | null;
+  target: number;
+  /** Pairs finished so far (failed ones included), and all of them. */
+  finished: number;
+  total: number;
+  /** The pair's latest iteration, while it runs. */
+  progress?: TransferProgress;
+  /** The pair's result, once, when it finishes. */
+  result?: TransferManyResult;
+}
+
+/** A node worker thread behind the Web Worker interface the SolverClient drives. */
+async function nodeWorkerFactory(): Promise<() => Worker> {
+  const { Worker: NodeWorker } = await import(/* @vite-ignore */ 'node:worker_threads');
+  const url = new URL('../solver/node-worker.js', import.meta.url);
+  return () => {
+    // The parent's node flags, without the ones about its own script (`-e SCRIPT`,
+    // `--input-type`: node refuses those for a worker's file).
+    const execArgv: string[] = [];
+    for (let i = 0; i < process.execArgv.length; i++) {
+      const a = process.execArgv[i];
+      if (['-e', '--eval', '-p', '--print'].includes(a)) i++;
+      else if (!/^--(input-type|eval|print)(=|$)/.test(a)) execArgv.push(a);
+    }
+    const thread = new NodeWorker(url, { execArgv });
+    const adapter = {
+      onmessage: null as ((event: MessageEvent) => void) | null,
+      onerror: null as ((event: ErrorEvent) => void) | null,
+      postMessage: (message: unknown, transfer?: Transferable[]) => thread.postMessage(message, transfer as never),
+      terminate: () => void thread.terminate(),
+    };
+    thread.on('message', (data: unknown) => adapter.onmessage?.({ data } as MessageEvent));
+    thread.on('error', (error: Error) => adapter.onerror?.({ message: error.message, preventDefault() {} } as ErrorEvent));
+    return adapter as unknown as Worker;
+  };
+}
+
+async function poolSize(requested?: number): Promise<number> {
+  if (requested && requested > 0) return Math.floor(requested);
+  if (inBrowser) return Math.max(1, Math.min(4, navigator.hardwareConcurrency || 1));
+  const os = await import(/* @vite-ignore */ 'node:os');
+  return Math.max(1, os.availableParallelism?.() ?? os.cpus().length);
+}
+
+/**
+ * Every garment onto every target, over a pool of workers (Web Workers in a browser, worker
+ * threads in node). Resolves to one result per pair, garments outer and targets inner; a
+ * pair that fails carries its error and the others go on.
+ */
+export async function transferMany(request: TransferManyRequest): Promise<TransferManyResult[]> {
+  if (request.signal?.aborted) throw new RegradeError('cancelled', 'regrade: job cancelled');
+  const garments: (number | null)[] = request.garments?.length ? request.garments.map((_, i) => i) : [null];
+  const pairs = garments.flatMap((garment) => request.targets.map((_, target) => ({ garment, target })));
+  const create = inBrowser
+    ? () => new Worker(new URL('../solver/worker.ts', import.meta.url), { type: 'module' })
+    : await nodeWorkerFactory();
+  const clients = Array.from({ length: Math.min(await poolSize(request.workers), pairs.length) }, () => new SolverClient(create));
+  const results: TransferManyResult[] = new Array(pairs.length);
+  let next = 0;
+  let finished = 0;
+  const worker = async (client: SolverClient) => {
+    while (next < pairs.length && !request.signal?.aborted) {
+      const index = next++;
+      const { garment, target } = pairs[index];
+      const body = {
+        source: copy(request.source),
+        target: copy(request.targets[target]),
+        garments: garment === null ? [] : [copy(request.garments![garment])],
+        options: request.options ?? {},
+        positionsIntervalMs: 0,
+      };
+      const onProgress = (progress: TransferProgress) => request.onProgress?.({ garment, target, finished, total: pairs.length, progress });
+      const result: TransferManyResult = await client.transfer(body, { signal: request.signal, onProgress }).then(
+        (output) => ({ garment, target, output }),
+        (error) => ({ garment, target, error: error instanceof RegradeError ? error : new RegradeError('internal', String(error)) }),
+      );
+      if (request.signal?.aborted) break;
+      results[index] = result;
+      finished += 1;
+      request.onProgress?.({ garment, target, finished, total: pairs.length, result });
+    }
+  };
+  try {
+    await Promise.all(clients.map(worker));
+  } finally {
+    for (const client of clients) client.dispose();
+  }
+  if (request.signal?.aborted) throw new RegradeError('cancelled', 'regrade: job cancelled');
+  return results;
 }
