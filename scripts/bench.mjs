@@ -1,6 +1,6 @@
 #!/usr/bin/env node
 // `npm run bench [-- --garments a,b --targets x,y --skip-cg --skip-refactor --skip-wasm]`
-// (`--presets`, `--peer DIR`, `--scaling` and `--app` run only their own section, below):
+// (`--presets`, `--peer DIR`, `--scaling`, `--app` and `--batch` run only their own section, below):
 // not a test. For each shipped garment × target it runs, in this one process run and on this machine:
 //   - the native `regrade` (release build) with the sparse Cholesky solver (low-rank updates
 //     on, the default), with it refactorising on every change (`low_rank_max_dofs: 0`), and
@@ -254,6 +254,35 @@ if (args.includes('--scaling')) {
   print();
   print(`transfer time ∝ triangles^${fmt(slope, 2)} (least squares over ${points.length} sizes)`);
   writeSection('scaling', 'How the transfer time grows with the garment', `${header('the dress at 0.5–2× its density onto the man, natively on one thread, the defaults, baselines and patterns off')}\n${printed.join('\n')}\n`);
+  process.exit(0);
+}
+
+// The batch (`--batch`): the shipped wardrobe onto all eight shipped characters as one
+// `regrade batch`, with one worker thread and with two, each into a fresh folder, back to back:
+// pairs per minute, the scaling ratio and the peak memory (the process's maximum resident set,
+// GNU time).
+if (args.includes('--batch')) {
+  const manifestFile = join(work, 'wardrobe.json');
+  const wardrobe = { source: source.id, garments: manifest.garments.map((g) => g.id), targets: manifest.characters.map((c) => c.id), shipped: join(root, 'public') };
+  writeFileSync(manifestFile, JSON.stringify(wardrobe));
+  const pairs = wardrobe.garments.length * wardrobe.targets.length;
+  print('| worker threads | pairs | failed | wall s | pairs per minute | peak memory MiB | per worker MiB |');
+  print('|---|---|---|---|---|---|---|');
+  const rates = [];
+  for (const jobs of [1, 2]) {
+    const out = join(work, `batch-${jobs}`);
+    const started = performance.now();
+    const result = spawnSync('/usr/bin/time', ['-f', 'peak-kib %M', regrade, 'batch', manifestFile, '--out', out, '--jobs', String(jobs), '--quiet'], { cwd: root, encoding: 'utf8' });
+    const seconds = (performance.now() - started) / 1000;
+    if (result.status !== 0 && result.status !== 3) throw new Error(`batch --jobs ${jobs}: ${result.stderr}`);
+    const summary = JSON.parse(readFileSync(join(out, 'summary.json'), 'utf8'));
+    const peak = Number(/peak-kib (\d+)/.exec(result.stderr)?.[1] ?? NaN) / 1024;
+    rates.push((pairs / seconds) * 60);
+    print(`| ${jobs} | ${summary.pairs} | ${summary.failed} | ${fmt(seconds, 1)} | ${fmt(rates.at(-1), 1)} | ${fmt(peak, 0)} | ${fmt(peak / jobs, 0)} |`);
+  }
+  print();
+  print(`2 workers against 1: ${fmt(rates[1] / rates[0], 2)}× the pairs per minute`);
+  writeSection('batch', 'A batch: the wardrobe onto every character', `${header(`regrade batch: ${wardrobe.garments.length} garments × ${wardrobe.targets.length} characters (the source included), the whole job of each pair without baselines, one run per worker count`)}\n${printed.join('\n')}\n`);
   process.exit(0);
 }
 
