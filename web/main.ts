@@ -12,6 +12,7 @@ import { ParametersPanel } from './app/parameters';
 import { showPatterns } from './app/patterns-view';
 import { cornerColors, heatGradientCss, heatMaxDegrees } from './app/views';
 import { SolverClient } from './solver/client';
+import { transferMany, type TransferManyResult } from './lib/index';
 import type { RegradeError } from './solver/errors';
 import type { BoneMatch, Inspection, JobOptions, MeshInfo, TransferOutput, TransferProgress } from './solver/protocol';
 import type { GarmentReport, Metrics } from './lib/report.generated';
@@ -50,7 +51,7 @@ const comparisonMethods = [
   ['proportional', 'Proportional scaling'],
   ['skinning', 'Skinning'],
 ] as const;
-type ViewMode = 'scene' | 'comparison' | 'patterns';
+type ViewMode = 'scene' | 'comparison' | 'patterns' | 'many';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 const viewer = new Viewer($('viewport'));
@@ -77,6 +78,9 @@ let downloads: string[] = [];
 /** The last transfer's output (its report, and the baselines that fill the comparison). */
 let result: TransferOutput | null = null;
 let viewMode: ViewMode = 'scene';
+/** The last run onto several targets: each target, and its pair's result once finished. */
+let many: { id: string; name: string; loaded: Loaded; result?: TransferManyResult; seconds?: number }[] = [];
+let manyRunning: AbortController | null = null;
 
 // Exposed for the browser tests: the current garment fingerprint on a stage.
 Object.assign(window, {
@@ -127,6 +131,9 @@ function renderSource(): void {
     }),
   );
   table.hidden = false;
+  // Results onto several targets were of the previous source.
+  manyRunning?.abort();
+  many = [];
   if (!body) showError(`${source.name}: no skinned body mesh found. The source must be a rigged character.`);
   else if (garments.length === 0) showError(`${source.name}: no garment found beside the body. Open a dressed character, or the body with garment files.`);
   clearResult();
@@ -209,6 +216,10 @@ function updateButtons(): void {
   const hasResult = !!result && !running;
   $<HTMLButtonElement>('tab-comparison').disabled = !hasResult || document.body.dataset.comparison !== 'ready';
   $<HTMLButtonElement>('tab-patterns').disabled = !hasResult;
+  $<HTMLButtonElement>('tab-many').disabled = !many.some((m) => m.result?.output) || !!manyRunning;
+  const checked = document.querySelectorAll('#many-targets input:checked').length;
+  $<HTMLButtonElement>('many-button').disabled = !ready || !!running || !!manyRunning || checked === 0;
+  $<HTMLButtonElement>('many-cancel').disabled = !manyRunning;
   for (const toggle of Object.values(viewToggles)) toggle.disabled = !hasResult;
 }
 
@@ -390,7 +401,9 @@ function renderCaptions(): void {
       .filter(Boolean)
       .join(' / ');
   const entries: [string, string, string][] =
-    viewMode === 'comparison'
+    viewMode === 'many'
+      ? many.filter((m) => m.result?.output).map((m) => [`many-${m.id}`, m.name, manyFigures(m)] as [string, string, string])
+      : viewMode === 'comparison'
       ? [...comparisonMethods.map(([m, label]) => [m, label, metrics(m)] as [string, string, string]), ['target', 'Regrade', metrics('regrade')]]
       : [
           ['source', 'Source', source?.name ?? ''],
@@ -429,9 +442,86 @@ function setViewMode(mode: ViewMode): void {
   $('patterns-view').hidden = mode !== 'patterns';
   document.body.dataset.view = mode;
   if (mode === 'comparison') viewer.layout([...comparisonMethods.map(([m]) => m), 'target']);
+  else if (mode === 'many') viewer.layout(many.filter((m) => m.result?.output).map((m) => `many-${m.id}`));
   else viewer.layout(['source', 'target']);
   renderCaptions();
-  if (result) applyViews();
+  if (result && mode !== 'many') applyViews();
+}
+
+/** A finished pair's headline figures, for its caption. */
+function manyFigures(m: (typeof many)[number]): string {
+  const garments = m.result?.output?.report.garments ?? [];
+  const inside = garments.reduce((a, g) => a + g.penetrating_vertices, 0);
+  const crossing = garments.reduce((a, g) => a + g.intersecting_edges, 0);
+  const deviation = garments.map((g) => `${g.normal_deviation_deg.mean.toFixed(1)}°`).join(' / ');
+  return `${deviation} normal dev. · ${inside} inside · ${crossing} crossing${m.seconds !== undefined ? ` · ${m.seconds.toFixed(1)} s` : ''}`;
+}
+
+/** The garment onto every checked target at once (transferMany, two workers); each result
+ * on its own stage, side by side, with its figures. A failing target fails alone. */
+async function runMany(): Promise<void> {
+  if (!source || manyRunning || running || loading > 0) return;
+  showError(null);
+  let options: JobOptions;
+  try {
+    options = { ...parametersPanel.values(), baselines: false };
+  } catch (error) {
+    showError(`Parameters: ${(error as Error).message}`);
+    return;
+  }
+  const ids = [...document.querySelectorAll<HTMLInputElement>('#many-targets input:checked')].map((c) => c.value);
+  const line = $('many-progress');
+  manyRunning = new AbortController();
+  document.body.dataset.many = 'running';
+  updateButtons();
+  try {
+    line.textContent = `Loading ${ids.length} characters…`;
+    many = [];
+    for (const id of ids) {
+      const entry = manifest.characters.find((c) => c.id === id)!;
+      many.push({ id, name: entry.name, loaded: await load(entry.file.split('/').pop()!, await fetchBytes(entry.file)) });
+    }
+    const started = performance.now();
+    const lastAt = new Map<number, number>();
+    line.textContent = `0 of ${ids.length} done…`;
+    await transferMany({
+      source: copyBytes(source.bytes),
+      targets: many.map((m) => copyBytes(m.loaded.bytes)),
+      garments: sourceGarments.length ? [sourceGarments.map((g) => copyBytes(g.bytes))] : undefined,
+      options,
+      workers: 2,
+      signal: manyRunning.signal,
+      onProgress: (event) => {
+        if (event.progress) lastAt.set(event.target, performance.now());
+        if (!event.result) return;
+        const m = many[event.target];
+        m.result = event.result;
+        m.seconds = ((lastAt.get(event.target) ?? performance.now()) - started) / 1000;
+        const failed = many.filter((x) => x.result?.error).map((x) => `${x.name}: ${describeError(x.result!.error!)}`);
+        line.textContent = `${event.finished} of ${event.total} done${failed.length ? `; failed: ${failed.join('; ')}` : ''}…`;
+      },
+    });
+    const failed = many.filter((m) => m.result?.error);
+    line.textContent = `${many.length - failed.length} of ${many.length} dressed${failed.length ? `; failed: ${failed.map((m) => `${m.name}: ${describeError(m.result!.error!)}`).join('; ')}` : ''}.`;
+    for (const m of many) {
+      const output = m.result?.output;
+      if (!output) continue;
+      const body = bodyOf(m.loaded) ?? m.loaded.inspection.meshes[0];
+      viewer.showCharacter(`many-${m.id}`, body ? view(body) : null, []);
+      for (const garment of output.garments) showGarment(`many-${m.id}`, garment.name, garment.positions);
+    }
+    document.body.dataset.many = 'done';
+    manyRunning = null;
+    updateButtons();
+    setViewMode('many');
+  } catch (error) {
+    const e = error as RegradeError;
+    line.textContent = e.code === 'cancelled' ? 'Cancelled.' : `Failed: ${describeError(e)}`;
+    document.body.dataset.many = e.code === 'cancelled' ? 'cancelled' : 'failed';
+  } finally {
+    manyRunning = null;
+    updateButtons();
+  }
 }
 
 /** Dresses the target with each baseline for the comparison: the job measured them beside
@@ -542,6 +632,9 @@ async function openFiles(files: File[], side: 'source' | 'target'): Promise<void
 function wireInputs(): void {
   transferButton.addEventListener('click', () => void runTransfer());
   cancelButton.addEventListener('click', () => running?.abort());
+  $('many-button').addEventListener('click', () => void runMany());
+  $('many-cancel').addEventListener('click', () => manyRunning?.abort());
+  $('many-targets').addEventListener('change', updateButtons);
   targetSelect.addEventListener('change', () => void whileLoading(() => selectTarget(targetSelect.value)));
   garmentSelect.addEventListener('change', () => void whileLoading(() => selectGarment(garmentSelect.value)));
   for (const role of ['source', 'target'] as const) {
@@ -592,6 +685,19 @@ async function start(): Promise<void> {
   blank.disabled = true;
   targetSelect.add(blank);
   for (const g of manifest.garments ?? []) garmentSelect.add(new Option(g.name ?? g.id, g.id));
+  $('many-targets').replaceChildren(
+    ...manifest.characters
+      .filter((c) => c !== sourceEntry)
+      .map((c) => {
+        const label = document.createElement('label');
+        const box = document.createElement('input');
+        box.type = 'checkbox';
+        box.value = c.id;
+        box.dataset.testid = `many-${c.id}`;
+        label.append(box, ` ${c.name}`);
+        return label;
+      }),
+  );
   const opened = new Option('(opened files)', '');
   opened.disabled = true;
   garmentSelect.add(opened);

@@ -270,6 +270,31 @@ describe('the app: parameters, views, comparison, patterns', () => {
     await page.click('[data-testid="parameters-reset"]');
   });
 
+  it('dresses several targets at once over two workers and shows them side by side with their figures', async () => {
+    const { page } = browser;
+    await page.click('#many summary');
+    await page.check('[data-testid="many-girl"]');
+    await page.check('[data-testid="many-short-stocky-woman"]');
+    await enabled(page, 'many-button');
+    await page.click('[data-testid="many-button"]');
+    await page.waitForSelector('body[data-many="done"]', { timeout: 180_000 });
+    await page.waitForSelector('body[data-view="many"]');
+    expect(await page.locator('[data-testid="many-progress"]').textContent()).toBe('2 of 2 dressed.');
+    const captions = page.locator('[data-testid="captions"] .caption:not([hidden])');
+    expect(await captions.count()).toBe(2);
+    const texts = await captions.allTextContents();
+    expect(texts[0]).toMatch(/^Girl.*\d+\.\d° normal dev\. · 0 inside · 0 crossing · \d+\.\d s$/);
+    expect(texts[1]).toMatch(/^Short stocky woman.*\d+\.\d° normal dev\. · 0 inside · 0 crossing/);
+    const garment = (await page.locator('[data-testid="mesh-summary"] tbody tr').nth(1).getAttribute('data-mesh'))!;
+    const checksums = await page.evaluate((name) => ['many-girl', 'many-short-stocky-woman'].map((stage) => window.regrade.garmentChecksum(name, stage)), garment);
+    expect(checksums.every((c) => c !== null)).toBe(true);
+    expect(checksums[0]).not.toBe(checksums[1]);
+    await screenshot(page, 'many-targets', { docs: 'app-many-targets' });
+    await page.click('[data-testid="tab-scene"]');
+    await page.waitForSelector('body[data-view="scene"]');
+    await page.click('#many summary');
+  });
+
   it('takes a source body with a garment and a target by drag and drop', async () => {
     const { page } = browser;
     await drop(page, ['characters/woman.glb', 'baselines/woman/helper-skirt.glb'], 'left');

@@ -142,9 +142,9 @@ export interface TransferManyRequest {
   source: Bytes;
   /** The target characters (`.glb`), one pair each with every garment. */
   targets: Bytes[];
-  /** Garments on the source (`.glb` each), one pair each with every target; none: the
-   * source's own garments, one pair per target. */
-  garments?: Bytes[];
+  /** Garments on the source, one pair each with every target: a `.glb` each, or a list of
+   * files worn together (layers); none: the source's own garments, one pair per target. */
+  garments?: (Bytes | Bytes[])[];
   /** Job options for every pair. */
   options?: JobOptions;
   /** Every pair's iterations, and each pair's result as it finishes. */
@@ -232,7 +232,7 @@ export async function transferMany(request: TransferManyRequest): Promise<Transf
       const body = {
         source: copy(request.source),
         target: copy(request.targets[target]),
-        garments: garment === null ? [] : [copy(request.garments![garment])],
+        garments: garment === null ? [] : [request.garments![garment]].flat().map(copy),
         options: request.options ?? {},
         positionsIntervalMs: 0,
       };
