@@ -153,13 +153,29 @@ function ensureChromium() {
   apt('install', '-y', '-q', 'chromium');
 }
 
+/** The Python tools of the tests, pinned, in a virtual environment under .cache/python:
+ * ezdxf (reads the size run's DXF back) and Ray (the distributed batch runner). */
+export const pythonTools = { dir: join(root, '.cache', 'python'), packages: ['ezdxf==1.4.5', 'ray==2.60.0'] };
+export const python = join(pythonTools.dir, 'bin', 'python');
+
+function ensurePythonTools() {
+  const has = existsSync(python) && spawnSync(python, ['-c', 'import ezdxf, ray'], { stdio: 'ignore' }).status === 0;
+  if (has) return;
+  step(`installing the tests' Python tools (${pythonTools.packages.join(', ')}) into .cache/python`);
+  if (!existsSync(python)) run('python3', ['-m', 'venv', pythonTools.dir], { what: 'python3 -m venv' });
+  run(join(pythonTools.dir, 'bin', 'pip'), ['install', '-q', ...pythonTools.packages], { what: 'pip install' });
+}
+
 export function setup({ browser = false } = {}) {
   const started = Date.now();
   ensureNodeModules();
   ensureWasmTarget();
   ensureWasmBindgenCli();
   buildWasm();
-  if (browser) ensureChromium();
+  if (browser) {
+    ensureChromium();
+    ensurePythonTools();
+  }
   step(`done in ${((Date.now() - started) / 1000).toFixed(1)} s`);
 }
 

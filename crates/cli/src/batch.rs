@@ -15,6 +15,11 @@
 //! others go on. At the end, `summary.json` and `summary.csv` (every pair of the manifest,
 //! the ones of earlier runs included) and `contact-sheet.png` (rows targets, columns
 //! garments, each result's headline figures under it).
+//!
+//! For a distributed runner (`scripts/ray_batch.py`): `--list` prints the pairs as JSON
+//! (index, names, folder), `--pair K` runs pair K alone (exit 0 done, 3 failed with its
+//! error code in its `pair.json`), `--summary-only` writes the summary and the contact sheet
+//! of what is in DIR (pairs not run yet are rows of status `missing`).
 
 use std::collections::BTreeSet;
 use std::ops::ControlFlow;
@@ -45,11 +50,12 @@ pub struct Manifest {
     pub options: serde_json::Map<String, Value>,
 }
 
-/// Where shipped ids are looked up: `public/` beside or above the manifest, or above the
-/// working directory.
+/// Where shipped ids are looked up: `public/` beside or above the manifest, the working
+/// directory or the `regrade` executable (a checkout's `target/release/regrade`).
 pub(crate) fn find_shipped(start: &Path) -> Option<PathBuf> {
     let cwd = std::env::current_dir().ok();
-    let starts = [Some(start.to_path_buf()), cwd];
+    let exe = std::env::current_exe().ok();
+    let starts = [Some(start.to_path_buf()), cwd, exe];
     starts.into_iter().flatten().flat_map(|s| s.ancestors().map(Path::to_path_buf).collect::<Vec<_>>()).map(|d| d.join("public")).find(|p| p.join("garments/index.json").is_file())
 }
 
@@ -257,6 +263,11 @@ pub struct BatchArgs {
     pub retry_failed: bool,
     pub shipped: Option<PathBuf>,
     pub quiet: bool,
+    /// For a distributed runner: print the pairs, run one pair only, or only gather the
+    /// summary of the pairs already run.
+    pub list: bool,
+    pub pair: Option<usize>,
+    pub summary_only: bool,
 }
 
 pub fn parse(args: &[String]) -> Result<BatchArgs, Failure> {
@@ -264,6 +275,7 @@ pub fn parse(args: &[String]) -> Result<BatchArgs, Failure> {
     let mut out = None;
     let mut jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let (mut retry_failed, mut quiet, mut shipped) = (false, false, None);
+    let (mut list, mut pair, mut summary_only) = (false, None, false);
     let mut i = 0;
     while i < args.len() {
         let value = || args.get(i + 1).cloned().ok_or_else(|| usage(format!("{} needs a value", args[i])));
@@ -271,6 +283,12 @@ pub fn parse(args: &[String]) -> Result<BatchArgs, Failure> {
             "--out" => out = Some(PathBuf::from(value()?)),
             "--jobs" => jobs = value()?.parse::<usize>().ok().filter(|&n| n > 0).ok_or_else(|| usage("--jobs needs a positive whole number"))?,
             "--shipped" => shipped = Some(PathBuf::from(value()?)),
+            "--pair" => pair = Some(value()?.parse::<usize>().map_err(|_| usage("--pair needs a pair's index (from --list)"))?),
+            "--list" | "--summary-only" => {
+                if args[i] == "--list" { list = true } else { summary_only = true }
+                i += 1;
+                continue;
+            }
             "--retry-failed" => {
                 retry_failed = true;
                 i += 1;
@@ -298,12 +316,16 @@ pub fn parse(args: &[String]) -> Result<BatchArgs, Failure> {
         retry_failed,
         shipped,
         quiet,
+        list,
+        pair,
+        summary_only,
     })
 }
 
 /// Runs every pair not finished yet on `jobs` threads; returns every pair's record, in
 /// manifest order (garments outer, targets inner).
-pub fn run_pairs(manifest: &Manifest, out: &Path, jobs: usize, retry_failed: bool, quiet: bool) -> Result<Vec<PairRecord>, Failure> {
+/// `only`: run just these pairs (the others are read as they are); `run: false` runs none.
+pub fn run_pairs(manifest: &Manifest, out: &Path, jobs: usize, retry_failed: bool, quiet: bool, only: Option<usize>, run: bool) -> Result<Vec<PairRecord>, Failure> {
     let (options, canonical) = batch_options(&manifest.options)?;
     let source = read(&manifest.source, "source")?;
     let source_hash = fnv(fnv(0xcbf29ce484222325, env!("CARGO_PKG_VERSION").as_bytes()), &source);
@@ -331,15 +353,20 @@ pub fn run_pairs(manifest: &Manifest, out: &Path, jobs: usize, retry_failed: boo
         };
         let earlier: Option<Value> = std::fs::read(dir.join("pair.json")).ok().and_then(|b| serde_json::from_slice(&b).ok());
         let done = earlier.as_ref().filter(|r| !key.is_empty() && r["key"] == key.as_str() && (r["status"] == "done" || (r["status"] == "failed" && !retry_failed)));
+        let wanted = run && only.is_none_or(|k| k == index);
         match done {
             Some(record) => {
                 skipped += 1;
                 records.lock().unwrap()[index] = Some(PairRecord { garment: garment.name.clone(), target: target.name.clone(), dir, status: record.clone() });
             }
-            None => todo.push((index, g, t, dir, key)),
+            None if wanted => todo.push((index, g, t, dir, key)),
+            None => {
+                let status = json!({ "garment": garment.name, "target": target.name, "status": "missing", "code": "not_run", "error": "not run yet (or its result is stale)" });
+                records.lock().unwrap()[index] = Some(PairRecord { garment: garment.name.clone(), target: target.name.clone(), dir, status });
+            }
         }
     }
-    if !quiet {
+    if !quiet && run {
         eprintln!("regrade: batch of {total} pairs ({} garments × {} targets): {skipped} already finished, {} to run on {jobs} threads", manifest.garments.len(), manifest.targets.len(), todo.len());
     }
     std::thread::scope(|scope| {
@@ -458,12 +485,28 @@ pub fn batch(args: &[String]) -> Result<usize, Failure> {
     let args = parse(args)?;
     let manifest = Manifest::read(&args.manifest, args.shipped.as_deref())?;
     let started = Instant::now();
-    let records = run_pairs(&manifest, &args.out, args.jobs, args.retry_failed, args.quiet)?;
+    if args.list {
+        let pairs: Vec<Value> = (0..manifest.garments.len())
+            .flat_map(|g| (0..manifest.targets.len()).map(move |t| (g, t)))
+            .enumerate()
+            .map(|(index, (g, t))| json!({ "index": index, "garment": manifest.garments[g].name, "target": manifest.targets[t].name, "dir": format!("{}--{}", manifest.garments[g].name, manifest.targets[t].name) }))
+            .collect();
+        println!("{}", Value::Array(pairs));
+        return Ok(0);
+    }
+    let total = manifest.garments.len() * manifest.targets.len();
+    if let Some(k) = args.pair.filter(|&k| k >= total) {
+        return Err(usage(format!("--pair {k}: the manifest has {total} pairs (0 to {})", total.saturating_sub(1))));
+    }
+    let records = run_pairs(&manifest, &args.out, args.jobs, args.retry_failed, args.quiet, args.pair, !args.summary_only)?;
+    if let Some(k) = args.pair {
+        return Ok(usize::from(records[k].status["status"] != "done"));
+    }
     let rows: Vec<Value> = records.iter().map(summary_row).collect();
     write_summary(&args.out, &rows)?;
     write(&args.out.join("contact-sheet.png"), &contact_sheet(&manifest, &records, &rows).png(), "contact sheet")?;
     let failed = rows.iter().filter(|r| r["status"] != "done").count();
-    if !args.quiet {
+    if !args.quiet && !args.summary_only {
         eprintln!(
             "regrade: batch finished in {:.1} s: {} done, {failed} failed; wrote {}",
             started.elapsed().as_secs_f64(),

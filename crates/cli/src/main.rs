@@ -6,7 +6,7 @@
 //!                  [--method regrade|proportional|skinning|axis] [--solver cholesky|cg]
 //!                  [--tight-threshold-cm CM|auto] [--seam-allowance-mm MM] [--with-body]
 //!                  [--options JSON] [--quiet]
-//! regrade batch MANIFEST.json --out DIR [--jobs N] [--retry-failed] [--shipped DIR] [--quiet]
+//! regrade batch MANIFEST.json --out DIR [--jobs N] [--retry-failed] [--shipped DIR] [--list | --pair K | --summary-only] [--quiet]
 //! regrade sizes --source DRESSED.glb --garment GARMENT.glb --out DIR [--target BODY.glb]...
 //!               [--name STYLE] [--jobs N] [--options JSON] [--quiet]
 //! regrade inspect FILE.glb
@@ -26,7 +26,7 @@ use std::time::Instant;
 
 use regrade_job::{run_job, JobInput, JobOptions, JobProgress, Method};
 
-const USAGE: &str = "usage: regrade transfer --source DRESSED.glb --target BODY.glb --out GRADED.glb [--svg PATTERNS.svg] [--report REPORT.json] [--garment FILE.glb]... [--method regrade|proportional|skinning|axis] [--solver cholesky|cg] [--tight-threshold-cm CM|auto] [--seam-allowance-mm MM] [--with-body] [--options JSON] [--quiet]\n       regrade batch MANIFEST.json --out DIR [--jobs N] [--retry-failed] [--shipped DIR] [--quiet]\n       regrade sizes --source DRESSED.glb --garment GARMENT.glb --out DIR [--target BODY.glb]... [--name STYLE] [--jobs N] [--options JSON] [--quiet]\n       regrade inspect FILE.glb";
+const USAGE: &str = "usage: regrade transfer --source DRESSED.glb --target BODY.glb --out GRADED.glb [--svg PATTERNS.svg] [--report REPORT.json] [--garment FILE.glb]... [--method regrade|proportional|skinning|axis] [--solver cholesky|cg] [--tight-threshold-cm CM|auto] [--seam-allowance-mm MM] [--with-body] [--options JSON] [--quiet]\n       regrade batch MANIFEST.json --out DIR [--jobs N] [--retry-failed] [--shipped DIR] [--list | --pair K | --summary-only] [--quiet]\n       regrade sizes --source DRESSED.glb --garment GARMENT.glb --out DIR [--target BODY.glb]... [--name STYLE] [--jobs N] [--options JSON] [--quiet]\n       regrade inspect FILE.glb";
 
 /// A failure: the message, and whether it is a usage error (exit status 2).
 pub(crate) struct Failure(pub(crate) String, pub(crate) bool);
