@@ -448,6 +448,16 @@ function setViewMode(mode: ViewMode): void {
   if (result && mode !== 'many') applyViews();
 }
 
+/** The parameters as job options, with `extra`; null (the error shown) when one is bad. */
+function jobOptions(extra: JobOptions): JobOptions | null {
+  try {
+    return { ...parametersPanel.values(), ...extra };
+  } catch (error) {
+    showError(`Parameters: ${(error as Error).message}`);
+    return null;
+  }
+}
+
 /** A finished pair's headline figures, for its caption. */
 function manyFigures(m: (typeof many)[number]): string {
   const garments = m.result?.output?.report.garments ?? [];
@@ -462,13 +472,8 @@ function manyFigures(m: (typeof many)[number]): string {
 async function runMany(): Promise<void> {
   if (!source || manyRunning || running || loading > 0) return;
   showError(null);
-  let options: JobOptions;
-  try {
-    options = { ...parametersPanel.values(), baselines: false };
-  } catch (error) {
-    showError(`Parameters: ${(error as Error).message}`);
-    return;
-  }
+  const options = jobOptions({ baselines: false });
+  if (!options) return;
   const ids = [...document.querySelectorAll<HTMLInputElement>('#many-targets input:checked')].map((c) => c.value);
   const line = $('many-progress');
   manyRunning = new AbortController();
@@ -540,13 +545,8 @@ function showComparison(output: TransferOutput): void {
 async function runTransfer(): Promise<void> {
   if (!source || !target || running || loading > 0) return;
   showError(null);
-  let options: JobOptions;
-  try {
-    options = { ...parametersPanel.values(), vertex_flags: true };
-  } catch (error) {
-    showError(`Parameters: ${(error as Error).message}`);
-    return;
-  }
+  const options = jobOptions({ vertex_flags: true });
+  if (!options) return;
   clearResult();
   running = new AbortController();
   updateButtons();

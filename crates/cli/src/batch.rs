@@ -270,6 +270,11 @@ pub struct BatchArgs {
     pub summary_only: bool,
 }
 
+/// `--jobs N`: a positive whole number of worker threads.
+pub(crate) fn parse_jobs(value: &str) -> Result<usize, Failure> {
+    value.parse::<usize>().ok().filter(|&n| n > 0).ok_or_else(|| usage("--jobs needs a positive whole number"))
+}
+
 pub fn parse(args: &[String]) -> Result<BatchArgs, Failure> {
     let mut manifest = None;
     let mut out = None;
@@ -281,7 +286,7 @@ pub fn parse(args: &[String]) -> Result<BatchArgs, Failure> {
         let value = || args.get(i + 1).cloned().ok_or_else(|| usage(format!("{} needs a value", args[i])));
         match args[i].as_str() {
             "--out" => out = Some(PathBuf::from(value()?)),
-            "--jobs" => jobs = value()?.parse::<usize>().ok().filter(|&n| n > 0).ok_or_else(|| usage("--jobs needs a positive whole number"))?,
+            "--jobs" => jobs = parse_jobs(&value()?)?,
             "--shipped" => shipped = Some(PathBuf::from(value()?)),
             "--pair" => pair = Some(value()?.parse::<usize>().map_err(|_| usage("--pair needs a pair's index (from --list)"))?),
             "--list" | "--summary-only" => {

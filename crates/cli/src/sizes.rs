@@ -23,7 +23,7 @@ use regrade_formats::svg::boundary_loops;
 use regrade_job::{run_job, JobInput, JobOptions, OutputPatterns};
 use serde_json::{json, Value};
 
-use crate::batch::{find_shipped, safe, stem};
+use crate::batch::{find_shipped, parse_jobs, safe, stem};
 use crate::{fail, read, usage, write, Failure};
 
 /// The shipped bodies of the default series (the source, the woman, is the base).
@@ -55,7 +55,7 @@ fn parse(args: &[String]) -> Result<SizesArgs, Failure> {
             "--out" => out = Some(PathBuf::from(value()?)),
             "--target" => targets.push(PathBuf::from(value()?)),
             "--name" => name = Some(value()?),
-            "--jobs" => jobs = value()?.parse::<usize>().ok().filter(|&n| n > 0).ok_or_else(|| usage("--jobs needs a positive whole number"))?,
+            "--jobs" => jobs = parse_jobs(&value()?)?,
             "--options" => {
                 let v = value()?;
                 let json: Value = serde_json::from_str(&v).map_err(|e| usage(format!("--options is not valid JSON: {e}")))?;
@@ -183,7 +183,8 @@ pub fn sizes(args: &[String]) -> Result<usize, Failure> {
 
     // Every size's job, in parallel; a target that fails is left out of the run.
     let targets: Vec<(String, Vec<u8>)> = args.targets.iter().map(|p| Ok((safe(&stem(p)), read(p, "target")?))).collect::<Result<_, Failure>>()?;
-    let results: Mutex<Vec<Option<Result<(f64, regrade_job::JobOutput), String>>>> = Mutex::new((0..targets.len()).map(|_| None).collect());
+    type Graded = Result<(f64, regrade_job::JobOutput), String>;
+    let results: Mutex<Vec<Option<Graded>>> = Mutex::new((0..targets.len()).map(|_| None).collect());
     let next = AtomicUsize::new(0);
     std::thread::scope(|scope| {
         for _ in 0..args.jobs.min(targets.len()) {

@@ -18,6 +18,7 @@
 //! - 15: annotation text (the seam labels, as on the SVG);
 //! - 5 (base size only): a grade reference line (along +x through the grain midpoint) and a
 //!   grade rule number `# n` at every sew-line point.
+//!
 //! The Style System Text (`Style Name:`, `Creation Date:`, `Creation Time:`, `Author:`,
 //! `Sample Size:`, `Grade Rule Table:`, `Units: METRIC`) is on layer 1 below the pieces.
 //!
@@ -113,9 +114,12 @@ pub fn growths(run: &SizeRun) -> Vec<Vec<Vec<DVec2>>> {
         .collect()
 }
 
+/// One grade rule: a growth (x, y mm) per size.
+pub type Rule = Vec<(f64, f64)>;
+
 /// The rule numbers of every outline point (`[piece][point]`, from 1) and the rules in order
 /// (growths rounded to the table's 0.01 mm; equal rounded growths share a rule).
-pub fn grade_rules(run: &SizeRun) -> (Vec<Vec<usize>>, Vec<Vec<(f64, f64)>>) {
+pub fn grade_rules(run: &SizeRun) -> (Vec<Vec<usize>>, Vec<Rule>) {
     let round = |x: f64| (x * 100.0).round() / 100.0 + 0.0;
     let mut index: BTreeMap<Vec<(i64, i64)>, usize> = BTreeMap::new();
     let mut rules = Vec::new();
