@@ -24,7 +24,8 @@ function withoutTimings(value: unknown): unknown {
 
 describe('the batch on Ray', () => {
   it('matches the plain batch on a local two-worker head, retrying a task that died', () => {
-    const build = spawnSync('cargo', ['build', '-q', '-p', 'regrade-cli'], { cwd: repoRoot, encoding: 'utf8' });
+    // The binary `cargo test --workspace` built (the same features: no rebuild after it).
+    const build = spawnSync('cargo', ['test', '--workspace', '--no-run', '-q'], { cwd: repoRoot, encoding: 'utf8' });
     expect(build.status, build.stderr).toBe(0);
     const regrade = join(repoRoot, 'target', 'debug', 'regrade');
     const dir = mkdtempSync(join(tmpdir(), 'regrade-ray-'));
