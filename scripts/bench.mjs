@@ -196,7 +196,8 @@ if (args.includes('--app')) {
   const state = await page.evaluate(() => document.body.dataset.state);
   await context.close();
   preview.kill('SIGTERM');
-  const argv = ['transfer', '--quiet', '--source', join(root, 'public', source.file), '--garment', join(root, 'public', 'garments', 'dress.glb'), '--target', join(root, 'public', 'characters', 'man.glb'),
+  // Not --quiet: the timing needs the progress lines.
+  const argv = ['transfer', '--source', join(root, 'public', source.file), '--garment', join(root, 'public', 'garments', 'dress.glb'), '--target', join(root, 'public', 'characters', 'man.glb'),
     '--out', join(work, 'out.glb'), '--svg', join(work, 'out.svg'), '--report', join(work, 'app.json')];
   // The native job with its progress lines, timed to its `graded` line and to its exit.
   const started = performance.now();
