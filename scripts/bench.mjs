@@ -123,8 +123,8 @@ const header = (what) => [`\`\`\`sh`, command, '```', '', `${what}; ${cpuName}, 
 if (option('--peer')) {
   const dir = option('--peer');
   const cases = readdirSync(dir).filter((name) => existsSync(join(dir, name, 'case.json'))).sort();
-  print('| case | method | vertices inside | intersecting edges | normal deviation ° (loose, mean) | folded edges | largest stretch | area ratio | hem spread mm (source → result) | time s |');
-  print('|---|---|---|---|---|---|---|---|---|---|');
+  print('| case | method | vertices inside | intersecting edges | body edges through | normal deviation ° (loose, mean) | folded edges | largest stretch | area ratio | hem spread mm (source → result) | time s |');
+  print('|---|---|---|---|---|---|---|---|---|---|---|');
   for (const name of cases) {
     const at = (file) => join(dir, name, file);
     const facts = JSON.parse(readFileSync(at('case.json'), 'utf8'));
@@ -141,12 +141,12 @@ if (option('--peer')) {
     const sum = (pick) => g.reduce((n, x) => n + (pick(x) ?? 0), 0);
     const row = (method, metrics, time) =>
       print(
-        `| ${name} | ${method} | ${sum((x) => metrics(x).penetrating_vertices)} | ${sum((x) => metrics(x).intersecting_edges)} | ${g.map((x) => metrics(x).normal_deviation_deg.mean.toFixed(1)).join('/')} | ${sum((x) => metrics(x).folded_edges)} | ${g.map((x) => metrics(x).stretch_max.toFixed(1)).join('/')} | ${g.map((x) => metrics(x).area_ratio.toFixed(2)).join('/')} | ${g.map((x) => `${x.source_hem_spread_mm.toFixed(0)} → ${metrics(x).hem_spread_mm.toFixed(0)}`).join('/')} | ${time} |`,
+        `| ${name} | ${method} | ${sum((x) => metrics(x).penetrating_vertices)} | ${sum((x) => metrics(x).intersecting_edges)} | ${sum((x) => metrics(x).body_edges_through)} | ${g.map((x) => metrics(x).normal_deviation_deg.mean.toFixed(1)).join('/')} | ${sum((x) => metrics(x).folded_edges)} | ${g.map((x) => metrics(x).stretch_max.toFixed(1)).join('/')} | ${g.map((x) => metrics(x).area_ratio.toFixed(2)).join('/')} | ${g.map((x) => `${x.source_hem_spread_mm.toFixed(0)} → ${metrics(x).hem_spread_mm.toFixed(0)}`).join('/')} | ${time} |`,
       );
     row('regrade', (x) => x, fmt(seconds, 1));
     for (const method of ['proportional', 'skinning', 'axis']) row(method, (x) => x.baselines[method], '');
     const peer = facts.peer_reported ?? {};
-    print(`| ${name} | peer (reported) | | ${peer.static_intersections ?? '–'} | | | | | | ${peer.wall_s ?? '–'} (${peer.threads ?? '?'} threads) |`);
+    print(`| ${name} | peer (reported) | | ${peer.static_intersections ?? '–'} | | | | | | | ${peer.wall_s ?? '–'} (${peer.threads ?? '?'} threads) |`);
   }
   writeSection('peer', 'The peer\'s public cases (Intersection-free Garment Retargeting, SIGGRAPH 2025)', `${header(`${cases.length} cases from ${dir}; Regrade natively on one thread, the whole job without patterns`)}\n${printed.join('\n')}\n`);
   process.exit(0);

@@ -100,6 +100,11 @@ behind_inner_layer_vertices: number,
  */
 intersecting_edges: number, 
 /**
+ * Body edges crossing the garment's triangles (skin poking through a garment triangle
+ * between its vertices); with `intersecting_edges` the complete test of the two surfaces.
+ */
+body_edges_through: number, 
+/**
  * Angle between each triangle's source and result normals, area-weighted, loose triangles.
  */
 normal_deviation_deg: MeanP95, 
@@ -150,6 +155,11 @@ behind_inner_layer_vertices: number,
  * Garment edges crossing the target body's surface (skin showing through between vertices).
  */
 intersecting_edges: number, 
+/**
+ * Body edges crossing the garment's triangles (skin poking through a garment triangle
+ * between its vertices); with `intersecting_edges` the complete test of the two surfaces.
+ */
+body_edges_through: number, 
 /**
  * Angle between each triangle's source and result normals, area-weighted, loose triangles.
  */

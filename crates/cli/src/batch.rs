@@ -210,6 +210,7 @@ fn headline(report: &Report) -> Value {
         "triangles": triangles,
         "vertices_inside": g.iter().map(|g| g.metrics.penetrating_vertices + g.metrics.behind_inner_layer_vertices).sum::<usize>(),
         "intersecting_edges": g.iter().map(|g| g.metrics.intersecting_edges).sum::<usize>(),
+        "body_edges_through": g.iter().map(|g| g.metrics.body_edges_through).sum::<usize>(),
         "collisions_left": g.iter().map(|g| g.collisions_left).sum::<usize>(),
         "normal_deviation_deg": round(deviation, 3),
         "folded_edges": g.iter().map(|g| g.metrics.folded_edges).sum::<usize>(),
@@ -224,7 +225,7 @@ fn headline(report: &Report) -> Value {
     })
 }
 
-const CSV_COLUMNS: [&str; 19] = [
+const CSV_COLUMNS: [&str; 20] = [
     "garment",
     "target",
     "status",
@@ -233,6 +234,7 @@ const CSV_COLUMNS: [&str; 19] = [
     "triangles",
     "vertices_inside",
     "intersecting_edges",
+    "body_edges_through",
     "collisions_left",
     "normal_deviation_deg",
     "folded_edges",
@@ -444,7 +446,9 @@ pub fn write_summary(out: &Path, rows: &[Value]) -> Result<(), Failure> {
 }
 
 /// The contact sheet: one cell per pair (rows targets, columns garments), the result on its
-/// body in a front view and the pair's figures under it; failed pairs say so.
+/// body in a front view and the pair's figures under it (vertices IN the body, garment edges
+/// crossing it X, body edges Poking through the garment; normal deviation; seconds); failed
+/// pairs say so.
 pub fn contact_sheet(manifest: &Manifest, records: &[PairRecord], rows: &[Value]) -> Image {
     const CELL: (usize, usize) = (200, 300);
     const CAPTION: usize = 40;
@@ -471,7 +475,7 @@ pub fn contact_sheet(manifest: &Manifest, records: &[PairRecord], rows: &[Value]
                     shapes.extend(scene.meshes.iter().enumerate().map(|(i, m)| Shape { positions: &m.mesh.positions, triangles: &m.mesh.triangles, colour: palette[i % palette.len()] }));
                     sheet.blit(&front_view(&shapes, CELL.0, CELL.1, [245, 245, 245]), left, top);
                 }
-                let line1 = format!("{} IN {} X", row["vertices_inside"], row["intersecting_edges"]);
+                let line1 = format!("{} IN {} X {} P", row["vertices_inside"], row["intersecting_edges"], row["body_edges_through"]);
                 let line2 = format!("{:.2}° {:.1} S", row["normal_deviation_deg"].as_f64().unwrap_or(f64::NAN), row["seconds"].as_f64().unwrap_or(0.0));
                 sheet.text(left + 6, top + CELL.1 + 4, &line1, 2, [20, 20, 20]);
                 sheet.text(left + 6, top + CELL.1 + 22, &line2, 2, [20, 20, 20]);

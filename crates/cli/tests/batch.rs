@@ -53,6 +53,7 @@ fn a_batch_runs_every_pair_fails_a_bad_target_alone_and_resumes() {
         assert_eq!(row["garment"], "helper_skirt", "names are made safe for folder names");
         assert_eq!(row["vertices_inside"], 0, "{row}");
         assert_eq!(row["intersecting_edges"], 0, "{row}");
+        assert_eq!(row["body_edges_through"], 0, "{row}");
         assert!(row["normal_deviation_deg"].as_f64().is_some_and(|d| d > 0.0 && d < 20.0), "{row}");
     }
     let csv = csv_rows(&String::from_utf8(std::fs::read(out.join("summary.csv")).unwrap()).unwrap());

@@ -208,10 +208,10 @@ fn run_prepared(
             ));
         }
         let m = &g.metrics;
-        if m.penetrating_vertices + m.intersecting_edges + m.behind_inner_layer_vertices > 0 {
+        if m.penetrating_vertices + m.intersecting_edges + m.body_edges_through + m.behind_inner_layer_vertices > 0 {
             warnings.push(format!(
-                "garment '{}' is not intersection-free: {} vertices inside the target body, {} edges through it, {} vertices behind an inner layer ({} collisions left when the collision handling stopped)",
-                g.name, m.penetrating_vertices, m.intersecting_edges, m.behind_inner_layer_vertices, g.collisions_left
+                "garment '{}' is not intersection-free: {} vertices inside the target body, {} edges through it, {} body edges through the garment, {} vertices behind an inner layer ({} collisions left when the collision handling stopped)",
+                g.name, m.penetrating_vertices, m.intersecting_edges, m.body_edges_through, m.behind_inner_layer_vertices, g.collisions_left
             ));
         }
     }

@@ -137,6 +137,10 @@ pub struct Metrics {
     pub behind_inner_layer_vertices: usize,
     /// Garment edges crossing the target body's surface (skin showing through between vertices).
     pub intersecting_edges: usize,
+    /// Body edges crossing the garment's triangles (skin poking through a garment triangle
+    /// between its vertices); with `intersecting_edges` the complete test of the two surfaces.
+    #[serde(default)]
+    pub body_edges_through: usize,
     /// Angle between each triangle's source and result normals, area-weighted, loose triangles.
     pub normal_deviation_deg: MeanP95,
     /// The same over every triangle.
@@ -166,6 +170,7 @@ impl From<&LayerMetrics> for Metrics {
             penetrating_vertices: m.inside_body,
             behind_inner_layer_vertices: m.behind_inner_layers,
             intersecting_edges: m.intersecting_edges,
+            body_edges_through: m.body_edges_through,
             normal_deviation_deg: MeanP95 { mean: m.normal_deviation.loose.mean, p95: m.normal_deviation.loose.p95 },
             normal_deviation_all_deg: MeanP95 { mean: m.normal_deviation.all.mean, p95: m.normal_deviation.all.p95 },
             relative_location_error_mm: MeanMax { mean: rl.along_mm.mean + rl.around_mm.mean, max: rl.along_mm.max + rl.around_mm.max },

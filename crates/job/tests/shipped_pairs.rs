@@ -664,6 +664,22 @@ fn no_garment_edge_crosses_the_body() {
     assert_none("intersecting edges", failures);
 }
 
+/// No body edge crosses the garment (skin poking through a garment triangle between its
+/// vertices), on every pair: with the two tests above, the two surfaces do not intersect.
+#[test]
+fn the_body_pokes_through_no_garment_triangle() {
+    let mut failures = Vec::new();
+    for pair in shipped_pairs() {
+        for g in garments_of(&pair.output().report) {
+            let pokes = g["body_edges_through"].as_u64().expect("body_edges_through");
+            if pokes > 0 {
+                failures.push(format!("{} / {}: {pokes} body edges through the garment (proportional {})", pair.name(), g["name"], g["baselines"]["proportional"]["body_edges_through"]));
+            }
+        }
+    }
+    assert_none("body edges through the garment", failures);
+}
+
 /// Level hems stay level: where a garment's hems are within 1 cm of level on the source,
 /// the result's spread at most 1 cm more (`hem_spread_mm`), on every pair; the worst listed.
 #[test]

@@ -22,6 +22,26 @@ pub fn intersecting_edges(body: &Bvh, garment: &[DVec3], triangles: &[[u32; 3]])
         .count()
 }
 
+/// Body edges (each once) that cross the garment's triangles: skin poking through the
+/// garment between its vertices, which neither the vertices inside nor the garment edges
+/// crossing the body see (a curved body bulges through a flat garment triangle). With
+/// [`intersecting_edges`] it completes the triangle–triangle test of the two surfaces: two
+/// triangles intersect only where an edge of one crosses the other.
+pub fn body_edges_through(body_positions: &[DVec3], body_triangles: &[[u32; 3]], garment: &[DVec3], triangles: &[[u32; 3]]) -> usize {
+    if triangles.is_empty() {
+        return 0;
+    }
+    let cloth = Bvh::new(garment.to_vec(), triangles.to_vec());
+    let mut hits = Vec::new();
+    unique_edges(body_triangles)
+        .iter()
+        .filter(|&&[a, b]| {
+            cloth.segment_hits_into(body_positions[a as usize], body_positions[b as usize], 1e-9, &mut hits);
+            !hits.is_empty()
+        })
+        .count()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -44,5 +64,21 @@ mod tests {
         // Vertex 1 inside: its three edges (0–1, 1–2, 1–3) each cross the surface once.
         let inside = [DVec3::new(-2.0, 0.0, 0.0), DVec3::new(0.2, 0.0, 0.0), DVec3::new(-2.0, 2.5, 0.0), DVec3::new(2.0, 2.5, 0.0)];
         assert_eq!(intersecting_edges(&body, &inside, &triangles), 3);
+    }
+
+    /// One large flat garment triangle over the sphere's top: clear of it, no body edge
+    /// crosses; lowered so that the sphere's cap bulges through its middle (its edges far
+    /// outside the cap), the body edges around the cap cross it though no garment edge
+    /// crosses the body.
+    #[test]
+    fn a_body_bulging_through_a_garment_triangle_counts() {
+        let (positions, sphere_triangles) = uv_sphere(1.0, 48, 24);
+        let sheet = |y: f64| vec![DVec3::new(-3.0, y, -3.0), DVec3::new(3.0, y, -3.0), DVec3::new(0.0, y, 4.0)];
+        let triangles = [[0, 2, 1]];
+        assert_eq!(body_edges_through(&positions, &sphere_triangles, &sheet(1.05), &triangles), 0);
+        let through = body_edges_through(&positions, &sphere_triangles, &sheet(0.97), &triangles);
+        assert!(through >= 48, "{through}");
+        let body = Bvh::new(positions.clone(), sphere_triangles.to_vec());
+        assert_eq!(intersecting_edges(&body, &sheet(0.97), &triangles), 0, "the garment's own edges stay outside");
     }
 }

@@ -4,7 +4,7 @@
 use glam::{DQuat, DVec3, Vec3};
 
 use super::{
-    fit_error, folded_edges, garment_stretch, hem_spread, HemSpread, intersecting_edges, normal_deviation, penetrating_layer_vertices, relative_location_error, FitError,
+    body_edges_through, fit_error, folded_edges, garment_stretch, hem_spread, HemSpread, intersecting_edges, normal_deviation, penetrating_layer_vertices, relative_location_error, FitError,
     GarmentStretch, NormalDeviation, RelativeLocationError,
 };
 use crate::spatial::Bvh;
@@ -21,6 +21,9 @@ pub struct LayerMetrics {
     pub behind_inner_layers: usize,
     /// Garment edges crossing the target body's surface ([`intersecting_edges`]).
     pub intersecting_edges: usize,
+    /// Body edges crossing the garment's triangles: skin through the garment between its
+    /// vertices ([`body_edges_through`]).
+    pub body_edges_through: usize,
     pub relative_location: RelativeLocationError,
     pub fit: FitError,
     /// The largest triangle stretch against the grading scale, and the area ratio.
@@ -55,6 +58,8 @@ pub fn layer_metrics(
     let result_f64: Vec<DVec3> = result.iter().map(|p| p.as_dvec3()).collect();
     let inside_body = result_f64.iter().filter(|&&p| body.contains(p)).count();
     let intersecting_edges = intersecting_edges(&body, &result_f64, &layer.welded_triangles);
+    let body_f64: Vec<DVec3> = target.body.positions.iter().map(|p| p.as_dvec3()).collect();
+    let body_edges_through = body_edges_through(&body_f64, &target.body.triangles, &result_f64, &layer.welded_triangles);
     let behind_inner_layers = inner
         .iter()
         .map(|l| {
@@ -80,5 +85,5 @@ pub fn layer_metrics(
     );
     let folded_edges = folded_edges(&layer.welded_source, result, &layer.welded_triangles);
     let stretch = garment_stretch(&layer.welded_source, result, &layer.welded_triangles);
-    LayerMetrics { normal_deviation, inside_body, behind_inner_layers, intersecting_edges, relative_location, fit, folded_edges, stretch, hem }
+    LayerMetrics { normal_deviation, inside_body, behind_inner_layers, intersecting_edges, body_edges_through, relative_location, fit, folded_edges, stretch, hem }
 }

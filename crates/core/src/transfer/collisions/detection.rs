@@ -197,6 +197,11 @@ pub fn detect(x: &[DVec3], bone_points: &[DVec3], edges: &[[u32; 2]], surface: &
 /// With `clearance`, a vertex that was clear at the last full test and has stayed inside the
 /// surface-free ball found then ([`Clearance`]) is not tested again, nor an edge that stays in
 /// such a ball; the caller runs a test without skips before it trusts an empty result.
+///
+/// With `pokes` (the garment's triangles and the body's edges), when nothing else collides,
+/// garment triangles the body pokes through between their vertices are collisions of their
+/// vertices ([`body_pokes`]).
+#[allow(clippy::too_many_arguments)]
 pub fn detect_by_winding(
     x: &[DVec3],
     bone_points: &[DVec3],
@@ -205,6 +210,7 @@ pub fn detect_by_winding(
     margin: f64,
     up: DVec3,
     mut clearance: Option<&mut Clearance>,
+    pokes: Option<(&[[u32; 3]], &[[u32; 2]])>,
 ) -> Vec<Collision> {
     let Some(body) = surface.body else {
         return detect(x, bone_points, edges, surface, margin, up);
@@ -252,6 +258,11 @@ pub fn detect_by_winding(
         .filter(|&[a, b]| !colliding[a as usize] && !colliding[b as usize] && !in_ball(a, b) && !in_ball(b, a))
         .collect();
     out.extend(crossing_edges(x, &clear, body, sign, margin, up));
+    // Pokes only once the vertex and edge tests find nothing: those resolve first, and the
+    // pokes left are where the body bulges through triangles whose vertices are all outside.
+    if let Some((triangles, body_edges)) = pokes.filter(|_| out.is_empty()) {
+        out.extend(body_pokes(x, triangles, body, body_edges, sign, margin, up));
+    }
     out.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
     out
 }
@@ -366,6 +377,45 @@ fn crossing_edges(x: &[DVec3], edges: &[[u32; 2]], body: &Bvh, sign: f64, margin
         .collect()
 }
 
+/// Garment triangles the body pokes through between their vertices: a body edge (both ends
+/// on the skin) that crosses a garment triangle, as a curved body bulges through a flat one.
+/// The triangle's three vertices go out along its normal (turned to the body's outside at the
+/// crossing) until both ends of the edge are 2ε behind it. The largest push per vertex.
+fn body_pokes(x: &[DVec3], triangles: &[[u32; 3]], body: &Bvh, body_edges: &[[u32; 2]], sign: f64, margin: f64, up: DVec3) -> Vec<Collision> {
+    if triangles.is_empty() {
+        return Vec::new();
+    }
+    let cloth = Bvh::new(x.to_vec(), triangles.to_vec());
+    let mut push: Vec<Option<DVec3>> = vec![None; x.len()];
+    let mut hits = Vec::new();
+    for &[a, b] in body_edges {
+        let (pa, pb) = (body.positions[a as usize], body.positions[b as usize]);
+        cloth.segment_hits_into(pa, pb, 1e-9, &mut hits);
+        for hit in &hits {
+            let t = triangles[hit.triangle as usize];
+            let [p0, p1, p2] = t.map(|v| x[v as usize]);
+            let mut m = (p1 - p0).cross(p2 - p0).normalize_or_zero();
+            let at = pa + (pb - pa) * hit.s;
+            let Some(cp) = body.closest_point(at) else { continue };
+            if m.dot(outward_normal(body, cp.triangle, sign)) < 0.0 {
+                m = -m;
+            }
+            let rise = (pa - p0).dot(m).max((pb - p0).dot(m)).max(0.0) + 2.0 * margin;
+            for v in t {
+                let shift = m * rise;
+                let slot = &mut push[v as usize];
+                if slot.is_none_or(|s| s.length_squared() < shift.length_squared()) {
+                    *slot = Some(shift);
+                }
+            }
+        }
+    }
+    push.iter()
+        .enumerate()
+        .filter_map(|(v, shift)| shift.map(|shift| Collision { vertex: v, height: x[v].dot(up), resolved: x[v] + shift }))
+        .collect()
+}
+
 fn behind_layer(p: DVec3, layers: &Bvh, outward: &[bool], margin: f64) -> Option<DVec3> {
     let cp = layers.closest_point_within(p, 5.0)?;
     if cp.barycentric.min_element() <= 1e-6 {
@@ -460,8 +510,8 @@ mod tests {
         let mut clearance = Clearance::new(x.len());
         let mut skipped = 0;
         for step in 0..30 {
-            let full = detect_by_winding(&x, &bones, &edges, &surface, 0.1, DVec3::Y, None);
-            let cached = detect_by_winding(&x, &bones, &edges, &surface, 0.1, DVec3::Y, Some(&mut clearance));
+            let full = detect_by_winding(&x, &bones, &edges, &surface, 0.1, DVec3::Y, None, None);
+            let cached = detect_by_winding(&x, &bones, &edges, &surface, 0.1, DVec3::Y, Some(&mut clearance), None);
             assert_eq!(cached, full, "step {step}");
             skipped += clearance.skipped;
             // Small moves for most points, a few large ones.

@@ -200,7 +200,7 @@ fn project_out(problem: &mut Problem, bone_points: &[DVec3], edges: &[[u32; 2]],
     out.left = 0;
     for round in 0..=PROJECTION_ROUNDS {
         let margin = if round < PROJECTION_ROUNDS / 2 { margin } else { narrow };
-        let found = detect_by_winding(&problem.x, bone_points, edges, surface, margin, up, None);
+        let found = detect_by_winding(&problem.x, bone_points, edges, surface, margin, up, None, None);
         if found.is_empty() || round == PROJECTION_ROUNDS {
             out.left = found.len();
             break;
@@ -234,6 +234,8 @@ pub(super) fn resolve_collisions(
     let mut out = CollisionOutcome::default();
     let mut active = ActiveSet::new();
     let edges = crate::mesh::unique_edges(&problem.triangles);
+    // The body's edges, for the garment triangles it pokes through (contact method).
+    let body_edges = surface.body.map(|b| crate::mesh::unique_edges(&b.triangles)).unwrap_or_default();
     let cap = match o.iterations_per_step {
         0 => usize::MAX,
         c => c,
@@ -256,11 +258,12 @@ pub(super) fn resolve_collisions(
                         clearance.forget(v);
                     }
                 }
-                let mut found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance));
+                let pokes = Some((problem.triangles.as_slice(), body_edges.as_slice()));
+                let mut found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance), pokes);
                 if found.is_empty() && clearance.skipped > 0 {
                     // Nothing found with skips: look at every vertex before trusting it.
                     clearance.forget_all();
-                    found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance));
+                    found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance), pokes);
                 }
                 found
             }
