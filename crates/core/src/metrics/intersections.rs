@@ -10,16 +10,21 @@ use glam::DVec3;
 use crate::mesh::unique_edges;
 use crate::spatial::Bvh;
 
-/// Garment edges (each once, whatever the triangles) that cross `body` at least once.
-pub fn intersecting_edges(body: &Bvh, garment: &[DVec3], triangles: &[[u32; 3]]) -> usize {
+/// Edges of a mesh (`positions`, each edge once) that cross `surface` at least once.
+fn edges_crossing(surface: &Bvh, positions: &[DVec3], triangles: &[[u32; 3]]) -> usize {
     let mut hits = Vec::new();
     unique_edges(triangles)
         .iter()
         .filter(|&&[a, b]| {
-            body.segment_hits_into(garment[a as usize], garment[b as usize], 1e-9, &mut hits);
+            surface.segment_hits_into(positions[a as usize], positions[b as usize], 1e-9, &mut hits);
             !hits.is_empty()
         })
         .count()
+}
+
+/// Garment edges (each once, whatever the triangles) that cross `body` at least once.
+pub fn intersecting_edges(body: &Bvh, garment: &[DVec3], triangles: &[[u32; 3]]) -> usize {
+    edges_crossing(body, garment, triangles)
 }
 
 /// Body edges (each once) that cross the garment's triangles: skin poking through the
@@ -31,15 +36,7 @@ pub fn body_edges_through(body_positions: &[DVec3], body_triangles: &[[u32; 3]],
     if triangles.is_empty() {
         return 0;
     }
-    let cloth = Bvh::new(garment.to_vec(), triangles.to_vec());
-    let mut hits = Vec::new();
-    unique_edges(body_triangles)
-        .iter()
-        .filter(|&&[a, b]| {
-            cloth.segment_hits_into(body_positions[a as usize], body_positions[b as usize], 1e-9, &mut hits);
-            !hits.is_empty()
-        })
-        .count()
+    edges_crossing(&Bvh::new(garment.to_vec(), triangles.to_vec()), body_positions, body_triangles)
 }
 
 #[cfg(test)]
