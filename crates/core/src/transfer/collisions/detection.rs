@@ -22,6 +22,9 @@ use glam::DVec3;
 
 use crate::spatial::{Bvh, SegmentHit};
 
+/// What [`body_pokes`] tests: the garment's triangles and the body's edges.
+pub type Pokes<'a> = (&'a [[u32; 3]], &'a [[u32; 2]]);
+
 /// A colliding vertex and where its p̂ goes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Collision {
@@ -210,7 +213,7 @@ pub fn detect_by_winding(
     margin: f64,
     up: DVec3,
     mut clearance: Option<&mut Clearance>,
-    pokes: Option<(&[[u32; 3]], &[[u32; 2]])>,
+    pokes: Option<Pokes<'_>>,
 ) -> Vec<Collision> {
     let Some(body) = surface.body else {
         return detect(x, bone_points, edges, surface, margin, up);
