@@ -216,7 +216,7 @@ function updateButtons(): void {
   const hasResult = !!result && !running;
   $<HTMLButtonElement>('tab-comparison').disabled = !hasResult || document.body.dataset.comparison !== 'ready';
   $<HTMLButtonElement>('tab-patterns').disabled = !hasResult;
-  $<HTMLButtonElement>('tab-many').disabled = !many.some((m) => m.result?.output) || !!manyRunning;
+  $<HTMLButtonElement>('tab-many').disabled = dressedMany().length === 0 || !!manyRunning;
   const checked = document.querySelectorAll('#many-targets input:checked').length;
   $<HTMLButtonElement>('many-button').disabled = !ready || !!running || !!manyRunning || checked === 0;
   $<HTMLButtonElement>('many-cancel').disabled = !manyRunning;
@@ -402,7 +402,7 @@ function renderCaptions(): void {
       .join(' / ');
   const entries: [string, string, string][] =
     viewMode === 'many'
-      ? many.filter((m) => m.result?.output).map((m) => [`many-${m.id}`, m.name, manyFigures(m)] as [string, string, string])
+      ? dressedMany().map((m) => [`many-${m.id}`, m.name, manyFigures(m)] as [string, string, string])
       : viewMode === 'comparison'
       ? [...comparisonMethods.map(([m, label]) => [m, label, metrics(m)] as [string, string, string]), ['target', 'Regrade', metrics('regrade')]]
       : [
@@ -442,7 +442,7 @@ function setViewMode(mode: ViewMode): void {
   $('patterns-view').hidden = mode !== 'patterns';
   document.body.dataset.view = mode;
   if (mode === 'comparison') viewer.layout([...comparisonMethods.map(([m]) => m), 'target']);
-  else if (mode === 'many') viewer.layout(many.filter((m) => m.result?.output).map((m) => `many-${m.id}`));
+  else if (mode === 'many') viewer.layout(dressedMany().map((m) => `many-${m.id}`));
   else viewer.layout(['source', 'target']);
   renderCaptions();
   if (result && mode !== 'many') applyViews();
@@ -456,6 +456,17 @@ function jobOptions(extra: JobOptions): JobOptions | null {
     showError(`Parameters: ${(error as Error).message}`);
     return null;
   }
+}
+
+/** The targets of the last several-targets run that were dressed, in order. */
+function dressedMany() {
+  return many.filter((m) => m.result?.output);
+}
+
+/** The several-targets progress line: `done` of them, and the failures so far. */
+function manyLine(done: string): string {
+  const failed = many.filter((m) => m.result?.error).map((m) => `${m.name}: ${describeError(m.result!.error!)}`);
+  return `${done}${failed.length ? `; failed: ${failed.join('; ')}` : ''}`;
 }
 
 /** A finished pair's headline figures, for its caption. */
@@ -502,15 +513,12 @@ async function runMany(): Promise<void> {
         const m = many[event.target];
         m.result = event.result;
         m.seconds = ((lastAt.get(event.target) ?? performance.now()) - started) / 1000;
-        const failed = many.filter((x) => x.result?.error).map((x) => `${x.name}: ${describeError(x.result!.error!)}`);
-        line.textContent = `${event.finished} of ${event.total} done${failed.length ? `; failed: ${failed.join('; ')}` : ''}…`;
+        line.textContent = `${manyLine(`${event.finished} of ${event.total} done`)}…`;
       },
     });
-    const failed = many.filter((m) => m.result?.error);
-    line.textContent = `${many.length - failed.length} of ${many.length} dressed${failed.length ? `; failed: ${failed.map((m) => `${m.name}: ${describeError(m.result!.error!)}`).join('; ')}` : ''}.`;
-    for (const m of many) {
-      const output = m.result?.output;
-      if (!output) continue;
+    line.textContent = `${manyLine(`${dressedMany().length} of ${many.length} dressed`)}.`;
+    for (const m of dressedMany()) {
+      const output = m.result!.output!;
       const body = bodyOf(m.loaded) ?? m.loaded.inspection.meshes[0];
       viewer.showCharacter(`many-${m.id}`, body ? view(body) : null, []);
       for (const garment of output.garments) showGarment(`many-${m.id}`, garment.name, garment.positions);

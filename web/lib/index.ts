@@ -51,8 +51,10 @@ let client: SolverClient | null = null;
 
 /** The page's solver: one module worker, dropped after a minute without jobs. The URL names
  * the TypeScript source for bundlers; scripts/build.mjs points the built library at the .js. */
+const browserWorker = () => new Worker(new URL('../solver/worker.ts', import.meta.url), { type: 'module' });
+
 function browserClient(): SolverClient {
-  return new SolverClient(() => new Worker(new URL('../solver/worker.ts', import.meta.url), { type: 'module' }), { idleTimeoutMs: 60_000 });
+  return new SolverClient(browserWorker, { idleTimeoutMs: 60_000 });
 }
 
 async function nodeWasm(): Promise<Uint8Array> {
@@ -218,9 +220,7 @@ export async function transferMany(request: TransferManyRequest): Promise<Transf
   if (request.signal?.aborted) throw new RegradeError('cancelled', 'regrade: job cancelled');
   const garments: (number | null)[] = request.garments?.length ? request.garments.map((_, i) => i) : [null];
   const pairs = garments.flatMap((garment) => request.targets.map((_, target) => ({ garment, target })));
-  const create = inBrowser
-    ? () => new Worker(new URL('../solver/worker.ts', import.meta.url), { type: 'module' })
-    : await nodeWorkerFactory();
+  const create = inBrowser ? browserWorker : await nodeWorkerFactory();
   const clients = Array.from({ length: Math.min(await poolSize(request.workers), pairs.length) }, () => new SolverClient(create));
   const results: TransferManyResult[] = new Array(pairs.length);
   let next = 0;

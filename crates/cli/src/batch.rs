@@ -146,6 +146,51 @@ pub fn batch_options(manifest_options: &serde_json::Map<String, Value>) -> Resul
     Ok((options, canonical))
 }
 
+/// `f` over every item on `jobs` scoped threads pulling from one counter; the results in
+/// item order.
+pub(crate) fn parallel_map<T: Sync, R: Send>(items: &[T], jobs: usize, f: impl Fn(usize, &T) -> R + Sync) -> Vec<R> {
+    let results: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
+    let next = AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.min(items.len()) {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                let Some(item) = items.get(k) else { break };
+                let r = f(k, item);
+                results.lock().unwrap()[k] = Some(r);
+            });
+        }
+    });
+    results.into_inner().unwrap().into_iter().map(|r| r.expect("every item ran")).collect()
+}
+
+/// A job's files in `dir`: `graded.glb`, `patterns.svg` (when there are patterns) and
+/// `report.json`.
+pub(crate) fn write_outputs(dir: &Path, output: &regrade_job::JobOutput) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| fail(format!("cannot create '{}': {e}", dir.display())))?;
+    write(&dir.join("graded.glb"), &output.glb, "output")?;
+    if let Some(svg) = &output.svg {
+        write(&dir.join("patterns.svg"), svg.as_bytes(), "SVG")?;
+    }
+    let report = serde_json::to_string_pretty(&output.report).map_err(|e| fail(e.to_string()))?;
+    write(&dir.join("report.json"), report.as_bytes(), "report")
+}
+
+/// A pair's record, written last (`pair.json`).
+fn write_record(dir: &Path, record: &Value) {
+    let _ = std::fs::create_dir_all(dir);
+    let _ = std::fs::write(dir.join("pair.json"), serde_json::to_string_pretty(record).unwrap_or_default());
+}
+
+/// Every pair of the manifest in order (garments outer, targets inner): its garment, its
+/// target and its folder's name.
+fn pair_list(manifest: &Manifest) -> Vec<(usize, usize, String)> {
+    (0..manifest.garments.len())
+        .flat_map(|g| (0..manifest.targets.len()).map(move |t| (g, t)))
+        .map(|(g, t)| (g, t, format!("{}--{}", manifest.garments[g].name, manifest.targets[t].name)))
+        .collect()
+}
+
 /// One pair's outcome, as `pair.json` holds it.
 #[derive(Clone, Debug)]
 pub struct PairRecord {
@@ -170,16 +215,7 @@ fn run_pair(source: &[u8], garment: &[u8], target: &[u8], options: &JobOptions, 
     let result: Result<(), (String, String)> = match outcome {
         Err(_) => Err(("internal".into(), "internal error (a bug: please report it)".into())),
         Ok(Err(e)) => Err((e.code().into(), e.to_string())),
-        Ok(Ok(output)) => (|| -> Result<(), Failure> {
-            std::fs::create_dir_all(dir).map_err(|e| fail(format!("cannot create '{}': {e}", dir.display())))?;
-            write(&dir.join("graded.glb"), &output.glb, "output")?;
-            if let Some(svg) = &output.svg {
-                write(&dir.join("patterns.svg"), svg.as_bytes(), "SVG")?;
-            }
-            let report = serde_json::to_string_pretty(&output.report).map_err(|e| fail(e.to_string()))?;
-            write(&dir.join("report.json"), report.as_bytes(), "report")
-        })()
-        .map_err(|Failure(message, _)| ("write".to_owned(), message)),
+        Ok(Ok(output)) => write_outputs(dir, &output).map_err(|Failure(message, _)| ("write".to_owned(), message)),
     };
     match result {
         Ok(()) => record["status"] = "done".into(),
@@ -189,8 +225,7 @@ fn run_pair(source: &[u8], garment: &[u8], target: &[u8], options: &JobOptions, 
             record["error"] = message.into();
         }
     }
-    let _ = std::fs::create_dir_all(dir);
-    let _ = std::fs::write(dir.join("pair.json"), serde_json::to_string_pretty(&record).unwrap_or_default());
+    write_record(dir, &record);
     record
 }
 
@@ -248,13 +283,17 @@ const CSV_COLUMNS: [&str; 20] = [
     "seconds",
 ];
 
+/// A CSV field: quoted when it holds a comma, a quote or a line break.
+pub(crate) fn csv_text(text: &str) -> String {
+    if text.contains([',', '"', '\n']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_owned() }
+}
+
 fn csv_field(value: &Value) -> String {
-    let text = match value {
+    match value {
         Value::Null => String::new(),
-        Value::String(s) => s.clone(),
-        other => other.to_string(),
-    };
-    if text.contains([',', '"', '\n']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text }
+        Value::String(s) => csv_text(s),
+        other => csv_text(&other.to_string()),
+    }
 }
 
 /// Options of `regrade batch`.
@@ -272,6 +311,11 @@ pub struct BatchArgs {
     pub summary_only: bool,
 }
 
+/// The default number of worker threads: every core.
+pub(crate) fn default_jobs() -> usize {
+    std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+}
+
 /// `--jobs N`: a positive whole number of worker threads.
 pub(crate) fn parse_jobs(value: &str) -> Result<usize, Failure> {
     value.parse::<usize>().ok().filter(|&n| n > 0).ok_or_else(|| usage("--jobs needs a positive whole number"))
@@ -280,7 +324,7 @@ pub(crate) fn parse_jobs(value: &str) -> Result<usize, Failure> {
 pub fn parse(args: &[String]) -> Result<BatchArgs, Failure> {
     let mut manifest = None;
     let mut out = None;
-    let mut jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let mut jobs = default_jobs();
     let (mut retry_failed, mut quiet, mut shipped) = (false, false, None);
     let (mut list, mut pair, mut summary_only) = (false, None, false);
     let mut i = 0;
@@ -344,64 +388,58 @@ pub fn run_pairs(manifest: &Manifest, out: &Path, jobs: usize, retry_failed: boo
     };
     let garments = load(&manifest.garments);
     let targets = load(&manifest.targets);
-    let pairs: Vec<(usize, usize)> = (0..manifest.garments.len()).flat_map(|g| (0..manifest.targets.len()).map(move |t| (g, t))).collect();
-    let records: Mutex<Vec<Option<PairRecord>>> = Mutex::new(vec![None; pairs.len()]);
-    let next = AtomicUsize::new(0);
-    let finished = AtomicUsize::new(0);
-    let (mut skipped, total) = (0, pairs.len());
+    let pairs = pair_list(manifest);
+    let total = pairs.len();
+    let mut records: Vec<Option<PairRecord>> = vec![None; total];
+    let record_of = |g: usize, t: usize, dir: PathBuf, status: Value| PairRecord { garment: manifest.garments[g].name.clone(), target: manifest.targets[t].name.clone(), dir, status };
     // Pairs finished by an earlier run.
-    let mut todo = Vec::new();
-    for (index, &(g, t)) in pairs.iter().enumerate() {
-        let (garment, target) = (&manifest.garments[g], &manifest.targets[t]);
-        let dir = out.join(format!("{}--{}", garment.name, target.name));
+    let (mut todo, mut skipped) = (Vec::new(), 0);
+    for (index, (g, t, name)) in pairs.iter().enumerate() {
+        let (g, t, dir) = (*g, *t, out.join(name));
         let key = match (&garments[g], &targets[t]) {
             (Ok((_, gh)), Ok((_, th))) => format!("{:016x}", fnv(fnv(source_hash, &gh.to_le_bytes()), &th.to_le_bytes())),
             _ => String::new(),
         };
         let earlier: Option<Value> = std::fs::read(dir.join("pair.json")).ok().and_then(|b| serde_json::from_slice(&b).ok());
-        let done = earlier.as_ref().filter(|r| !key.is_empty() && r["key"] == key.as_str() && (r["status"] == "done" || (r["status"] == "failed" && !retry_failed)));
+        let done = earlier.filter(|r| !key.is_empty() && r["key"] == key.as_str() && (r["status"] == "done" || (r["status"] == "failed" && !retry_failed)));
         let wanted = run && only.is_none_or(|k| k == index);
         match done {
             Some(record) => {
                 skipped += 1;
-                records.lock().unwrap()[index] = Some(PairRecord { garment: garment.name.clone(), target: target.name.clone(), dir, status: record.clone() });
+                records[index] = Some(record_of(g, t, dir, record));
             }
             None if wanted => todo.push((index, g, t, dir, key)),
             None => {
-                let status = json!({ "garment": garment.name, "target": target.name, "status": "missing", "code": "not_run", "error": "not run yet (or its result is stale)" });
-                records.lock().unwrap()[index] = Some(PairRecord { garment: garment.name.clone(), target: target.name.clone(), dir, status });
+                let status = json!({ "garment": manifest.garments[g].name, "target": manifest.targets[t].name, "status": "missing", "code": "not_run", "error": "not run yet (or its result is stale)" });
+                records[index] = Some(record_of(g, t, dir, status));
             }
         }
     }
     if !quiet && run {
         eprintln!("regrade: batch of {total} pairs ({} garments × {} targets): {skipped} already finished, {} to run on {jobs} threads", manifest.garments.len(), manifest.targets.len(), todo.len());
     }
-    std::thread::scope(|scope| {
-        for _ in 0..jobs.min(todo.len()) {
-            scope.spawn(|| loop {
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                let Some((index, g, t, dir, key)) = todo.get(k) else { break };
-                let (garment, target) = (&manifest.garments[*g], &manifest.targets[*t]);
-                let names = (garment.name.as_str(), target.name.as_str());
-                let record = match (&garments[*g], &targets[*t]) {
-                    (Ok((gb, _)), Ok((tb, _))) => run_pair(&source, gb, tb, &options, key, dir, names),
-                    (Err(e), _) | (_, Err(e)) => {
-                        let record = json!({ "garment": names.0, "target": names.1, "key": "", "status": "failed", "code": "unreadable", "error": e });
-                        let _ = std::fs::create_dir_all(dir);
-                        let _ = std::fs::write(dir.join("pair.json"), serde_json::to_string_pretty(&record).unwrap_or_default());
-                        record
-                    }
-                };
-                let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
-                if !quiet {
-                    let what = if record["status"] == "done" { format!("done in {:.1} s", record["seconds"].as_f64().unwrap_or(0.0)) } else { format!("failed [{}]: {}", record["code"].as_str().unwrap_or(""), record["error"].as_str().unwrap_or("")) };
-                    eprintln!("regrade: [{}/{}] {} → {}: {what}", n + skipped, total, names.0, names.1);
-                }
-                records.lock().unwrap()[*index] = Some(PairRecord { garment: garment.name.clone(), target: target.name.clone(), dir: dir.clone(), status: record });
-            });
+    let finished = AtomicUsize::new(0);
+    let ran = parallel_map(&todo, jobs, |_, (_, g, t, dir, key)| {
+        let names = (manifest.garments[*g].name.as_str(), manifest.targets[*t].name.as_str());
+        let record = match (&garments[*g], &targets[*t]) {
+            (Ok((gb, _)), Ok((tb, _))) => run_pair(&source, gb, tb, &options, key, dir, names),
+            (Err(e), _) | (_, Err(e)) => {
+                let record = json!({ "garment": names.0, "target": names.1, "key": "", "status": "failed", "code": "unreadable", "error": e });
+                write_record(dir, &record);
+                record
+            }
+        };
+        let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
+        if !quiet {
+            let what = if record["status"] == "done" { format!("done in {:.1} s", record["seconds"].as_f64().unwrap_or(0.0)) } else { format!("failed [{}]: {}", record["code"].as_str().unwrap_or(""), record["error"].as_str().unwrap_or("")) };
+            eprintln!("regrade: [{}/{}] {} → {}: {what}", n + skipped, total, names.0, names.1);
         }
+        record
     });
-    Ok(records.into_inner().unwrap().into_iter().flatten().collect())
+    for ((index, g, t, dir, _), record) in todo.into_iter().zip(ran) {
+        records[index] = Some(record_of(g, t, dir, record));
+    }
+    Ok(records.into_iter().map(|r| r.expect("every pair has a record")).collect())
 }
 
 /// One summary row: the pair's record and, when it finished, its report's headline figures.
@@ -466,7 +504,8 @@ pub fn contact_sheet(manifest: &Manifest, records: &[PairRecord], rows: &[Value]
         let body = std::fs::read(&target.path).ok().and_then(|b| regrade_formats::validate::read_character_checked(&b, &limits).ok());
         for g in 0..columns {
             let left = LABEL + g * CELL.0;
-            let Some((record, row)) = records.iter().zip(rows).find(|(r, _)| r.garment == manifest.garments[g].name && r.target == target.name) else { continue };
+            // Records and rows are in pair order: garments outer, targets inner.
+            let (record, row) = (&records[g * lines + t], &rows[g * lines + t]);
             if row["status"] == "done" {
                 let scene = std::fs::read(record.dir.join("graded.glb")).ok().and_then(|b| regrade_formats::validate::read_gltf_checked(&b, &limits).ok());
                 if let (Some(body), Some(scene)) = (&body, &scene) {
@@ -495,10 +534,10 @@ pub fn batch(args: &[String]) -> Result<usize, Failure> {
     let manifest = Manifest::read(&args.manifest, args.shipped.as_deref())?;
     let started = Instant::now();
     if args.list {
-        let pairs: Vec<Value> = (0..manifest.garments.len())
-            .flat_map(|g| (0..manifest.targets.len()).map(move |t| (g, t)))
+        let pairs: Vec<Value> = pair_list(&manifest)
+            .into_iter()
             .enumerate()
-            .map(|(index, (g, t))| json!({ "index": index, "garment": manifest.garments[g].name, "target": manifest.targets[t].name, "dir": format!("{}--{}", manifest.garments[g].name, manifest.targets[t].name) }))
+            .map(|(index, (g, t, dir))| json!({ "index": index, "garment": manifest.garments[g].name, "target": manifest.targets[t].name, "dir": dir }))
             .collect();
         println!("{}", Value::Array(pairs));
         return Ok(0);

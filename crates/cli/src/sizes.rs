@@ -12,18 +12,16 @@
 
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 use glam::DVec2;
 use regrade_core::patterns::fairness::is_corner;
 use regrade_core::patterns::seams::{notch_positions, Seam, NOTCH_AGREEMENT, NOTCH_SPACING};
 use regrade_formats::nest::{aama_dxf, nest_svg, rul, SizeRun, SizedPiece};
 use regrade_formats::svg::boundary_loops;
-use regrade_job::{run_job, JobInput, JobOptions, OutputPatterns};
+use regrade_job::{run_job, JobInput, OutputPatterns};
 use serde_json::{json, Value};
 
-use crate::batch::{find_shipped, parse_jobs, safe, stem};
+use crate::batch::{batch_options, csv_text, default_jobs, find_shipped, parallel_map, parse_jobs, safe, stem, write_outputs};
 use crate::{fail, read, usage, write, Failure};
 
 /// The shipped bodies of the default series (the source, the woman, is the base).
@@ -43,7 +41,7 @@ struct SizesArgs {
 fn parse(args: &[String]) -> Result<SizesArgs, Failure> {
     let (mut source, mut garment, mut out, mut name) = (None, None, None, None);
     let mut targets = Vec::new();
-    let mut jobs = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let mut jobs = default_jobs();
     let mut options = serde_json::Map::new();
     let mut quiet = false;
     let mut i = 0;
@@ -166,9 +164,8 @@ fn size_of_garment(patterns: &OutputPatterns, loops: &[Vec<u32>], letter: char, 
 pub fn sizes(args: &[String]) -> Result<usize, Failure> {
     let args = parse(args)?;
     let mut options = args.options.clone();
-    options.entry("baselines").or_insert(false.into());
     options.insert("patterns".into(), true.into());
-    let mut options = JobOptions::from_json(&Value::Object(options)).map_err(|e| usage(e.to_string()))?;
+    let (mut options, _) = batch_options(&options)?;
     options.transfer.clock = Some(crate::seconds);
     let source = read(&args.source, "source")?;
     let garment = read(&args.garment, "garment")?;
@@ -183,35 +180,25 @@ pub fn sizes(args: &[String]) -> Result<usize, Failure> {
 
     // Every size's job, in parallel; a target that fails is left out of the run.
     let targets: Vec<(String, Vec<u8>)> = args.targets.iter().map(|p| Ok((safe(&stem(p)), read(p, "target")?))).collect::<Result<_, Failure>>()?;
-    type Graded = Result<(f64, regrade_job::JobOutput), String>;
-    let results: Mutex<Vec<Option<Graded>>> = Mutex::new((0..targets.len()).map(|_| None).collect());
-    let next = AtomicUsize::new(0);
-    std::thread::scope(|scope| {
-        for _ in 0..args.jobs.min(targets.len()) {
-            scope.spawn(|| loop {
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                let Some((name, bytes)) = targets.get(k) else { break };
-                let outcome = body(bytes, name).map_err(|Failure(m, _)| m).and_then(|girth| {
-                    let input = JobInput { source: &source, target: bytes, garments: &[&garment] };
-                    run_job(&input, &options, &mut |_| ControlFlow::Continue(())).map(|o| (girth, o)).map_err(|e| format!("{e} [{}]", e.code()))
-                });
-                if !args.quiet {
-                    match &outcome {
-                        Ok((_, o)) => eprintln!("regrade: size {name}: graded ({:.0} ms)", o.report.timings_ms.total.unwrap_or(o.report.timings_ms.transfer)),
-                        Err(e) => eprintln!("regrade: size {name}: failed, left out of the run: {e}"),
-                    }
-                }
-                results.lock().unwrap()[k] = Some(outcome);
-            });
+    let results: Vec<Result<(f64, regrade_job::JobOutput), String>> = parallel_map(&targets, args.jobs, |_, (name, bytes)| {
+        let outcome = body(bytes, name).map_err(|Failure(m, _)| m).and_then(|girth| {
+            let input = JobInput { source: &source, target: bytes, garments: &[&garment] };
+            run_job(&input, &options, &mut |_| ControlFlow::Continue(())).map(|o| (girth, o)).map_err(|e| format!("{e} [{}]", e.code()))
+        });
+        if !args.quiet {
+            match &outcome {
+                Ok((_, o)) => eprintln!("regrade: size {name}: graded ({:.0} ms)", o.report.timings_ms.total.unwrap_or(o.report.timings_ms.transfer)),
+                Err(e) => eprintln!("regrade: size {name}: failed, left out of the run: {e}"),
+            }
         }
+        outcome
     });
-    let results = results.into_inner().unwrap();
-    let failed = results.iter().filter(|r| !matches!(r, Some(Ok(_)))).count();
+    let failed = results.iter().filter(|r| r.is_err()).count();
 
     // The series by hip girth, the base among them.
     let mut series: Vec<(String, f64, Option<regrade_job::JobOutput>)> = vec![(safe(&stem(&args.source)), base_girth, None)];
     for ((name, _), result) in targets.iter().zip(results) {
-        if let Some(Ok((girth, output))) = result {
+        if let Ok((girth, output)) = result {
             series.push((name.clone(), girth, Some(output)));
         }
     }
@@ -219,19 +206,14 @@ pub fn sizes(args: &[String]) -> Result<usize, Failure> {
     let base = series.iter().position(|s| s.2.is_none()).expect("the base is in the series");
     let any = series.iter().find_map(|s| s.2.as_ref()).ok_or_else(|| fail("no size could be graded"))?;
     for (name, _, output) in &series {
-        let Some(output) = output else { continue };
-        let dir = args.out.join(name);
-        std::fs::create_dir_all(&dir).map_err(|e| fail(format!("cannot create '{}': {e}", dir.display())))?;
-        write(&dir.join("graded.glb"), &output.glb, "output")?;
-        if let Some(svg) = &output.svg {
-            write(&dir.join("patterns.svg"), svg.as_bytes(), "SVG")?;
+        if let Some(output) = output {
+            write_outputs(&args.out.join(name), output)?;
         }
-        write(&dir.join("report.json"), serde_json::to_string_pretty(&output.report).map_err(|e| fail(e.to_string()))?.as_bytes(), "report")?;
     }
 
     // Pieces: every sewing panel of every garment layer with patterns, in every size.
     let mut pieces = Vec::new();
-    let mut seam_rows = Vec::new();
+    let (mut seam_rows, mut worst_seam) = (Vec::new(), 0.0f64);
     for (layer, first) in any.garments.iter().enumerate() {
         let Some(patterns) = &first.patterns else { continue };
         let letter = (b'A' + (layer % 26) as u8) as char;
@@ -255,7 +237,8 @@ pub fn sizes(args: &[String]) -> Result<usize, Failure> {
             .collect();
         for (s, size) in per_size.iter().enumerate() {
             for (label, a, b, la, lb) in &size.seams {
-                seam_rows.push(format!("{},{label},{},{},{la:.2},{lb:.2},{:.2}", series[s].0, csv(&patterns.panel_names[*a]), csv(&patterns.panel_names[*b]), (la - lb).abs()));
+                worst_seam = worst_seam.max((la - lb).abs());
+                seam_rows.push(format!("{},{label},{},{},{la:.2},{lb:.2},{:.2}", series[s].0, csv_text(&patterns.panel_names[*a]), csv_text(&patterns.panel_names[*b]), (la - lb).abs()));
             }
         }
         for (p, name) in patterns.panel_names.iter().enumerate() {
@@ -315,9 +298,8 @@ pub fn sizes(args: &[String]) -> Result<usize, Failure> {
     });
     write(&args.out.join("sizes.json"), serde_json::to_string_pretty(&sizes).map_err(|e| fail(e.to_string()))?.as_bytes(), "sizes")?;
     if !args.quiet {
-        let worst = seam_rows.iter().filter_map(|r| r.rsplit(',').next()?.parse::<f64>().ok()).fold(0.0, f64::max);
         eprintln!(
-            "regrade: size run of {} sizes ({} pieces, base {}): wrote {}; seams' two sides within {worst:.2} mm",
+            "regrade: size run of {} sizes ({} pieces, base {}): wrote {}; seams' two sides within {worst_seam:.2} mm",
             run.sizes.len(),
             run.pieces.len(),
             run.sizes[base],
@@ -325,8 +307,4 @@ pub fn sizes(args: &[String]) -> Result<usize, Failure> {
         );
     }
     Ok(failed)
-}
-
-fn csv(text: &str) -> String {
-    if text.contains([',', '"']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_owned() }
 }

@@ -33,7 +33,7 @@ use std::fmt::Write as _;
 
 use glam::DVec2;
 
-use crate::svg::{cutting_line, offset_polygon};
+use crate::svg::{bounds, cutting_line, escape, offset_polygon};
 
 /// One piece in every size: the same outline points in each.
 #[derive(Clone, Debug)]
@@ -95,7 +95,7 @@ pub fn block_name(piece: &str, size: &str) -> String {
 
 /// The grain-line midpoint of an outline: the middle of its bounds.
 pub fn grain_midpoint(outline: &[DVec2]) -> DVec2 {
-    let (lo, hi) = outline.iter().fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let (lo, hi) = bounds(outline.iter().copied());
     (lo + hi) / 2.0
 }
 
@@ -289,7 +289,7 @@ pub fn aama_dxf(run: &SizeRun) -> String {
                 d.point(10, at, depth);
                 d.num(50, angle);
             }
-            let (lo, hi) = sew.iter().fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), q| (lo.min(*q), hi.max(*q)));
+            let (lo, hi) = bounds(sew.iter().copied());
             let mid = (lo + hi) / 2.0;
             let half = (hi.y - lo.y) * 0.3;
             d.line(7, mid - DVec2::new(0.0, half), mid + DVec2::new(0.0, half));
@@ -323,7 +323,7 @@ pub fn aama_dxf(run: &SizeRun) -> String {
     let mut bottom: f64 = 0.0;
     for piece in &run.pieces {
         let mids: Vec<DVec2> = piece.outlines.iter().map(|o| grain_midpoint(o)).collect();
-        let (lo, hi) = piece.outlines.iter().zip(&mids).flat_map(|(o, m)| o.iter().map(move |q| *q - *m)).fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), q| (lo.min(q), hi.max(q)));
+        let (lo, hi) = bounds(piece.outlines.iter().zip(&mids).flat_map(|(o, m)| o.iter().map(move |q| *q - *m)));
         let at = DVec2::new(x - lo.x + margin / 2.0, 0.0);
         bottom = bottom.min(lo.y);
         for (s, size) in run.sizes.iter().enumerate() {
@@ -367,7 +367,7 @@ pub fn nest_svg(run: &SizeRun) -> String {
     let mut boxes = Vec::new();
     for piece in &run.pieces {
         let mids: Vec<DVec2> = piece.outlines.iter().map(|o| grain_midpoint(o)).collect();
-        let (lo, hi) = piece.outlines.iter().zip(&mids).flat_map(|(o, m)| o.iter().map(move |q| DVec2::new(q.x - m.x, m.y - q.y))).fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), q| (lo.min(q), hi.max(q)));
+        let (lo, hi) = bounds(piece.outlines.iter().zip(&mids).flat_map(|(o, m)| o.iter().map(move |q| DVec2::new(q.x - m.x, m.y - q.y))));
         boxes.push((lo, hi, mids));
     }
     // Shelves of at most 2 m.
@@ -391,15 +391,15 @@ pub fn nest_svg(run: &SizeRun) -> String {
     let mut svg = String::new();
     let _ = writeln!(svg, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(svg, r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.1}mm" height="{height:.1}mm" viewBox="0 0 {width:.1} {height:.1}" font-family="sans-serif">"#);
-    let _ = writeln!(svg, "  <title>Regrade graded nest: {} (true scale, mm)</title>", xml(&run.style));
+    let _ = writeln!(svg, "  <title>Regrade graded nest: {} (true scale, mm)</title>", escape(&run.style));
     let _ = writeln!(svg, r##"  <rect x="{margin}" y="{margin}" width="100" height="100" fill="none" stroke="#000" stroke-width="0.5"/><text x="{:.1}" y="{:.1}" font-size="8" text-anchor="middle">100 mm</text>"##, margin + 50.0, margin + 54.0);
     for (s, size) in run.sizes.iter().enumerate() {
         let ly = margin + 100.0 + 16.0 + 12.0 * s as f64;
         let base = if s == run.base { " (base)" } else { "" };
-        let _ = writeln!(svg, r#"  <line x1="{margin}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{}" stroke-width="2"/><text class="size-legend" x="{:.1}" y="{:.1}" font-size="8">{}{base}</text>"#, margin + 20.0, size_colour(s, run.sizes.len()), margin + 25.0, ly + 3.0, xml(size));
+        let _ = writeln!(svg, r#"  <line x1="{margin}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{}" stroke-width="2"/><text class="size-legend" x="{:.1}" y="{:.1}" font-size="8">{}{base}</text>"#, margin + 20.0, size_colour(s, run.sizes.len()), margin + 25.0, ly + 3.0, escape(size));
     }
     for ((piece, (_, _, mids)), origin) in run.pieces.iter().zip(&boxes).zip(&origins) {
-        let _ = writeln!(svg, r#"  <g class="nest-piece" data-piece="{}">"#, xml(&piece.name));
+        let _ = writeln!(svg, r#"  <g class="nest-piece" data-piece="{}">"#, escape(&piece.name));
         for (s, outline) in piece.outlines.iter().enumerate() {
             let m = mids[s];
             let mut d = String::new();
@@ -407,19 +407,15 @@ pub fn nest_svg(run: &SizeRun) -> String {
                 let _ = write!(d, "{}{:.2} {:.2}", if i == 0 { "M" } else { " L" }, origin.x + q.x - m.x, origin.y + m.y - q.y);
             }
             let stroke = if s == run.base { 0.8 } else { 0.4 };
-            let _ = writeln!(svg, r#"    <path class="size" data-size="{}" d="{d} Z" fill="none" stroke="{}" stroke-width="{stroke}"/>"#, xml(&run.sizes[s]), size_colour(s, run.sizes.len()));
+            let _ = writeln!(svg, r#"    <path class="size" data-size="{}" d="{d} Z" fill="none" stroke="{}" stroke-width="{stroke}"/>"#, escape(&run.sizes[s]), size_colour(s, run.sizes.len()));
         }
         let half = piece.outlines[run.base].iter().map(|q| (q.y - mids[run.base].y).abs()).fold(0.0, f64::max) * 0.6;
         let _ = writeln!(svg, r##"    <line class="grain-line" x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="#333" stroke-width="0.5"/>"##, origin.x, origin.y - half, origin.x, origin.y + half);
-        let _ = writeln!(svg, r#"    <text x="{:.2}" y="{:.2}" font-size="7" transform="rotate(-90 {:.2} {:.2})">{}</text>"#, origin.x - 3.0, origin.y, origin.x - 3.0, origin.y, xml(&piece.name));
+        let _ = writeln!(svg, r#"    <text x="{:.2}" y="{:.2}" font-size="7" transform="rotate(-90 {:.2} {:.2})">{}</text>"#, origin.x - 3.0, origin.y, origin.x - 3.0, origin.y, escape(&piece.name));
         let _ = writeln!(svg, "  </g>");
     }
     let _ = writeln!(svg, "</svg>");
     svg
-}
-
-fn xml(text: &str) -> String {
-    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 #[cfg(test)]

@@ -103,6 +103,11 @@ pub fn boundary_loops(triangles: &[[u32; 3]]) -> Vec<Vec<u32>> {
     loops
 }
 
+/// The bounding box (min, max) of points; infinite (min > max) when there are none.
+pub(crate) fn bounds(points: impl IntoIterator<Item = DVec2>) -> (DVec2, DVec2) {
+    points.into_iter().fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(p), hi.max(p)))
+}
+
 fn signed_area(points: &[DVec2]) -> f64 {
     (0..points.len()).map(|i| points[i].perp_dot(points[(i + 1) % points.len()])).sum::<f64>() / 2.0
 }
@@ -222,7 +227,7 @@ fn path_data(points: &[DVec2]) -> String {
     d
 }
 
-fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
@@ -251,7 +256,7 @@ pub fn layout_patterns_svg(panels: &[SvgPanel], seams: &[SvgSeam], options: &Svg
                 _ => Vec::new(),
             };
             let all = sewing.iter().chain(&cutting).chain(&source).flatten();
-            let (min, max) = all.fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+            let (min, max) = bounds(all.copied());
             let (min, max) = if min.is_finite() { (min, max) } else { (DVec2::ZERO, DVec2::ZERO) };
             Shape { loops, sewing, cutting, source, min, max }
         })

@@ -11,25 +11,37 @@ use glam::{DVec3, Vec3};
 
 use crate::mesh::TriMesh;
 
+/// Where triangle `t` of `body` crosses the plane y = `height`: the two crossed edges (each by
+/// its vertices, the smaller first) and the crossing points; `None` unless exactly two edges
+/// cross.
+fn plane_segment(body: &TriMesh, t: usize, height: f64) -> Option<[((u32, u32), DVec3); 2]> {
+    let (c, tri) = (body.corners(t).map(|p| p.as_dvec3()), body.triangles[t]);
+    let mut ends = [((0, 0), DVec3::ZERO); 2];
+    let mut count = 0;
+    for k in 0..3 {
+        let (a, b) = (c[k], c[(k + 1) % 3]);
+        let (da, db) = (a.y - height, b.y - height);
+        if (da < 0.0) != (db < 0.0) {
+            if count == 2 {
+                return None;
+            }
+            let s = da / (da - db);
+            ends[count] = ((tri[k].min(tri[(k + 1) % 3]), tri[k].max(tri[(k + 1) % 3])), a + s * (b - a));
+            count += 1;
+        }
+    }
+    (count == 2).then_some(ends)
+}
+
 /// Perimeter and centroid of the section of `body` by the plane y = `height`.
 pub fn girth_at(body: &TriMesh, height: f64) -> (f64, DVec3) {
     let mut length = 0.0;
     let mut centre = DVec3::ZERO;
     for t in 0..body.triangle_count() {
-        let c = body.corners(t).map(|p| p.as_dvec3());
-        let mut pts = Vec::with_capacity(2);
-        for k in 0..3 {
-            let (a, b) = (c[k], c[(k + 1) % 3]);
-            let (da, db) = (a.y - height, b.y - height);
-            if (da < 0.0) != (db < 0.0) {
-                let s = da / (da - db);
-                pts.push(a + s * (b - a));
-            }
-        }
-        if pts.len() == 2 {
-            let l = pts[0].distance(pts[1]);
+        if let Some([(_, p), (_, q)]) = plane_segment(body, t, height) {
+            let l = p.distance(q);
             length += l;
-            centre += l * 0.5 * (pts[0] + pts[1]);
+            centre += l * 0.5 * (p + q);
         }
     }
     (length, if length > 0.0 { centre / length } else { DVec3::ZERO })
@@ -63,27 +75,23 @@ pub fn longest_section_loop(body: &TriMesh, height: f64) -> f64 {
         }
         i
     }
-    let mut segments = Vec::new();
-    for (t, tri) in body.triangles.iter().enumerate() {
-        let c = body.corners(t).map(|p| p.as_dvec3());
-        let mut crossing = Vec::with_capacity(2);
-        for k in 0..3 {
-            let (a, b) = (c[k], c[(k + 1) % 3]);
-            let (da, db) = (a.y - height, b.y - height);
-            if (da < 0.0) != (db < 0.0) {
-                let key = (tri[k].min(tri[(k + 1) % 3]), tri[k].max(tri[(k + 1) % 3]));
-                let id = *edge_ids.entry(key).or_insert_with(|| {
-                    parent.push(parent.len());
-                    parent.len() - 1
-                });
-                crossing.push((id, a + da / (da - db) * (b - a)));
-            }
+    let mut id_of = |key: (u32, u32)| {
+        *edge_ids.entry(key).or_insert_with(|| {
+            parent.push(parent.len());
+            parent.len() - 1
+        })
+    };
+    let mut joined = Vec::new();
+    for t in 0..body.triangle_count() {
+        if let Some([(ka, p), (kb, q)]) = plane_segment(body, t, height) {
+            joined.push((id_of(ka), id_of(kb), p.distance(q)));
         }
-        if let [(i, p), (j, q)] = crossing[..] {
-            let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
-            parent[ri] = rj;
-            segments.push((i, p.distance(q)));
-        }
+    }
+    let mut segments = Vec::with_capacity(joined.len());
+    for (i, j, l) in joined {
+        let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
+        parent[ri] = rj;
+        segments.push((i, l));
     }
     let mut lengths: HashMap<usize, f64> = HashMap::new();
     for (i, l) in segments {

@@ -368,12 +368,22 @@ fn crossing_edges(x: &[DVec3], edges: &[[u32; 2]], body: &Bvh, sign: f64, margin
         let Some(cp) = body.closest_point(m) else { continue };
         let n = outward_normal(body, cp.triangle, sign);
         let shift = n * ((cp.point - m).dot(n).max(0.0) + 2.0 * margin);
-        for v in [a as usize, b as usize] {
-            if push[v].is_none_or(|p| p.length_squared() < shift.length_squared()) {
-                push[v] = Some(shift);
-            }
+        for v in [a, b] {
+            keep_largest(&mut push[v as usize], shift);
         }
     }
+    pushed(x, &push, up)
+}
+
+/// Keeps the longer of a vertex's pushes.
+fn keep_largest(slot: &mut Option<DVec3>, shift: DVec3) {
+    if slot.is_none_or(|s| s.length_squared() < shift.length_squared()) {
+        *slot = Some(shift);
+    }
+}
+
+/// The pushed vertices as collisions, resolved to their position plus their push.
+fn pushed(x: &[DVec3], push: &[Option<DVec3>], up: DVec3) -> Vec<Collision> {
     push.iter()
         .enumerate()
         .filter_map(|(v, shift)| shift.map(|shift| Collision { vertex: v, height: x[v].dot(up), resolved: x[v] + shift }))
@@ -405,18 +415,11 @@ fn body_pokes(x: &[DVec3], triangles: &[[u32; 3]], body: &Bvh, body_edges: &[[u3
             }
             let rise = (pa - p0).dot(m).max((pb - p0).dot(m)).max(0.0) + 2.0 * margin;
             for v in t {
-                let shift = m * rise;
-                let slot = &mut push[v as usize];
-                if slot.is_none_or(|s| s.length_squared() < shift.length_squared()) {
-                    *slot = Some(shift);
-                }
+                keep_largest(&mut push[v as usize], m * rise);
             }
         }
     }
-    push.iter()
-        .enumerate()
-        .filter_map(|(v, shift)| shift.map(|shift| Collision { vertex: v, height: x[v].dot(up), resolved: x[v] + shift }))
-        .collect()
+    pushed(x, &push, up)
 }
 
 fn behind_layer(p: DVec3, layers: &Bvh, outward: &[bool], margin: f64) -> Option<DVec3> {
