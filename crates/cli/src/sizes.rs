@@ -24,6 +24,9 @@ use serde_json::{json, Value};
 use crate::batch::{batch_options, csv_text, default_jobs, find_shipped, parallel_map, parse_jobs, safe, stem, write_outputs};
 use crate::{fail, read, usage, write, Failure};
 
+/// The two sides of a seam must be this close in every size, mm.
+const SEAM_TOLERANCE_MM: f64 = 1.0;
+
 /// The shipped bodies of the default series (the source, the woman, is the base).
 const DEFAULT_SERIES: [&str; 6] = ["girl", "short-stocky-woman", "tall-thin-woman", "man", "heavy-man", "fat-man"];
 
@@ -214,6 +217,8 @@ pub fn sizes(args: &[String]) -> Result<usize, Failure> {
     // Pieces: every sewing panel of every garment layer with patterns, in every size.
     let mut pieces = Vec::new();
     let (mut seam_rows, mut worst_seam) = (Vec::new(), 0.0f64);
+    // Seams whose two sides differ by more than 1 mm: (size, seam, difference mm).
+    let mut unequal: Vec<(String, String, f64)> = Vec::new();
     for (layer, first) in any.garments.iter().enumerate() {
         let Some(patterns) = &first.patterns else { continue };
         let letter = (b'A' + (layer % 26) as u8) as char;
@@ -238,6 +243,9 @@ pub fn sizes(args: &[String]) -> Result<usize, Failure> {
         for (s, size) in per_size.iter().enumerate() {
             for (label, a, b, la, lb) in &size.seams {
                 worst_seam = worst_seam.max((la - lb).abs());
+                if (la - lb).abs() > SEAM_TOLERANCE_MM {
+                    unequal.push((series[s].0.clone(), label.clone(), (la - lb).abs()));
+                }
                 seam_rows.push(format!("{},{label},{},{},{la:.2},{lb:.2},{:.2}", series[s].0, csv_text(&patterns.panel_names[*a]), csv_text(&patterns.panel_names[*b]), (la - lb).abs()));
             }
         }
@@ -282,7 +290,22 @@ pub fn sizes(args: &[String]) -> Result<usize, Failure> {
     }
     write(&args.out.join("seams.csv"), seams.as_bytes(), "seam table")?;
     let uv_per_metre = any.garments.iter().find_map(|g| g.patterns.as_ref()).map(|p| p.file_uv_per_metre).unwrap_or(1.0);
+    // A pattern whose seams' sides differ (a texture atlas's islands brought to true scale are
+    // no sewing pattern) grades into a nest that cannot be sewn: said, never silent.
+    let mut warnings = Vec::new();
+    if let Some((size, seam, worst)) = unequal.iter().max_by(|a, b| a.2.total_cmp(&b.2)) {
+        let base_worst = unequal.iter().filter(|u| u.0 == series[base].0).map(|u| u.2).fold(0.0, f64::max);
+        warnings.push(format!(
+            "{} seams in {} sizes have sides that differ by more than {SEAM_TOLERANCE_MM} mm (worst {worst:.1} mm, seam {seam} in size {size}; in the base size itself up to {base_worst:.1} mm): the garment's patterns are not a sewing pattern whose seams match (a texture atlas?), so this nest cannot be sewn as it is",
+            unequal.len(),
+            unequal.iter().map(|u| &u.0).collect::<std::collections::BTreeSet<_>>().len(),
+        ));
+    }
+    for w in &warnings {
+        eprintln!("regrade: warning: {w}");
+    }
     let sizes = json!({
+        "warnings": warnings,
         "style": style,
         "dxf": format!("{file}.dxf"),
         "rul": format!("{file}.rul"),

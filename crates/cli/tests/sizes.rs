@@ -52,6 +52,7 @@ fn a_size_run_reads_back_from_dxf_and_its_rules_reproduce_every_size() {
     let girths: Vec<f64> = series.iter().map(|s| s["hip_girth_cm"].as_f64().unwrap()).collect();
     assert!(girths.windows(2).all(|w| w[0] <= w[1]), "ordered by hip girth: {girths:?}");
     assert_eq!(sizes["base"], "woman");
+    assert_eq!(sizes["warnings"], serde_json::json!([]), "a sewing pattern whose seams match grades without a warning");
     assert_eq!(names[0], "girl", "the girl is the smallest: {girths:?}");
     names.sort_unstable();
     assert_eq!(names, ["girl", "man", "woman"]);
