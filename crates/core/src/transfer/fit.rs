@@ -16,9 +16,10 @@
 //! was modelled to the body). [`TightThreshold::Auto`] derives it from the garment's own
 //! garment–body distance distribution: τ = min(`factor` · d_q + `slack`, `max`), with d_q the
 //! `quantile` (5 %) of the per-vertex distances — the garment's own "skin-tight" offset,
-//! robust to a few vertices modelled inside the body. Defaults 2 · d₅% + 0.5 cm, at most 3 cm:
-//! a garment modelled 5 mm off the body gets τ = 1.5 cm, one modelled 1 cm off gets 2.5 cm.
-//! [`TightThreshold::Fixed`] overrides it.
+//! robust to a few vertices modelled inside the body. Defaults 2 · d₅% + 0.5 cm, at most
+//! 1.5 cm: a garment modelled 3 mm off the body gets τ = 1.1 cm; one whose nearest parts are
+//! 5 mm off or more (a puffer jacket) gets 1.5 cm, so its padding is not held to a new body's
+//! shape as if it were skin-tight. [`TightThreshold::Fixed`] overrides it.
 //!
 //! Notation: `distances[v]` ≙ |p_v − closest body point|; `outward_normals[t]` ≙ n_t oriented
 //! away from the body.
@@ -41,7 +42,7 @@ pub enum TightThreshold {
 
 impl Default for TightThreshold {
     fn default() -> Self {
-        TightThreshold::Auto { quantile: 0.05, factor: 2.0, slack_cm: 0.5, max_cm: 3.0 }
+        TightThreshold::Auto { quantile: 0.05, factor: 2.0, slack_cm: 0.5, max_cm: 1.5 }
     }
 }
 
@@ -428,12 +429,13 @@ mod tests {
 
     #[test]
     fn auto_threshold_follows_the_garment_offset() {
-        let mut d: Vec<f64> = (0..100).map(|i| if i < 30 { 0.5 } else { 5.0 + i as f64 * 0.1 }).collect();
-        assert!((TightThreshold::default().resolve(&d) - 1.5).abs() < 1e-12);
+        let mut d: Vec<f64> = (0..100).map(|i| if i < 30 { 0.3 } else { 5.0 + i as f64 * 0.1 }).collect();
+        assert!((TightThreshold::default().resolve(&d) - 1.1).abs() < 1e-12);
+        // A padded garment (nearest parts 1 cm off): capped at 1.5 cm.
         for x in &mut d {
-            *x += 0.5;
+            *x += 0.7;
         }
-        assert!((TightThreshold::default().resolve(&d) - 2.5).abs() < 1e-12);
+        assert!((TightThreshold::default().resolve(&d) - 1.5).abs() < 1e-12);
         assert_eq!(TightThreshold::Fixed { cm: 0.7 }.resolve(&d), 0.7);
     }
 

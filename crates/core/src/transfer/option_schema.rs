@@ -100,7 +100,7 @@ impl TransferOptions {
             |o| number(o.beta), |o, v| { o.beta = v.number(); Ok(()) }),
         Spec::new("tight_threshold_cm", "Tight-region threshold", Fit, Centimetres,
             OptionKind::Number { min: 0.0, max: f64::INFINITY, integer: false, word: Some("auto"), nullable: false },
-            "Garment triangles closer than this to the source body are tight (§5.2); `auto`: twice the 5th percentile of the garment–body distances plus 0.5 cm, at most 3 cm.",
+            "Garment triangles closer than this to the source body are tight (§5.2); `auto`: twice the 5th percentile of the garment–body distances plus 0.5 cm, at most 1.5 cm.",
             |o| match o.tight_threshold { TightThreshold::Fixed { cm } => number(cm), TightThreshold::Auto { .. } => text("auto") },
             |o, v| { o.tight_threshold = if v.text() == "auto" { TightThreshold::default() } else { TightThreshold::Fixed { cm: v.number() } }; Ok(()) }),
         Spec::new("tight_min_up", "Tight upward component", Fit, Unit::None, OptionKind::range(-1.0, 1.0),
