@@ -222,14 +222,12 @@ pub fn detect_by_winding(
     let mut hits = Vec::new();
     let mut out: Vec<Collision> = Vec::new();
     let mut colliding = vec![false; x.len()];
-    let mut skipped = vec![false; x.len()];
     if let Some(c) = clearance.as_deref_mut() {
         c.skipped = 0;
     }
     for (v, (&p, &b)) in x.iter().zip(bone_points).enumerate() {
         if let Some(c) = clearance.as_deref_mut() {
             if c.holds(v, p, margin) {
-                skipped[v] = true;
                 c.skipped += 1;
                 continue;
             }
@@ -251,9 +249,11 @@ pub fn detect_by_winding(
             });
         }
     }
+    // An edge inside one end's surface-free ball cannot cross the surface: the balls of the
+    // vertices skipped, and those just recorded for the vertices tested clear.
     let in_ball = |v: u32, other: u32| {
         let (v, other) = (v as usize, other as usize);
-        skipped[v] && clearance.as_deref().is_some_and(|c| c.contains_segment(v, x[v], x[other]))
+        clearance.as_deref().is_some_and(|c| c.contains_segment(v, x[v], x[other]))
     };
     let clear: Vec<[u32; 2]> = edges
         .iter()

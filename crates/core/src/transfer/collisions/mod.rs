@@ -260,8 +260,11 @@ pub(super) fn resolve_collisions(
                 }
                 let pokes = Some((problem.triangles.as_slice(), body_edges.as_slice()));
                 let mut found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance), pokes);
-                if found.is_empty() && clearance.skipped > 0 {
-                    // Nothing found with skips: look at every vertex before trusting it.
+                // Nothing found with skips: look at every vertex before trusting it, once the
+                // optimisation has converged (an unconverged one runs on first, below, and
+                // detection looks again after it).
+                let last_look = converged || out.steps >= o.max_steps;
+                if found.is_empty() && clearance.skipped > 0 && last_look {
                     clearance.forget_all();
                     found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance), pokes);
                 }
