@@ -10,11 +10,9 @@
 //! Notation: `welded_from[i]` = welded index of original vertex i; `TopologyInfo::boundary`
 //! = vertices on an edge used by one triangle; `seam` = vertices on a seam edge.
 
-use std::collections::HashMap;
-
 use glam::{DVec3, Vec2, Vec3};
 
-use super::TriMesh;
+use super::{FastMap, TriMesh};
 
 /// Result of welding coincident vertices.
 #[derive(Clone, Debug)]
@@ -38,7 +36,7 @@ pub fn weld(mesh: &TriMesh, uv: Option<&[Vec2]>, tolerance: f32) -> Welded {
     let key = |p: Vec3| -> (i64, i64, i64) {
         ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64, (p.z / cell).floor() as i64)
     };
-    let mut grid: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::new();
+    let mut grid: FastMap<(i64, i64, i64), Vec<u32>> = FastMap::default();
     let mut welded_from = vec![0u32; mesh.positions.len()];
     let mut positions: Vec<Vec3> = Vec::new();
     for (i, &p) in mesh.positions.iter().enumerate() {
@@ -71,7 +69,7 @@ pub fn weld(mesh: &TriMesh, uv: Option<&[Vec2]>, tolerance: f32) -> Welded {
     }
     let mut triangles = Vec::with_capacity(mesh.triangles.len());
     // Original corners per welded edge side, to find the UV splits.
-    let mut edge_sides: HashMap<(u32, u32), Vec<(u32, u32)>> = HashMap::new();
+    let mut edge_sides: FastMap<(u32, u32), Vec<(u32, u32)>> = FastMap::default();
     for t in &mesh.triangles {
         let w = t.map(|i| welded_from[i as usize]);
         if w[0] == w[1] || w[1] == w[2] || w[0] == w[2] {
@@ -137,9 +135,9 @@ impl TopologyInfo {
 /// Computes edges, boundary, boundary loops and the vertex → triangle map.
 pub fn topology(mesh: &TriMesh) -> TopologyInfo {
     let n = mesh.vertex_count();
-    let mut count: HashMap<(u32, u32), u32> = HashMap::with_capacity(mesh.triangle_count() * 2);
+    let mut count: FastMap<(u32, u32), u32> = FastMap::with_capacity_and_hasher(mesh.triangle_count() * 2, Default::default());
     // Directed boundary edges, in triangle winding order, to chain loops.
-    let mut directed: HashMap<(u32, u32), u32> = HashMap::new();
+    let mut directed: FastMap<(u32, u32), u32> = FastMap::default();
     let mut vertex_triangles = vec![Vec::new(); n];
     for (ti, t) in mesh.triangles.iter().enumerate() {
         for k in 0..3 {
@@ -156,7 +154,7 @@ pub fn topology(mesh: &TriMesh) -> TopologyInfo {
     let mut edges: Vec<([u32; 2], u32)> = count.iter().map(|(&(a, b), &c)| ([a, b], c)).collect();
     edges.sort_unstable();
     let mut boundary = vec![false; n];
-    let mut next: HashMap<u32, u32> = HashMap::new();
+    let mut next: FastMap<u32, u32> = FastMap::default();
     let mut non_manifold_edges = 0;
     for &([a, b], c) in &edges {
         if c > 2 {
@@ -173,7 +171,7 @@ pub fn topology(mesh: &TriMesh) -> TopologyInfo {
         }
     }
     let mut boundary_loops = Vec::new();
-    let mut visited: HashMap<u32, bool> = HashMap::new();
+    let mut visited: FastMap<u32, bool> = FastMap::default();
     let mut starts: Vec<u32> = next.keys().copied().collect();
     starts.sort_unstable();
     for start in starts {
@@ -205,8 +203,8 @@ pub fn unique_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
 }
 
 /// The triangles on each undirected edge (`a < b`), in triangle order.
-pub fn triangles_by_edge(triangles: &[[u32; 3]]) -> HashMap<[u32; 2], Vec<usize>> {
-    let mut by_edge: HashMap<[u32; 2], Vec<usize>> = HashMap::with_capacity(triangles.len() * 2);
+pub fn triangles_by_edge(triangles: &[[u32; 3]]) -> FastMap<[u32; 2], Vec<usize>> {
+    let mut by_edge: FastMap<[u32; 2], Vec<usize>> = FastMap::with_capacity_and_hasher(triangles.len() * 2, Default::default());
     for (i, t) in triangles.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
