@@ -705,13 +705,13 @@ fn level_hems_stay_level() {
 /// source runs bent more than 1.5 mm; the worst listed. Not yet met on every pair (#24): the
 /// test holds the counts at those measured last (2960 runs: 963 wiggly and 52 bent before the
 /// fair feature curves, 488 and 27 with them, 2026-12-20; 299 and 16 with the outline bends,
-/// 2026-12-21) with a 2 % allowance for other
+/// 2026-12-21; 297 and 16 with the tight threshold capped at 1.5 cm) with a 2 % allowance for other
 /// processors' rounding, so no change makes them worse unnoticed; lower the records as the
 /// outlines get fairer.
 #[test]
 fn graded_outlines_are_no_less_fair_than_recorded() {
     use regrade_core::patterns::fairness::outline_runs;
-    const RECORDED_WIGGLY: usize = 305;
+    const RECORDED_WIGGLY: usize = 303;
     const RECORDED_BENT: usize = 17;
     let (mut runs, mut wiggly, mut bent) = (0, 0, 0);
     let mut worst: Vec<(f64, String)> = Vec::new();
