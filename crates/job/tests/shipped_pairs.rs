@@ -702,7 +702,8 @@ fn level_hems_stay_level() {
 
 /// Fair outlines (#24, `patterns::fairness`): each graded panel's outline runs against its
 /// source runs: how many wiggle more than 10° above their source run, and how many straight
-/// source runs bent more than 1.5 mm; the worst listed. Not yet met on every pair (#24): the
+/// source runs bent more than 1.5 mm; the worst listed. The same runs' curves on the 3D
+/// garment are measured too (total turn against the source curve's, printed, not yet held). Not yet met on every pair (#24): the
 /// test holds the counts at those measured last (2960 runs: 963 wiggly and 52 bent before the
 /// fair feature curves, 488 and 27 with them, 2026-12-20; 299 and 16 with the outline bends,
 /// 2026-12-21; 297 and 16 with the tight threshold capped at 1.5 cm) with a 2 % allowance for other
@@ -710,12 +711,15 @@ fn level_hems_stay_level() {
 /// outlines get fairer.
 #[test]
 fn graded_outlines_are_no_less_fair_than_recorded() {
-    use regrade_core::patterns::fairness::outline_runs;
+    use regrade_core::patterns::fairness::{outline_runs, OutlineRun3d};
     const RECORDED_WIGGLY: usize = 303;
     const RECORDED_BENT: usize = 17;
     let (mut runs, mut wiggly, mut bent) = (0, 0, 0);
+    // The same runs' curves on the garment in 3D: rippled, and rippled where the outline wiggles.
+    let (mut rippled, mut rippled_of_wiggly) = (0, 0);
     let mut worst: Vec<(f64, String)> = Vec::new();
-    let mut per_target: BTreeMap<String, (usize, usize, usize)> = BTreeMap::new();
+    let mut worst_3d: Vec<(f64, String)> = Vec::new();
+    let mut per_target: BTreeMap<String, (usize, usize, usize, usize)> = BTreeMap::new();
     for pair in shipped_pairs() {
         let source = read_gltf(&read("garments", &pair.garment)).expect("the shipped garment reads");
         let graded = read_gltf(&pair.output().glb).expect("the graded GLB reads back");
@@ -736,6 +740,16 @@ fn graded_outlines_are_no_less_fair_than_recorded() {
                         bent += 1;
                         entry.2 += 1;
                     }
+                    let curve = OutlineRun3d::of(&run, |v| panel.vertices[v as usize] as usize, &mesh.mesh.positions, &out.mesh.positions);
+                    if curve.wiggly() {
+                        rippled += 1;
+                        entry.3 += 1;
+                        rippled_of_wiggly += usize::from(run.wiggly());
+                    }
+                    worst_3d.push((
+                        curve.turn_deg - curve.source_turn_deg,
+                        format!("{} / {} panel {}: a {:.0} mm curve turns {:.0}° in 3D (source {:.0}°)", pair.name(), mesh.name, index + 1, run.length * 1000.0, curve.turn_deg, curve.source_turn_deg),
+                    ));
                     worst.push((
                         run.wiggle_deg - run.source_wiggle_deg,
                         format!(
@@ -748,11 +762,14 @@ fn graded_outlines_are_no_less_fair_than_recorded() {
         }
     }
     worst.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let table: Vec<String> = per_target.iter().map(|(t, (r, w, b))| format!("{t}: {r} runs, {w} wiggly, {b} straight runs bent")).collect();
+    worst_3d.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let table: Vec<String> = per_target.iter().map(|(t, (r, w, b, d))| format!("{t}: {r} runs, {w} wiggly, {b} straight runs bent, {d} rippled in 3D")).collect();
+    let list = |w: &[(f64, String)]| w.iter().take(8).map(|w| w.1.as_str()).collect::<Vec<_>>().join("\n");
     eprintln!(
-        "outline runs: {runs}, wiggly {wiggly}, straight runs bent {bent}\n{}\nworst:\n{}",
+        "outline runs: {runs}, wiggly {wiggly}, straight runs bent {bent}; in 3D {rippled} turn more than 10° above their source curve ({rippled_of_wiggly} of the {wiggly} wiggly ones)\n{}\nworst:\n{}\nworst in 3D:\n{}",
         table.join("\n"),
-        worst.iter().take(8).map(|w| w.1.as_str()).collect::<Vec<_>>().join("\n")
+        list(&worst),
+        list(&worst_3d)
     );
     assert!(runs > 500, "{runs} runs measured");
     assert!(wiggly <= RECORDED_WIGGLY && bent <= RECORDED_BENT, "wiggly runs {wiggly} (recorded {RECORDED_WIGGLY}), bent {bent} (recorded {RECORDED_BENT})");

@@ -13,8 +13,15 @@
 //! A graded run is fair when its wiggle is at most [`WIGGLE_ALLOWANCE_DEGREES`] above its
 //! source run's, and, when the source run is straight (within [`STRAIGHT`] of its chord), it
 //! stays within [`STRAIGHT_ALLOWANCE`] of its own.
+//!
+//! The same runs in 3D (the seam or hem curve on the garment, where the ripples that the
+//! flattening writes into the outline would start): [`turning_deg_3d`], the total turn Σ|Δθ|
+//! of the curve resampled every [`SAMPLE_SPACING`]; a space curve has no signed turn, so the
+//! graded curve is compared with its source curve by their total turns ([`OutlineRun3d`]): a
+//! smooth curve carried onto another body keeps its total turn up to its change of shape,
+//! ripples add twice their turn.
 
-use glam::{DVec2, Vec2};
+use glam::{DVec2, DVec3, Vec2, Vec3};
 
 use crate::mesh::{topology, TriMesh};
 
@@ -81,14 +88,19 @@ pub fn wiggle_deg(points: &[DVec2], spacing: f64) -> f64 {
 /// Points every `spacing` of arc length along a polyline, its two ends included (the last
 /// sample interval may be shorter).
 fn resample(points: &[DVec2], spacing: f64) -> Vec<DVec2> {
+    resample_by(points, spacing, DVec2::distance, DVec2::lerp)
+}
+
+/// [`resample`] for points of any dimension, given their distance and interpolation.
+fn resample_by<P: Copy + PartialEq>(points: &[P], spacing: f64, distance: impl Fn(P, P) -> f64, lerp: impl Fn(P, P, f64) -> P) -> Vec<P> {
     let mut out = vec![points[0]];
     let mut carried = 0.0;
     for w in points.windows(2) {
         let (a, b) = (w[0], w[1]);
-        let length = a.distance(b);
+        let length = distance(a, b);
         let mut at = spacing - carried;
         while at < length {
-            out.push(a.lerp(b, at / length));
+            out.push(lerp(a, b, at / length));
             at += spacing;
         }
         carried = length - (at - spacing);
@@ -97,6 +109,34 @@ fn resample(points: &[DVec2], spacing: f64) -> Vec<DVec2> {
         out.push(*points.last().expect("points"));
     }
     out
+}
+
+/// The total turn Σ|Δθ| of a space curve resampled every `spacing` of arc length, degrees.
+pub fn turning_deg_3d(points: &[DVec3], spacing: f64) -> f64 {
+    let samples = resample_by(points, spacing, DVec3::distance, DVec3::lerp);
+    let directions: Vec<DVec3> = samples.windows(2).filter_map(|w| (w[1] - w[0]).try_normalize()).collect();
+    directions.windows(2).map(|w| w[0].cross(w[1]).length().atan2(w[0].dot(w[1]))).sum::<f64>().to_degrees()
+}
+
+/// One outline run's curve on the garment in 3D, source and graded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OutlineRun3d {
+    pub source_turn_deg: f64,
+    pub turn_deg: f64,
+}
+
+impl OutlineRun3d {
+    /// The 3D curves of `run` (its vertices mapped to the garment's by `vertex`), on the
+    /// `source` and `graded` garments (metres).
+    pub fn of(run: &OutlineRun, vertex: impl Fn(u32) -> usize, source: &[Vec3], graded: &[Vec3]) -> OutlineRun3d {
+        let curve = |p: &[Vec3]| run.vertices.iter().map(|&v| p[vertex(v)].as_dvec3()).collect::<Vec<DVec3>>();
+        OutlineRun3d { source_turn_deg: turning_deg_3d(&curve(source), SAMPLE_SPACING), turn_deg: turning_deg_3d(&curve(graded), SAMPLE_SPACING) }
+    }
+
+    /// Turns more than its source curve by more than [`WIGGLE_ALLOWANCE_DEGREES`]: ripples.
+    pub fn wiggly(&self) -> bool {
+        self.turn_deg > self.source_turn_deg + WIGGLE_ALLOWANCE_DEGREES
+    }
 }
 
 /// The largest distance of the points from the chord between the first and the last.
@@ -188,5 +228,28 @@ mod tests {
         assert!(wiggle_deg(&arc, SAMPLE_SPACING) < 1e-6);
         let zigzag: Vec<DVec2> = (0..=40).map(|k| DVec2::new(k as f64 * 0.02, if k % 2 == 0 { 0.0 } else { 0.005 })).collect();
         assert!(wiggle_deg(&zigzag, SAMPLE_SPACING) > 500.0);
+    }
+
+    /// In 3D: a circle of any radius turns 360° (a half circle 180°), however it lies; a
+    /// straight line 0°; ripples across the line add their turn.
+    #[test]
+    fn a_space_curve_turns_by_its_shape_and_its_ripples() {
+        let tilt = glam::DQuat::from_axis_angle(DVec3::new(1.0, 2.0, 3.0).normalize(), 0.7);
+        for radius in [0.2, 0.5] {
+            let circle: Vec<DVec3> = (0..=400).map(|k| tilt * DVec2::from_angle(k as f64 / 400.0 * std::f64::consts::TAU).extend(0.0) * radius).collect();
+            // An open polyline misses the turn at its ends: one sample's turn, 360° · spacing / length.
+            let step = 360.0 * SAMPLE_SPACING / (std::f64::consts::TAU * radius);
+            assert!((turning_deg_3d(&circle, SAMPLE_SPACING) - 360.0).abs() < step + 1.0, "{}", turning_deg_3d(&circle, SAMPLE_SPACING));
+            let half = &circle[..=200];
+            assert!((turning_deg_3d(half, SAMPLE_SPACING) - 180.0).abs() < step + 1.0);
+        }
+        let line: Vec<DVec3> = (0..=50).map(|k| DVec3::new(0.01 * k as f64, 0.0, 0.0)).collect();
+        assert!(turning_deg_3d(&line, SAMPLE_SPACING) < 1e-6);
+        let rippled: Vec<DVec3> = line.iter().map(|p| *p + DVec3::Z * 0.004 * (p.x * std::f64::consts::TAU / 0.1).sin()).collect();
+        assert!(turning_deg_3d(&rippled, SAMPLE_SPACING) > 100.0, "{}", turning_deg_3d(&rippled, SAMPLE_SPACING));
+        let run = OutlineRun { vertices: (0..=50).collect(), length: 0.5, source_wiggle_deg: 0.0, wiggle_deg: 0.0, source_straightness: 0.0, straightness: 0.0 };
+        let (source, graded): (Vec<Vec3>, Vec<Vec3>) = line.iter().zip(&rippled).map(|(a, b)| (a.as_vec3(), b.as_vec3())).unzip();
+        let measured = OutlineRun3d::of(&run, |v| v as usize, &source, &graded);
+        assert!(measured.wiggly() && !OutlineRun3d::of(&run, |v| v as usize, &source, &source).wiggly());
     }
 }
