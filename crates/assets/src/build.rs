@@ -49,7 +49,7 @@ pub struct BuiltCharacter {
     pub floor_offset: f64,
     /// All base-mesh vertices morphed, scaled and offset (helpers included).
     pub all_positions: Vec<DVec3>,
-    pub data_md: [f64; 4],
+    pub data_md: Option<[f64; 4]>,
 }
 
 /// Rounds to a multiple of `step` (so JSON numbers are short and stable).

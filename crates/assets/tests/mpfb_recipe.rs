@@ -29,8 +29,9 @@ fn cast_heights_match_data_md() {
     for member in cast() {
         let built = build_character(&mut data, &member).unwrap();
         let height_cm = built.measurements.height * 100.0;
-        assert!((height_cm - member.data_md[0]).abs() <= 0.5, "{}: {height_cm} cm, DATA.md {}", member.id, member.data_md[0]);
-        for (ours, theirs, what) in [(built.measurements.bust, member.data_md[1], "bust"), (built.measurements.waist, member.data_md[2], "waist"), (built.measurements.hip, member.data_md[3], "hip")] {
+        let data_md = member.data_md.expect("the shipped cast has DATA.md's figures");
+        assert!((height_cm - data_md[0]).abs() <= 0.5, "{}: {height_cm} cm, DATA.md {}", member.id, data_md[0]);
+        for (ours, theirs, what) in [(built.measurements.bust, data_md[1], "bust"), (built.measurements.waist, data_md[2], "waist"), (built.measurements.hip, data_md[3], "hip")] {
             assert!((ours * 100.0 - theirs).abs() < 6.0, "{} {what}: {} cm, DATA.md {theirs}", member.id, ours * 100.0);
         }
     }

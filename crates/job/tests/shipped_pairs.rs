@@ -1,4 +1,5 @@
-//! Every shipped garment on every shipped target, through `run_job` as `regrade transfer`
+//! Every shipped garment on every shipped target and on four held-out MakeHuman bodies that
+//! Regrade does not ship (`support/held_out.rs`), through `run_job` as `regrade transfer`
 //! runs it (default options), each pair transferred ONCE: [`shipped_pairs`] runs them all
 //! on two threads the first time a test asks and keeps the outputs (report, GLB, SVG) in a
 //! `OnceLock` shared by this file's tests. The identity pairs (the woman onto herself) are
@@ -62,19 +63,31 @@ impl Pair {
 #[path = "support/shipped_files.rs"]
 mod shipped_files;
 use shipped_files::{read, stems};
+#[path = "support/held_out.rs"]
+mod held_out;
 
-/// All shipped garment × target pairs, each run once (two threads), in a stable order.
+/// Every shipped garment onto every shipped character and onto the held-out bodies (MakeHuman
+/// bodies Regrade does not ship, `support/held_out.rs`), each run once (two threads), in a
+/// stable order.
 pub fn shipped_pairs() -> &'static [Pair] {
     static PAIRS: OnceLock<Vec<Pair>> = OnceLock::new();
-    PAIRS.get_or_init(|| run_pairs(&JobOptions::default(), |_, _| true))
+    PAIRS.get_or_init(|| {
+        let mut targets = shipped_targets();
+        targets.extend(held_out::held_out_bodies());
+        run_pairs(&JobOptions::default(), &targets, |_, _| true)
+    })
 }
 
-/// The shipped pairs that `keep(garment, target)` names, each run once with `options` on two
-/// threads, in a stable order.
-fn run_pairs(options: &JobOptions, keep: impl Fn(&str, &str) -> bool) -> Vec<Pair> {
+/// The shipped characters, by stem.
+fn shipped_targets() -> Vec<(String, Vec<u8>)> {
+    stems("characters").into_iter().map(|t| (t.clone(), read("characters", &t))).collect()
+}
+
+/// The pairs of the shipped garments and `targets` that `keep(garment, target)` names, each
+/// run once with `options` on two threads, in a stable order.
+fn run_pairs(options: &JobOptions, targets: &[(String, Vec<u8>)], keep: impl Fn(&str, &str) -> bool) -> Vec<Pair> {
     let source = read("characters", SOURCE_CHARACTER);
     let garments: Vec<(String, Vec<u8>)> = stems("garments").into_iter().map(|g| (g.clone(), read("garments", &g))).collect();
-    let targets: Vec<(String, Vec<u8>)> = stems("characters").into_iter().map(|t| (t.clone(), read("characters", &t))).collect();
     let work: Vec<(usize, usize)> =
         (0..garments.len()).flat_map(|g| (0..targets.len()).map(move |t| (g, t))).filter(|&(g, t)| keep(&garments[g].0, &targets[t].0)).collect();
     let next = AtomicUsize::new(0);
@@ -706,14 +719,15 @@ fn level_hems_stay_level() {
 /// garment are measured too (total turn against the source curve's, printed, not yet held). Not yet met on every pair (#24): the
 /// test holds the counts at those measured last (2960 runs: 963 wiggly and 52 bent before the
 /// fair feature curves, 488 and 27 with them, 2026-12-20; 299 and 16 with the outline bends,
-/// 2026-12-21; 297 and 16 with the tight threshold capped at 1.5 cm) with a 2 % allowance for other
+/// 2026-12-21; 297 and 16 with the tight threshold capped at 1.5 cm; with the four held-out
+/// bodies, 4440 runs: 464 and 23) with a 2 % allowance for other
 /// processors' rounding, so no change makes them worse unnoticed; lower the records as the
 /// outlines get fairer.
 #[test]
 fn graded_outlines_are_no_less_fair_than_recorded() {
     use regrade_core::patterns::fairness::{outline_runs, OutlineRun3d};
-    const RECORDED_WIGGLY: usize = 303;
-    const RECORDED_BENT: usize = 17;
+    const RECORDED_WIGGLY: usize = 473;
+    const RECORDED_BENT: usize = 24;
     let (mut runs, mut wiggly, mut bent) = (0, 0, 0);
     // The same runs' curves on the garment in 3D: rippled, and rippled where the outline wiggles.
     let (mut rippled, mut rippled_of_wiggly) = (0, 0);
@@ -942,7 +956,7 @@ fn golden_snapshot_of_every_shipped_pair() {
 #[test]
 fn golden_snapshot_of_the_paper_preset() {
     let options = JobOptions::from_json(&serde_json::json!({ "preset": "paper" })).expect("the paper preset");
-    let pairs = run_pairs(&options, |garment, target| target != SOURCE_CHARACTER && (garment == "dress" || garment == "t-shirt" && target == "fat-man"));
+    let pairs = run_pairs(&options, &shipped_targets(), |garment, target| target != SOURCE_CHARACTER && (garment == "dress" || garment == "t-shirt" && target == "fat-man"));
     assert_eq!(pairs.len(), 8);
     compare_with_golden("shipped-pairs-paper.json", &pairs);
 }
