@@ -287,33 +287,50 @@ if (args.includes('--batch')) {
   process.exit(0);
 }
 
-// The default against the paper preset (`--presets`), natively, each pair's two jobs back to
-// back in one run: the collision-heavy pairs, the whole job without baselines and patterns.
+// The default against the paper preset (`--presets`), natively, each pair's jobs back to back
+// in one run: the dress onto every shipped target, the t-shirt onto the fat man, and the peer's
+// cases when `../shared/clothfit` (or `--presets-peer DIR`) is there; the whole job without
+// baselines and patterns, with `preset: "paper"`, band by band (the paper preset with
+// `collision_batch_band_cm` 0.5 and `collision_step_iterations` 1) and the default.
 if (args.includes('--presets')) {
-  const pairs = [['dress', 'man'], ['dress', 'fat-man'], ['dress', 'heavy-man'], ['dress', 'pregnant-woman'], ['dress', 'girl'], ['t-shirt', 'fat-man']];
-  print('| pair | paper s | default s | speed-up | iterations paper / default | collision steps | normal deviation ° (loose, mean) | inside | crossing edges |');
-  print('|---|---|---|---|---|---|---|---|---|');
+  const characters = (id) => join(root, 'public', 'characters', `${id}.glb`);
+  const shippedSource = join(root, 'public', source.file);
+  const pairs = manifest.characters.filter((c) => !c.source).map((c) => ({ name: `dress → ${c.id}`, source: shippedSource, garment: join(root, 'public', 'garments', 'dress.glb'), target: characters(c.id) }));
+  pairs.push({ name: 't-shirt → fat-man', source: shippedSource, garment: join(root, 'public', 'garments', 't-shirt.glb'), target: characters('fat-man') });
+  const peerDir = option('--presets-peer') ?? join(root, '..', 'shared', 'clothfit');
+  if (existsSync(peerDir)) {
+    for (const c of readdirSync(peerDir).filter((c) => existsSync(join(peerDir, c, 'case.json'))).sort()) {
+      const d = join(peerDir, c);
+      pairs.push({ name: `peer ${c}`, source: join(d, 'source.glb'), garment: join(d, 'garment.glb'), target: join(d, 'target.glb') });
+    }
+  }
+  const settings = [
+    ['paper', { preset: 'paper' }],
+    ['band', { preset: 'paper', collision_batch_band_cm: 0.5, collision_step_iterations: 1 }],
+    ['default', {}],
+  ];
+  print('| pair | paper s | band by band s | default s | default against paper | iterations paper / band / default | collision steps | normal deviation ° (loose, mean) | inside | crossing edges | body edges through |');
+  print('|---|---|---|---|---|---|---|---|---|---|---|');
   const ratios = [];
-  for (const [g, t] of pairs) {
-    const job = (preset) => {
-      const report = join(work, `presets-${preset}.json`);
-      const options = JSON.stringify({ preset, baselines: false, patterns: false });
-      const argv = ['transfer', '--quiet', '--source', join(root, 'public', source.file), '--garment', join(root, 'public', 'garments', `${g}.glb`),
-        '--target', join(root, 'public', 'characters', `${t}.glb`), '--out', join(work, 'out.glb'), '--report', report, '--options', options];
+  for (const pair of pairs) {
+    const job = ([name, extra]) => {
+      const report = join(work, `presets-${name}.json`);
+      const options = JSON.stringify({ ...extra, baselines: false, patterns: false });
+      const argv = ['transfer', '--quiet', '--source', pair.source, '--garment', pair.garment, '--target', pair.target, '--out', join(work, 'out.glb'), '--report', report, '--options', options];
       const started = performance.now();
       const result = spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
-      if (result.status !== 0) throw new Error(`${g} → ${t} (${preset}): ${result.stderr}`);
+      if (result.status !== 0) throw new Error(`${pair.name} (${name}): ${result.stderr}`);
       return { seconds: (performance.now() - started) / 1000, g: JSON.parse(readFileSync(report, 'utf8')).garments[0] };
     };
-    const paperRun = job('paper');
-    const defaultRun = job('default');
-    const both = (pick, d = 0) => `${fmt(pick(paperRun.g), d)} / ${fmt(pick(defaultRun.g), d)}`;
+    const runs = settings.map(job);
+    const [paperRun, , defaultRun] = runs;
+    const all = (pick, d = 0) => runs.map((r) => fmt(pick(r.g), d)).join(' / ');
     ratios.push(paperRun.seconds / defaultRun.seconds);
-    print(`| ${g} → ${t} | ${fmt(paperRun.seconds, 2)} | ${fmt(defaultRun.seconds, 2)} | ${fmt(paperRun.seconds / defaultRun.seconds, 1)}× | ${both((x) => x.iterations)} | ${both((x) => x.collision_steps)} | ${both((x) => x.normal_deviation_deg.mean, 2)} | ${both((x) => x.penetrating_vertices)} | ${both((x) => x.intersecting_edges)} |`);
+    print(`| ${pair.name} | ${runs.map((r) => fmt(r.seconds, 2)).join(' | ')} | ${fmt(paperRun.seconds / defaultRun.seconds, 1)}× | ${all((x) => x.iterations)} | ${all((x) => x.collision_steps)} | ${all((x) => x.normal_deviation_deg.mean, 2)} | ${all((x) => x.penetrating_vertices)} | ${all((x) => x.intersecting_edges)} | ${all((x) => x.body_edges_through)} |`);
   }
   print();
-  print(`speed-up of the default over the paper preset: min ${fmt(Math.min(...ratios), 1)}×, max ${fmt(Math.max(...ratios), 1)}×`);
-  writeSection('presets', 'The default against the paper preset', `${header('the whole job natively on one thread, baselines and patterns off, the two presets of each pair back to back')}\n${printed.join('\n')}\n`);
+  print(`speed-up of the default over the paper preset: min ${fmt(Math.min(...ratios), 1)}×, max ${fmt(Math.max(...ratios), 1)}× (every pair at least 20×: ${Math.min(...ratios) >= 20 ? 'yes' : 'no'})`);
+  writeSection('presets', 'The default against the paper preset', `${header('the whole job natively on one thread, baselines and patterns off, the three settings of each pair back to back')}\n${printed.join('\n')}\n`);
   process.exit(0);
 }
 
