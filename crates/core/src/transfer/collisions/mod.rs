@@ -15,7 +15,11 @@
 //! energy never rises. The loop stops when nothing collides, after `max_steps`, or when the
 //! number of collisions has not reached a new minimum for `stall_steps` steps; before giving
 //! up on a stall the batch is multiplied by 4 (`escalate_on_stall`, while smaller than the
-//! collision front).
+//! collision front). The contact method also multiplies it by 4 when the collisions have not
+//! fallen by a tenth over the last `stall_steps` steps (`escalate_on_slow_progress`): a front
+//! of a thousand colliding vertices, two or eight taken per step, would otherwise take
+//! hundreds of steps, and the fabric crumples along the way (the peer's T-rex jacket: 880
+//! steps; docs/decisions/0029-escalating-a-slow-collision-front.md).
 //!
 //! Step options (the contact method's defaults are 3 cm and 2; the paper's 0 and 0):
 //! `iterations_per_step` runs only that many iterations after each step (once
@@ -74,6 +78,9 @@ pub struct CollisionOptions {
     /// On a stall, multiply the batch by 4 (while it is smaller than the collision front)
     /// instead of stopping.
     pub escalate_on_stall: bool,
+    /// Also multiply it by 4 when the collisions have not fallen by a tenth over the last
+    /// `stall_steps` steps (while it is smaller than the collision front).
+    pub escalate_on_slow_progress: bool,
     /// Speed option: local/global iterations after each step before detecting again; the
     /// last step's optimisation then runs to the tolerance. 0 = to the tolerance every step.
     pub iterations_per_step: usize,
@@ -81,14 +88,27 @@ pub struct CollisionOptions {
 
 impl Default for CollisionOptions {
     fn default() -> Self {
-        Self { enabled: true, method: CollisionMethod::Contact, batch_size: 2, batch_fraction: 0.0, batch_band_cm: 3.0, margin_cm: 0.3, auto_margin: true, max_steps: 1000, stall_steps: 40, escalate_on_stall: true, iterations_per_step: 2 }
+        Self {
+            enabled: true,
+            method: CollisionMethod::Contact,
+            batch_size: 2,
+            batch_fraction: 0.0,
+            batch_band_cm: 3.0,
+            margin_cm: 0.3,
+            auto_margin: true,
+            max_steps: 1000,
+            stall_steps: 40,
+            escalate_on_stall: true,
+            escalate_on_slow_progress: true,
+            iterations_per_step: 2,
+        }
     }
 }
 
 impl CollisionOptions {
     /// The paper's procedure (§5.3): two at a time, pinned, each step to convergence.
     pub fn paper() -> CollisionOptions {
-        CollisionOptions { method: CollisionMethod::Pin, batch_band_cm: 0.0, iterations_per_step: 0, ..CollisionOptions::default() }
+        CollisionOptions { method: CollisionMethod::Pin, batch_band_cm: 0.0, iterations_per_step: 0, escalate_on_slow_progress: false, ..CollisionOptions::default() }
     }
 
     /// ε for a garment whose vertices are `distances` (cm) from the source body.
@@ -124,15 +144,30 @@ struct ActiveSet {
     best: usize,
     since_best: usize,
     escalation: usize,
+    /// The collisions found at the last progress check, and the steps since it.
+    checkpoint: Option<usize>,
+    since_checkpoint: usize,
 }
 
 impl ActiveSet {
     fn new() -> ActiveSet {
-        ActiveSet { best: usize::MAX, since_best: 0, escalation: 1 }
+        ActiveSet { best: usize::MAX, since_best: 0, escalation: 1, checkpoint: None, since_checkpoint: 0 }
     }
 
-    /// Whether to go on with `found` collisions, escalating the batch on a stall.
+    /// Whether to go on with `found` collisions, escalating the batch on a stall (and, with
+    /// `escalate_on_slow_progress`, when `stall_steps` steps took less than a tenth off).
     fn keep_going(&mut self, found: usize, options: &CollisionOptions) -> bool {
+        if options.escalate_on_slow_progress {
+            self.since_checkpoint += 1;
+            if self.since_checkpoint > options.stall_steps {
+                let slow = self.checkpoint.is_some_and(|before| 10 * found > 9 * before);
+                if slow && options.batch_size.max(1) * self.escalation < found {
+                    self.escalation *= 4;
+                }
+                self.checkpoint = Some(found);
+                self.since_checkpoint = 0;
+            }
+        }
         if found < self.best {
             self.best = found;
             self.since_best = 0;
@@ -321,4 +356,41 @@ pub(super) fn resolve_collisions(
         converged = finished;
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The batch of a step for a front of `found` collisions (band off, so it is the
+    /// escalated batch size).
+    fn batch_for(active: &ActiveSet, found: usize, options: &CollisionOptions) -> usize {
+        let front: Vec<Collision> = (0..found).map(|v| Collision { vertex: v, height: -(v as f64), resolved: DVec3::ZERO }).collect();
+        active.batch(&front, options)
+    }
+
+    /// A front that shrinks by less than a tenth per `stall_steps` steps gets a batch four
+    /// times larger at each check (up to the front); one that shrinks faster keeps its batch;
+    /// the paper's procedure never escalates on slow progress.
+    #[test]
+    fn a_slowly_shrinking_collision_front_gets_larger_batches() {
+        let options = CollisionOptions { batch_band_cm: 0.0, ..CollisionOptions::default() };
+        let run = |options: &CollisionOptions, shrink: f64, steps: usize| {
+            let mut active = ActiveSet::new();
+            let mut found = 2000.0;
+            for _ in 0..steps {
+                assert!(active.keep_going(found as usize, options));
+                found *= 1.0 - shrink;
+            }
+            batch_for(&active, found as usize, options)
+        };
+        // 0.1 % per step: 4 % per 40 steps.
+        assert_eq!(run(&options, 0.001, 40), 2);
+        assert_eq!(run(&options, 0.001, 83), 8);
+        assert_eq!(run(&options, 0.001, 124), 32);
+        // 1 % per step: a third per 40 steps.
+        assert_eq!(run(&options, 0.01, 124), 2);
+        let paper = CollisionOptions { batch_band_cm: 0.0, ..CollisionOptions::paper() };
+        assert_eq!(run(&paper, 0.001, 124), 2);
+    }
 }
