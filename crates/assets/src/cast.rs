@@ -102,52 +102,45 @@ pub fn cast() -> Vec<CastMember> {
 /// between and beyond the shipped cast's (age 0.29 ≈ 15 years, 0.85 ≈ 70 years; DATA.md's
 /// age scale; heights within 0.2–0.8).
 pub fn held_out_cast() -> Vec<CastMember> {
+    let member = |id, name, macros| CastMember { id, name, macros, extra_targets: &[], data_md: None };
     vec![
-        CastMember {
-            id: "teen-girl",
-            name: "Teen girl, 15 years",
-            macros: with(|m| {
+        member(
+            "teen-girl",
+            "Teen girl, 15 years",
+            with(|m| {
                 m.gender = 0.0;
                 m.age = 0.29;
             }),
-            extra_targets: &[],
-            data_md: None,
-        },
-        CastMember {
-            id: "short-fat-woman",
-            name: "Short fat woman",
-            macros: with(|m| {
+        ),
+        member(
+            "short-fat-woman",
+            "Short fat woman",
+            with(|m| {
                 m.gender = 0.0;
                 m.height = 0.25;
                 m.weight = 1.0;
                 m.muscle = 0.3;
             }),
-            extra_targets: &[],
-            data_md: None,
-        },
-        CastMember {
-            id: "tall-muscular-man",
-            name: "Tall muscular man",
-            macros: with(|m| {
+        ),
+        member(
+            "tall-muscular-man",
+            "Tall muscular man",
+            with(|m| {
                 m.gender = 1.0;
                 m.height = 0.75;
                 m.muscle = 1.0;
                 m.weight = 0.6;
             }),
-            extra_targets: &[],
-            data_md: None,
-        },
-        CastMember {
-            id: "old-heavy-man",
-            name: "Old heavy man, 70 years",
-            macros: with(|m| {
+        ),
+        member(
+            "old-heavy-man",
+            "Old heavy man, 70 years",
+            with(|m| {
                 m.gender = 1.0;
                 m.age = 0.85;
                 m.weight = 0.85;
                 m.muscle = 0.3;
             }),
-            extra_targets: &[],
-            data_md: None,
-        },
+        ),
     ]
 }

@@ -716,8 +716,8 @@ fn level_hems_stay_level() {
 /// Fair outlines (#24, `patterns::fairness`): each graded panel's outline runs against its
 /// source runs: how many wiggle more than 10° above their source run, and how many straight
 /// source runs bent more than 1.5 mm; the worst listed. The same runs' curves on the 3D
-/// garment are measured too (total turn against the source curve's, printed, not yet held). Not yet met on every pair (#24): the
-/// test holds the counts at those measured last (2960 runs: 963 wiggly and 52 bent before the
+/// garment are measured too (total turn against the source curve's; printed, not yet held).
+/// Not yet met on every pair (#24): the test holds the counts at those measured last (2960 runs: 963 wiggly and 52 bent before the
 /// fair feature curves, 488 and 27 with them, 2026-12-20; 299 and 16 with the outline bends,
 /// 2026-12-21; 297 and 16 with the tight threshold capped at 1.5 cm; with the four held-out
 /// bodies, 4440 runs: 464 and 23) with a 2 % allowance for other

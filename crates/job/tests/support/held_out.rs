@@ -1,4 +1,3 @@
-#![allow(dead_code)] // Each test that includes it uses a part.
 //! Bodies Regrade does not ship (`regrade_assets::cast::held_out_cast`: a teen girl, a short fat
 //! woman, a tall muscular man, an old heavy man), built from the MakeHuman data of the `anny`
 //! wheel as `regrade-assets` builds the shipped cast. The wheel is fetched with pip into

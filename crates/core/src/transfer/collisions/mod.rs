@@ -161,7 +161,7 @@ impl ActiveSet {
             self.since_checkpoint += 1;
             if self.since_checkpoint > options.stall_steps {
                 let slow = self.checkpoint.is_some_and(|before| 10 * found > 9 * before);
-                if slow && options.batch_size.max(1) * self.escalation < found {
+                if slow && self.below_front(found, options) {
                     self.escalation *= 4;
                 }
                 self.checkpoint = Some(found);
@@ -178,8 +178,7 @@ impl ActiveSet {
             return true;
         }
         // Stalled: a wide collision front that two at a time does not shrink.
-        let current = options.batch_size.max(1) * self.escalation;
-        if options.escalate_on_stall && current < found {
+        if options.escalate_on_stall && self.below_front(found, options) {
             self.escalation *= 4;
             self.since_best = 0;
             self.best = found;
@@ -187,6 +186,11 @@ impl ActiveSet {
         } else {
             false
         }
+    }
+
+    /// Whether the escalated batch is still smaller than a front of `found`.
+    fn below_front(&self, found: usize, options: &CollisionOptions) -> bool {
+        options.batch_size.max(1) * self.escalation < found
     }
 
     /// How many of `found` (highest first) to constrain in this step.
