@@ -717,12 +717,10 @@ fn level_hems_stay_level() {
 /// source runs: how many wiggle more than 10° above their source run, and how many straight
 /// source runs bent more than 1.5 mm; the worst listed. The same runs' curves on the 3D
 /// garment are measured too (total turn against the source curve's; printed, not yet held).
-/// Not yet met on every pair (#24): the test holds the counts at those measured last (2960 runs: 963 wiggly and 52 bent before the
-/// fair feature curves, 488 and 27 with them, 2026-12-20; 299 and 16 with the outline bends,
-/// 2026-12-21; 297 and 16 with the tight threshold capped at 1.5 cm; with the four held-out
-/// bodies, 4440 runs: 464 and 23) with a 2 % allowance for other
-/// processors' rounding, so no change makes them worse unnoticed; lower the records as the
-/// outlines get fairer.
+/// Not yet met on every pair (#24): the test holds the counts at those measured last (4440
+/// runs: 464 wiggly, 23 bent; how they came down is in decisions 0025 and 0026) with a 2 %
+/// allowance for other processors' rounding, so no change makes them worse unnoticed; lower
+/// the records as the outlines get fairer.
 #[test]
 fn graded_outlines_are_no_less_fair_than_recorded() {
     use regrade_core::patterns::fairness::{outline_runs, OutlineRun3d};
