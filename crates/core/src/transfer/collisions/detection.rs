@@ -22,8 +22,14 @@ use glam::DVec3;
 
 use crate::spatial::{Bvh, SegmentHit};
 
-/// What [`body_pokes`] tests: the garment's triangles and the body's edges.
-pub type Pokes<'a> = (&'a [[u32; 3]], &'a [[u32; 2]]);
+/// What [`body_pokes`] tests: the garment's triangles and the body's edges; and, per garment
+/// vertex, whether its collision is settled (settled collisions do not hold the pokes back).
+#[derive(Clone, Copy)]
+pub struct Pokes<'a> {
+    pub triangles: &'a [[u32; 3]],
+    pub body_edges: &'a [[u32; 2]],
+    pub settled: &'a [bool],
+}
 
 /// A colliding vertex and where its p̂ goes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -177,7 +183,7 @@ pub fn detect(x: &[DVec3], bone_points: &[DVec3], edges: &[[u32; 2]], surface: &
     // Last, the edges: the body poking through between two vertices that are both outside.
     if out.is_empty() {
         if let Some(body) = surface.body {
-            out = crossing_edges(x, edges, body, surface.body_sign, margin, up);
+            out = crossing_edges(x, edges, body, surface.body_sign, margin, up, false);
         }
     }
     out.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
@@ -201,9 +207,9 @@ pub fn detect(x: &[DVec3], bone_points: &[DVec3], edges: &[[u32; 2]], surface: &
 /// surface-free ball found then ([`Clearance`]) is not tested again, nor an edge that stays in
 /// such a ball; the caller runs a test without skips before it trusts an empty result.
 ///
-/// With `pokes` (the garment's triangles and the body's edges), when nothing else collides,
-/// garment triangles the body pokes through between their vertices are collisions of their
-/// vertices ([`body_pokes`]).
+/// With `pokes`, when nothing else collides (or only settled vertices do), garment triangles
+/// the body pokes through between their vertices are collisions of their vertices
+/// ([`body_pokes`]; a vertex already colliding keeps its own collision).
 #[allow(clippy::too_many_arguments)]
 pub fn detect_by_winding(
     x: &[DVec3],
@@ -260,11 +266,16 @@ pub fn detect_by_winding(
         .copied()
         .filter(|&[a, b]| !colliding[a as usize] && !colliding[b as usize] && !in_ball(a, b) && !in_ball(b, a))
         .collect();
-    out.extend(crossing_edges(x, &clear, body, sign, margin, up));
-    // Pokes only once the vertex and edge tests find nothing: those resolve first, and the
-    // pokes left are where the body bulges through triangles whose vertices are all outside.
-    if let Some((triangles, body_edges)) = pokes.filter(|_| out.is_empty()) {
-        out.extend(body_pokes(x, triangles, body, body_edges, sign, margin, up));
+    out.extend(crossing_edges(x, &clear, body, sign, margin, up, true));
+    // Pokes only once the vertex and edge tests find nothing unsettled: those resolve first,
+    // and the pokes left are where the body bulges through triangles whose vertices are all
+    // outside.
+    if let Some(p) = pokes.filter(|p| out.iter().all(|c| p.settled[c.vertex])) {
+        for c in &out {
+            colliding[c.vertex] = true;
+        }
+        let pokes = body_pokes(x, p.triangles, body, p.body_edges, sign, margin, up);
+        out.extend(pokes.into_iter().filter(|c| !colliding[c.vertex]));
     }
     out.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
     out
@@ -357,7 +368,12 @@ fn layer_collision(p: DVec3, bone: DVec3, surface: &CollisionSurface<'_>, margin
 /// the middle m of the part of the edge inside, with its outward normal n; both ends of the
 /// edge go out along n by the depth ⟨c − m, n⟩ plus 2ε, so the edge clears the surface there.
 /// A vertex on several such edges takes the largest push.
-fn crossing_edges(x: &[DVec3], edges: &[[u32; 2]], body: &Bvh, sign: f64, margin: f64, up: DVec3) -> Vec<Collision> {
+///
+/// With `mean_normal` (the winding detection's), n is the mean outward normal of the
+/// triangles the edge crosses when it crosses more than one: an edge across a crease, where
+/// two parts of the body meet (an armpit), goes out of the crease instead of along one side's
+/// normal into the other side (docs/decisions/0030-the-contact-front-and-settled-collisions.md).
+fn crossing_edges(x: &[DVec3], edges: &[[u32; 2]], body: &Bvh, sign: f64, margin: f64, up: DVec3, mean_normal: bool) -> Vec<Collision> {
     let mut push: Vec<Option<DVec3>> = vec![None; x.len()];
     let mut hits = Vec::new();
     for &[a, b] in edges {
@@ -366,7 +382,12 @@ fn crossing_edges(x: &[DVec3], edges: &[[u32; 2]], body: &Bvh, sign: f64, margin
         let (Some(first), Some(last)) = (hits.first(), hits.last()) else { continue };
         let m = pa + (pb - pa) * (0.5 * (first.s + last.s));
         let Some(cp) = body.closest_point(m) else { continue };
-        let n = outward_normal(body, cp.triangle, sign);
+        let mut n = outward_normal(body, cp.triangle, sign);
+        if mean_normal && hits.len() > 1 {
+            if let Some(mean) = hits.iter().map(|h| outward_normal(body, h.triangle, sign)).sum::<DVec3>().try_normalize() {
+                n = mean;
+            }
+        }
         let shift = n * ((cp.point - m).dot(n).max(0.0) + 2.0 * margin);
         for v in [a, b] {
             keep_largest(&mut push[v as usize], shift);
@@ -494,6 +515,67 @@ mod tests {
         assert!(bvh.segment_hits(resolved[0], resolved[1], 1e-9).is_empty(), "{resolved:?} still crosses");
         assert!(resolved.iter().all(|r| r.y > 4.0), "pushed outward (up here): {resolved:?}");
         let _ = bone;
+    }
+
+    /// Two overlapping spheres (an arm run into the torso): an edge across the crease where they
+    /// meet, both ends outside, crosses one sphere's skin and the other's buried inside it.
+    /// Pushed round after round as the last resort does, the edge goes out of the crease along
+    /// the mean normal of what it crosses, clear in fewer rounds and with its ends staying in
+    /// the crease; along the closest point's normal (the buried sphere's) it slides sideways
+    /// over the other sphere.
+    #[test]
+    fn an_edge_across_a_crease_goes_out_of_it() {
+        let (p, t) = uv_sphere(1.0, 96, 64);
+        let mut positions: Vec<DVec3> = p.iter().map(|q| *q + DVec3::X * 0.8).collect();
+        positions.extend(p.iter().map(|q| *q - DVec3::X * 0.8));
+        let offset = p.len() as u32;
+        let mut triangles = t.clone();
+        triangles.extend(t.iter().map(|f| f.map(|i| i + offset)));
+        let body = Bvh::new(positions, triangles);
+        let start = [DVec3::new(0.02, 0.55, -0.5), DVec3::new(0.02, 0.55, 0.5)];
+        assert!(start.iter().all(|&q| outside(&body, 1.0, q)));
+        let rounds = |mean_normal: bool| {
+            let mut x = start.to_vec();
+            for round in 1..=40 {
+                let found = crossing_edges(&x, &[[0, 1]], &body, 1.0, 0.01, DVec3::Y, mean_normal);
+                if found.is_empty() {
+                    return (round, x);
+                }
+                for c in found {
+                    x[c.vertex] = c.resolved;
+                }
+            }
+            (usize::MAX, x)
+        };
+        let (mean_rounds, mean_x) = rounds(true);
+        let (closest_rounds, closest_x) = rounds(false);
+        assert!(mean_x.iter().all(|&q| outside(&body, 1.0, q)), "{mean_x:?}");
+        assert!(mean_rounds < closest_rounds, "mean normal {mean_rounds} rounds, closest point's {closest_rounds}");
+        let sideways = |x: &[DVec3]| x.iter().map(|q| q.x.abs()).fold(0.0, f64::max);
+        assert!(sideways(&mean_x) < 0.05 && sideways(&mean_x) < sideways(&closest_x), "{mean_x:?} against {closest_x:?}");
+    }
+
+    /// The body pokes through a garment triangle (a sphere's cap through a flat triangle whose
+    /// vertices are all outside) while another vertex is inside: the pokes wait while that
+    /// collision is unsettled and are found beside it once it is settled.
+    #[test]
+    fn pokes_wait_for_unsettled_collisions_only() {
+        let (p, t) = uv_sphere(5.0, 48, 32);
+        let n = t.len();
+        let body_edges = crate::mesh::unique_edges(&t);
+        let bvh = Bvh::new(p, t);
+        let surface = CollisionSurface { bvh: &bvh, body_triangles: n, body: Some(&bvh), body_sign: 1.0, layers: None };
+        let x = [DVec3::new(-6.0, 4.9, -6.0), DVec3::new(6.0, 4.9, -6.0), DVec3::new(0.0, 4.9, 8.0), DVec3::new(0.0, 0.0, 4.0)];
+        let triangles = [[0, 1, 2]];
+        let bones = [DVec3::ZERO; 4];
+        let found = |settled: &[bool]| {
+            let pokes = Pokes { triangles: &triangles, body_edges: &body_edges, settled };
+            let mut v: Vec<usize> = detect_by_winding(&x, &bones, &[], &surface, 0.01, DVec3::Y, None, Some(pokes)).iter().map(|c| c.vertex).collect();
+            v.sort();
+            v
+        };
+        assert_eq!(found(&[false; 4]), vec![3]);
+        assert_eq!(found(&[false, false, false, true]), vec![0, 1, 2, 3]);
     }
 
     /// Detection with a clearance cache finds exactly what a full detection finds, step after

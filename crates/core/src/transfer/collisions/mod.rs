@@ -21,6 +21,13 @@
 //! hundreds of steps, and the fabric crumples along the way (the peer's T-rex jacket: 880
 //! steps; docs/decisions/0029-escalating-a-slow-collision-front.md).
 //!
+//! Settled collisions (contact method, `settle_steps`): a vertex found colliding in that many
+//! steps after it got its contact is settled, as where the skin pinches or the body intersects
+//! itself (an armpit whose arm runs into the torso) and no place 2ε from the skin exists. The
+//! body's pokes through garment triangles are looked at once every vertex and edge collision
+//! left is settled, and the loop ends (to the last resort, [`project_out`]) once every
+//! collision found is settled (docs/decisions/0030-the-contact-front-and-settled-collisions.md).
+//!
 //! Step options (the contact method's defaults are 3 cm and 2; the paper's 0 and 0):
 //! `iterations_per_step` runs only that many iterations after each step (once
 //! nothing collides the optimisation runs on to the tolerance and detection looks again);
@@ -40,7 +47,7 @@ use std::ops::ControlFlow;
 
 use glam::DVec3;
 
-pub use detection::{detect, detect_by_winding, highest_adjacent_triangle, test_vertex, Clearance, Collision, CollisionSurface};
+pub use detection::{detect, detect_by_winding, highest_adjacent_triangle, test_vertex, Clearance, Collision, CollisionSurface, Pokes};
 
 use super::problem::{optimise, refresh_frames, EnergyTerms, OptimiseStop, Problem};
 use super::{EnergyRecord, Phase, TransferOptions};
@@ -84,6 +91,9 @@ pub struct CollisionOptions {
     /// Speed option: local/global iterations after each step before detecting again; the
     /// last step's optimisation then runs to the tolerance. 0 = to the tolerance every step.
     pub iterations_per_step: usize,
+    /// Contact method: a vertex found colliding in this many steps after it got a contact is
+    /// settled (see the module header). 0 = off.
+    pub settle_steps: usize,
 }
 
 impl Default for CollisionOptions {
@@ -101,6 +111,7 @@ impl Default for CollisionOptions {
             escalate_on_stall: true,
             escalate_on_slow_progress: true,
             iterations_per_step: 2,
+            settle_steps: 40,
         }
     }
 }
@@ -108,7 +119,14 @@ impl Default for CollisionOptions {
 impl CollisionOptions {
     /// The paper's procedure (§5.3): two at a time, pinned, each step to convergence.
     pub fn paper() -> CollisionOptions {
-        CollisionOptions { method: CollisionMethod::Pin, batch_band_cm: 0.0, iterations_per_step: 0, escalate_on_slow_progress: false, ..CollisionOptions::default() }
+        CollisionOptions {
+            method: CollisionMethod::Pin,
+            batch_band_cm: 0.0,
+            iterations_per_step: 0,
+            escalate_on_slow_progress: false,
+            settle_steps: 0,
+            ..CollisionOptions::default()
+        }
     }
 
     /// ε for a garment whose vertices are `distances` (cm) from the source body.
@@ -282,6 +300,9 @@ pub(super) fn resolve_collisions(
     // Whether the last optimisation ran to its tolerance (see `iterations_per_step`).
     let mut converged = true;
     let mut clearance = Clearance::new(problem.x.len());
+    // Per vertex, the steps it was found colliding after it got a contact.
+    let mut held_steps = vec![0usize; problem.x.len()];
+    let settled = |held: usize| o.settle_steps > 0 && held >= o.settle_steps;
     loop {
         let bone_points: Vec<DVec3> = problem
             .frames
@@ -297,7 +318,8 @@ pub(super) fn resolve_collisions(
                         clearance.forget(v);
                     }
                 }
-                let pokes = Some((problem.triangles.as_slice(), body_edges.as_slice()));
+                let settled_vertices: Vec<bool> = held_steps.iter().map(|&h| settled(h)).collect();
+                let pokes = Some(Pokes { triangles: &problem.triangles, body_edges: &body_edges, settled: &settled_vertices });
                 let mut found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance), pokes);
                 // Nothing found with skips: look at every vertex before trusting it, once the
                 // optimisation has converged (an unconverged one runs on first, below, and
@@ -310,6 +332,14 @@ pub(super) fn resolve_collisions(
                 found
             }
         };
+        if o.method == CollisionMethod::Contact {
+            for c in &found {
+                if problem.contacted[c.vertex] {
+                    held_steps[c.vertex] += 1;
+                }
+            }
+        }
+        let all_settled = !found.is_empty() && found.iter().all(|c| settled(held_steps[c.vertex]));
         out.left = found.len();
         let (steps, left) = (out.steps, out.left);
         let energy = problem.energy();
@@ -325,7 +355,7 @@ pub(super) fn resolve_collisions(
             converged = true;
             continue;
         }
-        if found.is_empty() || steps >= o.max_steps || !active.keep_going(found.len(), o) {
+        if found.is_empty() || all_settled || steps >= o.max_steps || !active.keep_going(found.len(), o) {
             if !found.is_empty() && o.method == CollisionMethod::Contact {
                 project_out(problem, &bone_points, &edges, surface, margin, up, &mut out);
                 let energy = problem.energy();
@@ -335,9 +365,9 @@ pub(super) fn resolve_collisions(
             }
             break;
         }
-        let batch = active.batch(&found, o);
         match o.method {
             CollisionMethod::Pin => {
+                let batch = active.batch(&found, o);
                 for c in found.iter().take(batch) {
                     constrain(problem, c, &found, vertex_triangles, up);
                     out.resolved += 1;
@@ -345,6 +375,9 @@ pub(super) fn resolve_collisions(
                 problem.invalidate();
             }
             CollisionMethod::Contact => {
+                // The front is the colliding vertices without a contact yet (see `contacts`).
+                let fresh: Vec<Collision> = found.iter().filter(|c| problem.contacts[c.vertex].is_none()).copied().collect();
+                let batch = if fresh.is_empty() { 0 } else { active.batch(&fresh, o) };
                 let (added, changed) = contacts::apply(problem, &found, batch, margin);
                 out.resolved += added;
                 if changed {
