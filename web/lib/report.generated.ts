@@ -68,7 +68,7 @@ export type GarmentReport = { name: string,
 parts?: Array<string>, triangles: number, vertices: number, iterations: number, collision_steps: number, collisions_resolved: number, collisions_left: number, 
 /**
  * Vertices moved straight out of the body as the collision handling's last resort (it
- * stalled with collisions left), and the longest such move in millimetres.
+ * stopped with collisions left), and the longest such move in millimetres.
  */
 collisions_projected: number, collisions_projected_max_mm: number, factorisations: number, low_rank_updates: number, tight_threshold_mm: number, tight_triangles: number, 
 /**

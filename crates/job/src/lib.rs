@@ -203,7 +203,7 @@ fn run_prepared(
     for g in &output.report.garments {
         if g.collisions_projected > 0 {
             warnings.push(format!(
-                "garment '{}': the collision handling stalled with collisions left; as a last resort {} vertices were moved straight out of the body (at most {:.1} mm), without the design terms",
+                "garment '{}': the collision handling stopped with collisions left (a stall, its step limit, or collisions settled where the body pinches or intersects itself); as a last resort {} vertices were moved straight out of the body (at most {:.1} mm), without the design terms",
                 g.name, g.collisions_projected, g.collisions_projected_max_mm
             ));
         }

@@ -219,7 +219,7 @@ pub struct GarmentReport {
     pub collisions_resolved: usize,
     pub collisions_left: usize,
     /// Vertices moved straight out of the body as the collision handling's last resort (it
-    /// stalled with collisions left), and the longest such move in millimetres.
+    /// stopped with collisions left), and the longest such move in millimetres.
     pub collisions_projected: usize,
     pub collisions_projected_max_mm: f64,
     pub factorisations: usize,

@@ -311,7 +311,7 @@ pub struct LayerResult {
     pub collisions_resolved: usize,
     pub collisions_left: usize,
     /// Vertices the collision handling's last resort moved straight out of the body (the
-    /// contact loop stalled with collisions left) and the longest such move, metres.
+    /// contact loop stopped with collisions left) and the longest such move, metres.
     pub collisions_projected: usize,
     pub collisions_projected_max: f32,
     pub factorisations: usize,

@@ -244,8 +244,8 @@ fn constrain(problem: &mut Problem, c: &Collision, found: &[Collision], vertex_t
 /// Rounds of [`project_out`].
 const PROJECTION_ROUNDS: usize = 16;
 
-/// The last resort when the contact loop stops with collisions left (a stall or the step
-/// limit): each colliding vertex is moved straight to its resolved point (outside the skin, or
+/// The last resort when the contact loop stops with collisions left (a stall, the step
+/// limit, or only settled collisions left): each colliding vertex is moved straight to its resolved point (outside the skin, or
 /// the inner layer, by 2ε) and detection runs again, for at most [`PROJECTION_ROUNDS`]
 /// rounds; the optimisation does not run again, so nothing pulls the vertices back in. The
 /// second half of the rounds uses ε/10, for gaps narrower than 2ε between two body parts,
