@@ -332,6 +332,8 @@ pub(super) fn resolve_collisions(
                 found
             }
         };
+        // Settled as the detection saw them (so the pokes were looked at).
+        let all_settled = !found.is_empty() && found.iter().all(|c| settled(held_steps[c.vertex]));
         if o.method == CollisionMethod::Contact {
             for c in &found {
                 if problem.contacted[c.vertex] {
@@ -339,7 +341,6 @@ pub(super) fn resolve_collisions(
                 }
             }
         }
-        let all_settled = !found.is_empty() && found.iter().all(|c| settled(held_steps[c.vertex]));
         out.left = found.len();
         let (steps, left) = (out.steps, out.left);
         let energy = problem.energy();
