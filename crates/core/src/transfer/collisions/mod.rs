@@ -26,7 +26,8 @@
 //! itself (an armpit whose arm runs into the torso) and no place 2ε from the skin exists. The
 //! body's pokes through garment triangles are looked at once every vertex and edge collision
 //! left is settled, and the loop ends (to the last resort, [`project_out`]) once every
-//! collision found is settled (docs/decisions/0030-the-contact-front-and-settled-collisions.md).
+//! collision a detection found was settled when it looked, so that detection saw the pokes
+//! too (docs/decisions/0030-the-contact-front-and-settled-collisions.md).
 //!
 //! Step options (the contact method's defaults are 3 cm and 2; the paper's 0 and 0):
 //! `iterations_per_step` runs only that many iterations after each step (once
