@@ -128,9 +128,8 @@ mod tests {
     #[test]
     fn held_vertices_do_not_take_up_the_batch() {
         let mut problem = sheet();
-        let held = Contact { point: DVec3::new(0.0, 0.0, 0.05), normal: DVec3::Z, weight: 10.0 };
         for v in [0, 1] {
-            problem.contacts[v] = Some(Contact { point: problem.x[v] + held.point, ..held });
+            problem.contacts[v] = Some(Contact { point: problem.x[v] + DVec3::Z * 0.05, normal: DVec3::Z, weight: 10.0 });
             problem.contacted[v] = true;
         }
         let found: Vec<Collision> = [(0, 4.0), (1, 3.5), (2, 3.0), (3, 2.5), (4, 2.0), (5, 1.5)].iter().map(|&(v, h)| collision(&problem, v, h)).collect();

@@ -246,8 +246,8 @@ fn constrain(problem: &mut Problem, c: &Collision, found: &[Collision], vertex_t
 const PROJECTION_ROUNDS: usize = 16;
 
 /// The last resort when the contact loop stops with collisions left (a stall, the step
-/// limit, or only settled collisions left): each colliding vertex is moved straight to its resolved point (outside the skin, or
-/// the inner layer, by 2ε) and detection runs again, for at most [`PROJECTION_ROUNDS`]
+/// limit, or only settled collisions left): each colliding vertex is moved straight to its
+/// resolved point (outside the skin, or the inner layer, by 2ε) and detection runs again, for at most [`PROJECTION_ROUNDS`]
 /// rounds; the optimisation does not run again, so nothing pulls the vertices back in. The
 /// second half of the rounds uses ε/10, for gaps narrower than 2ε between two body parts,
 /// where a push of 2ε off one lands in the other. Every vertex is tested (no clearance
@@ -303,7 +303,8 @@ pub(super) fn resolve_collisions(
     let mut clearance = Clearance::new(problem.x.len());
     // Per vertex, the steps it was found colliding after it got a contact.
     let mut held_steps = vec![0usize; problem.x.len()];
-    let settled = |held: usize| o.settle_steps > 0 && held >= o.settle_steps;
+    // Whether a vertex's collision is settled (`settle_steps`).
+    let mut settled = vec![false; problem.x.len()];
     loop {
         let bone_points: Vec<DVec3> = problem
             .frames
@@ -319,8 +320,7 @@ pub(super) fn resolve_collisions(
                         clearance.forget(v);
                     }
                 }
-                let settled_vertices: Vec<bool> = held_steps.iter().map(|&h| settled(h)).collect();
-                let pokes = Some(Pokes { triangles: &problem.triangles, body_edges: &body_edges, settled: &settled_vertices });
+                let pokes = Some(Pokes { triangles: &problem.triangles, body_edges: &body_edges, settled: &settled });
                 let mut found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance), pokes);
                 // Nothing found with skips: look at every vertex before trusting it, once the
                 // optimisation has converged (an unconverged one runs on first, below, and
@@ -334,11 +334,12 @@ pub(super) fn resolve_collisions(
             }
         };
         // Settled as the detection saw them (so the pokes were looked at).
-        let all_settled = !found.is_empty() && found.iter().all(|c| settled(held_steps[c.vertex]));
-        if o.method == CollisionMethod::Contact {
+        let all_settled = !found.is_empty() && found.iter().all(|c| settled[c.vertex]);
+        if o.method == CollisionMethod::Contact && o.settle_steps > 0 {
             for c in &found {
                 if problem.contacted[c.vertex] {
                     held_steps[c.vertex] += 1;
+                    settled[c.vertex] = held_steps[c.vertex] >= o.settle_steps;
                 }
             }
         }
