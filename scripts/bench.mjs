@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// `npm run bench [-- --garments a,b --targets x,y --skip-cg --skip-refactor --skip-wasm]`
+// `npm run bench [-- --garments a,b --targets x,y --skip-cg --skip-refactor --skip-wasm --rounds N]`
 // (`--presets`, `--peer DIR`, `--scaling`, `--app` and `--batch` run only their own section, below):
 // not a test. For each shipped garment × target it runs, in this one process run and on this machine:
 //   - the native `regrade` (release build) with the sparse Cholesky solver (low-rank updates
@@ -9,8 +9,10 @@
 // and prints a table like the paper's Table 1 (triangles, total and init time, iterations,
 // collisions) with the paper's own figures beside it, the CG/Cholesky and wasm/native time
 // ratios (wall clock, and CPU time where GNU time is present), and the peak wasm memory.
-// Each measurement follows one warm-up run of the same job. Everything printed also goes into
-// BENCHMARKS.md, with the command that printed it.
+// Each measurement follows one warm-up run of the same job; with `--rounds N` (3 unless given) the
+// settings compared in a row run N times in turn (native, wasm, native, …) and each keeps its
+// fastest run, so a load spike on the host does not land on one side of a ratio. Everything
+// printed also goes into BENCHMARKS.md, with the command that printed it.
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -19,10 +21,22 @@ import { pathToFileURL } from 'node:url';
 import { root, run } from './setup.mjs';
 
 const args = process.argv.slice(2);
+/** The fastest of `rounds` runs of each job, the jobs run in turn round by round. */
+async function fastestInTurn(jobs, seconds) {
+  const best = jobs.map(() => null);
+  for (let r = 0; r < rounds; r++) {
+    for (const [i, job] of jobs.entries()) {
+      const run = await job();
+      if (best[i] === null || seconds(run) < seconds(best[i])) best[i] = run;
+    }
+  }
+  return best;
+}
 const option = (name) => {
   const at = args.indexOf(name);
   return at >= 0 ? args[at + 1] : undefined;
 };
+const rounds = Math.max(1, Number(option('--rounds') ?? 3));
 const manifest = JSON.parse(readFileSync(join(root, 'public', 'manifest.json'), 'utf8'));
 const allGarments = [
   { id: 'helper-skirt', file: 'baselines/woman/helper-skirt.glb' },
@@ -56,6 +70,7 @@ function native(garment, target, solver, options = {}) {
   // CPU seconds of the child through GNU time when present (robust on a loaded machine).
   const timed = existsSync('/usr/bin/time');
   const once = () => {
+    const started = performance.now();
     const result = timed
       ? spawnSync('/usr/bin/time', ['-f', 'cpu %U %S', regrade, ...argv], { cwd: root, encoding: 'utf8' })
       : spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
@@ -63,10 +78,18 @@ function native(garment, target, solver, options = {}) {
     const parsed = JSON.parse(readFileSync(report, 'utf8'));
     const cpu = /cpu ([\d.]+) ([\d.]+)/.exec(result.stderr);
     parsed.cpu_s = cpu ? Number(cpu[1]) + Number(cpu[2]) : undefined;
+    // The whole process, as the wasm side is timed around the whole call.
+    parsed.wall_ms = performance.now() - started;
     return parsed;
   };
-  once(); // warm-up: page cache, allocator
-  return once();
+  return once;
+}
+
+/** A native job's measured run function, after its warm-up run (page cache, allocator). */
+function nativeJob(garment, target, solver, options = {}) {
+  const once = native(garment, target, solver, options);
+  once();
+  return once;
 }
 
 const { transferGarment } = await import(pathToFileURL(join(root, 'dist', 'lib', 'lib', 'index.js')).href).catch(() => {
@@ -75,14 +98,17 @@ const { transferGarment } = await import(pathToFileURL(join(root, 'dist', 'lib',
 const { wasmMemoryBytes } = await import(pathToFileURL(join(root, 'dist', 'lib', 'solver', 'raw.js')).href);
 const file = (f) => readFileSync(join(root, 'public', f));
 
-async function wasm(garment, target) {
+/** The wasm job's measured run function, after its warm-up run (compiles the module). */
+async function wasmJob(garment, target) {
   const request = { source: file(source.file), target: file(target.file), garments: [file(garment.file)], options: { baselines: false } };
-  await transferGarment(request); // warm-up: compiles the module
-  const started = performance.now();
-  const cpu = process.cpuUsage();
-  const { report } = await transferGarment(request);
-  const used = process.cpuUsage(cpu);
-  return { ms: performance.now() - started, cpu_s: (used.user + used.system) / 1e6, report };
+  await transferGarment(request);
+  return async () => {
+    const started = performance.now();
+    const cpu = process.cpuUsage();
+    const { report } = await transferGarment(request);
+    const used = process.cpuUsage(cpu);
+    return { ms: performance.now() - started, cpu_s: (used.user + used.system) / 1e6, report };
+  };
 }
 
 const printed = [];
@@ -313,7 +339,7 @@ if (args.includes('--presets')) {
   print('|---|---|---|---|---|---|---|---|---|---|---|');
   const ratios = [];
   for (const pair of pairs) {
-    const job = ([name, extra]) => {
+    const job = ([name, extra]) => () => {
       const report = join(work, `presets-${name}.json`);
       const options = JSON.stringify({ ...extra, baselines: false, patterns: false });
       const argv = ['transfer', '--quiet', '--source', pair.source, '--garment', pair.garment, '--target', pair.target, '--out', join(work, 'out.glb'), '--report', report, '--options', options];
@@ -322,7 +348,7 @@ if (args.includes('--presets')) {
       if (result.status !== 0) throw new Error(`${pair.name} (${name}): ${result.stderr}`);
       return { seconds: (performance.now() - started) / 1000, g: JSON.parse(readFileSync(report, 'utf8')).garments[0] };
     };
-    const runs = settings.map(job);
+    const runs = await fastestInTurn(settings.map(job), (run) => run.seconds);
     const [paperRun, , defaultRun] = runs;
     const all = (pick, d = 0) => runs.map((r) => fmt(pick(r.g), d)).join(' / ');
     ratios.push(paperRun.seconds / defaultRun.seconds);
@@ -330,7 +356,7 @@ if (args.includes('--presets')) {
   }
   print();
   print(`speed-up of the default over the paper preset: min ${fmt(Math.min(...ratios), 1)}×, max ${fmt(Math.max(...ratios), 1)}× (every pair at least 20×: ${Math.min(...ratios) >= 20 ? 'yes' : 'no'})`);
-  writeSection('presets', 'The default against the paper preset', `${header('the whole job natively on one thread, baselines and patterns off, the three settings of each pair back to back')}\n${printed.join('\n')}\n`);
+  writeSection('presets', 'The default against the paper preset', `${header(`the whole job natively on one thread, baselines and patterns off, the three settings of each pair in turn, the fastest of ${rounds} rounds each`)}\n${printed.join('\n')}\n`);
   process.exit(0);
 }
 
@@ -342,10 +368,15 @@ print(tableHeader);
 print(tableHeader.replace(/[^|]/g, '-'));
 for (const garment of garments) {
   for (const target of targets) {
-    const cholesky = native(garment, target, 'cholesky');
-    const refactor = args.includes('--skip-refactor') ? null : native(garment, target, 'cholesky', { low_rank_max_dofs: 0 });
-    const cg = args.includes('--skip-cg') ? null : native(garment, target, 'cg');
-    const w = args.includes('--skip-wasm') ? null : await wasm(garment, target);
+    const jobs = [nativeJob(garment, target, 'cholesky')];
+    if (!args.includes('--skip-refactor')) jobs.push(nativeJob(garment, target, 'cholesky', { low_rank_max_dofs: 0 }));
+    if (!args.includes('--skip-cg')) jobs.push(nativeJob(garment, target, 'cg'));
+    if (!args.includes('--skip-wasm')) jobs.push(await wasmJob(garment, target));
+    const best = await fastestInTurn(jobs, (run) => (run.ms !== undefined ? run.ms : run.wall_ms));
+    const cholesky = best.shift();
+    const refactor = args.includes('--skip-refactor') ? null : best.shift();
+    const cg = args.includes('--skip-cg') ? null : best.shift();
+    const w = args.includes('--skip-wasm') ? null : best.shift();
     const g = cholesky.garments;
     const sum = (key) => g.reduce((n, x) => n + (x[key] ?? 0), 0);
     const total = cholesky.timings_ms.total;
@@ -364,18 +395,19 @@ for (const garment of garments) {
       refactor: refactor?.timings_ms.total,
       cg: cg?.timings_ms.total,
       wasm: w?.ms,
+      wall: cholesky.wall_ms,
       cpuRatio: w?.cpu_s && cholesky.cpu_s ? w.cpu_s / cholesky.cpu_s : undefined,
     };
     rows.push(row);
     print(
-      `| ${row.garment} | ${row.target} | ${row.triangles} | ${fmt(total)} | ${fmt(row.init)} | ${row.iterations} | ${row.collisions} | ${row.inside} | ${row.deviation} | ${row.folds} | ${row.factorisations} | ${fmt(row.refactor)} | ${row.refactor ? fmt(row.refactor / total, 2) : '–'} | ${fmt(row.cg)} | ${row.cg ? fmt(row.cg / total, 2) : '–'} | ${fmt(row.wasm)} | ${row.wasm ? fmt(row.wasm / total, 2) : '–'} | ${fmt(row.cpuRatio, 2)} | ${paper[`${garment.id}:${target.id}`] ?? ''} |`,
+      `| ${row.garment} | ${row.target} | ${row.triangles} | ${fmt(total)} | ${fmt(row.init)} | ${row.iterations} | ${row.collisions} | ${row.inside} | ${row.deviation} | ${row.folds} | ${row.factorisations} | ${fmt(row.refactor)} | ${row.refactor ? fmt(row.refactor / total, 2) : '–'} | ${fmt(row.cg)} | ${row.cg ? fmt(row.cg / total, 2) : '–'} | ${fmt(row.wasm)} | ${row.wasm ? fmt(row.wasm / row.wall, 2) : '–'} | ${fmt(row.cpuRatio, 2)} | ${paper[`${garment.id}:${target.id}`] ?? ''} |`,
     );
   }
 }
 print();
 if (!args.includes('--skip-wasm')) print(`peak wasm memory over the run: ${(wasmMemoryBytes() / 2 ** 20).toFixed(1)} MiB`);
-const ratios = rows.filter((r) => r.wasm).map((r) => r.wasm / r.total);
-if (ratios.length) print(`wasm/native time ratio: median ${fmt(ratios.sort((a, b) => a - b)[Math.floor(ratios.length / 2)], 2)}, max ${fmt(Math.max(...ratios), 2)}`);
+const ratios = rows.filter((r) => r.wasm).map((r) => r.wasm / r.wall);
+if (ratios.length) print(`wasm/native time ratio (the call in node against the native process, both whole jobs): median ${fmt(ratios.sort((a, b) => a - b)[Math.floor(ratios.length / 2)], 2)}, max ${fmt(Math.max(...ratios), 2)}`);
 const cpuRatios = rows.filter((r) => r.cpuRatio).map((r) => r.cpuRatio);
 if (cpuRatios.length) print(`wasm/native CPU-time ratio (the job's process time; wasm includes V8's compile threads): median ${fmt(cpuRatios.sort((a, b) => a - b)[Math.floor(cpuRatios.length / 2)], 2)}, max ${fmt(Math.max(...cpuRatios), 2)}`);
 const cgRatios = rows.filter((r) => r.cg).map((r) => r.cg / r.total);
@@ -383,4 +415,4 @@ if (cgRatios.length) print(`CG/Cholesky time ratio: median ${fmt(cgRatios.sort((
 const lowRank = rows.filter((r) => r.refactor).map((r) => r.refactor / r.total);
 if (lowRank.length) print(`refactorising/low-rank time ratio: median ${fmt(lowRank.sort((a, b) => a - b)[Math.floor(lowRank.length / 2)], 2)}, max ${fmt(Math.max(...lowRank), 2)}`);
 
-writeSection('shipped', 'The shipped garments onto the shipped characters', `${header('Each job is the whole job (read glTF, transfer, grade the patterns, write glTF and SVG) without the baselines, after one warm-up run, natively (release build) and through the wasm core in node')}\n${printed.join('\n')}\n`);
+writeSection('shipped', 'The shipped garments onto the shipped characters', `${header(`Each job is the whole job (read glTF, transfer, grade the patterns, write glTF and SVG) without the baselines, after one warm-up run, natively (release build) and through the wasm core in node, in turn, the fastest of ${rounds} rounds each`)}\n${printed.join('\n')}\n`);
