@@ -340,6 +340,35 @@ fn a_double_sided_garment_is_transferred_as_its_one_surface() {
     assert_eq!((md.penetrating_vertices, md.intersecting_edges), (0, 0));
 }
 
+/// A garment wound inward (its triangles' normals towards the body, as some exporters write
+/// them) is the same garment: the same graded positions, patterns and measures as the one
+/// wound outward.
+#[test]
+fn a_garment_wound_inward_is_transferred_as_the_same_garment() {
+    let scene = read_gltf(&read("garments", "a-line-skirt")).expect("the shipped garment reads");
+    let meshes = scene
+        .meshes
+        .iter()
+        .map(|m| {
+            let flipped = m.mesh.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect();
+            cloth(&m.name, m.mesh.positions.clone(), m.uv.clone(), flipped, &m.material.clone().unwrap_or_default(), m.extras.clone())
+        })
+        .collect();
+    let inward = write_glb(&GlbScene { name: "inward".into(), meshes, ..GlbScene::default() }).expect("written");
+    let (outward, inward) = (job(&read("garments", "a-line-skirt")), job(&inward));
+    let (a, b) = (&outward.garments[0].positions, &inward.garments[0].positions);
+    assert_eq!(a.len(), b.len());
+    let worst = a.iter().zip(b).map(|(p, q)| p.distance(*q)).fold(0.0f32, f32::max);
+    assert!(worst < 1e-4, "{:.3} mm from the outward-wound result", worst * 1000.0);
+    let (ua, ub) = (texture_coordinates(&outward.glb), texture_coordinates(&inward.glb));
+    let worst_uv = ua.iter().zip(&ub).map(|(p, q)| p.distance(*q)).fold(0.0f32, f32::max);
+    assert!(worst_uv < 1e-4, "graded patterns {:.3} mm apart", worst_uv * 1000.0);
+    let (ma, mb) = (&outward.report.garments[0].metrics, &inward.report.garments[0].metrics);
+    assert!((ma.normal_deviation_deg.mean - mb.normal_deviation_deg.mean).abs() < 0.01);
+    assert_eq!((mb.penetrating_vertices, mb.intersecting_edges, mb.body_edges_through), (0, 0, 0));
+    assert_eq!(ma.folded_edges, mb.folded_edges);
+}
+
 /// A closed sphere of `radius` around `centre`, outward wound (a button).
 fn button(centre: Vec3, radius: f32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let (segments, rings) = (12u32, 8u32);

@@ -202,6 +202,18 @@ pub fn grade_patterns(
     grade_patterns_from_source(positions, triangles, weld, source_uv, None, options)
 }
 
+/// Twice the signed area of a panel's pattern (`uv` indexed by garment vertex, the panel's
+/// triangles by its local vertices).
+fn uv_signed_area(uv: &[Vec2], vertices: &[u32], triangles: &[[u32; 3]]) -> f64 {
+    triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| uv[vertices[v as usize] as usize].as_dvec2());
+            (b - a).perp_dot(c - a)
+        })
+        .sum()
+}
+
 /// [`grade_patterns`] with the source garment's 3D positions (split, like `positions`),
 /// which [`PatternRest::Source`] needs.
 pub fn grade_patterns_from_source(
@@ -224,7 +236,18 @@ pub fn grade_patterns_from_source(
     let mut uv_all = vec![Vec2::ZERO; positions.len()];
     let mut panel_of_vertex = vec![u32::MAX; positions.len()];
     let mut graded = Vec::new();
-    let all_panels = panels(positions.len(), triangles);
+    let mut all_panels = panels(positions.len(), triangles);
+    // A panel whose source pattern runs against its triangles' winding (a garment wound
+    // inward, its normals towards the body, as some exporters write it) is flattened with its
+    // triangles turned over: its graded pattern is then the source pattern graded, not its
+    // mirror image, and the source pattern counts as one (no flipped triangle).
+    if let Some(uv) = source_uv {
+        for panel in &mut all_panels {
+            if uv_signed_area(uv, &panel.vertices, &panel.triangles) < 0.0 {
+                panel.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+            }
+        }
+    }
     // Every panel's boundary edges, and the panels on each welded boundary edge (once per side).
     let mut boundaries: Vec<Vec<[u32; 2]>> = all_panels.iter().map(|panel| super::seams::boundary_edges(&panel.triangles)).collect();
     let mut sides: BTreeMap<(u32, u32), Vec<u32>> = BTreeMap::new();
