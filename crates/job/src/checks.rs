@@ -192,12 +192,16 @@ const ISLAND_MAX_STRETCH: f64 = 1.05;
 /// length of its 3D boundary, and mirrored back when mirrored. Islands that are then close to their 3D panel are graded
 /// from it; the others are not sewing patterns and get none (`patterns_svg` leaves them out).
 fn islands_at_true_scale(garment: &mut JobGarment, scale: f32, warnings: &mut Vec<String>) {
-    use regrade_core::patterns::{charts::panels, seams::boundary_edges, stretch::l2_stretch};
+    use regrade_core::patterns::{charts::panels, charts::pattern_vertices, seams::boundary_edges, stretch::l2_stretch};
     let Some(uv) = garment.garment.uv.clone() else { return };
     let mesh = &garment.garment.mesh;
     let mut scaled = uv.clone();
     let (mut patterns, mut islands) = (0, 0);
-    for panel in panels(mesh.vertex_count(), &mesh.triangles) {
+    // Islands on one vertex per UV point, as the grading takes them (a garment written without
+    // indices is otherwise one island per triangle).
+    let canonical = pattern_vertices(&weld(mesh, None, 0.0).welded_from, &uv);
+    let triangles: Vec<[u32; 3]> = mesh.triangles.iter().map(|t| t.map(|v| canonical[v as usize])).collect();
+    for panel in panels(mesh.vertex_count(), &triangles) {
         islands += 1;
         let p3: Vec<DVec3> = panel.vertices.iter().map(|&v| mesh.positions[v as usize].as_dvec3()).collect();
         let mut q: Vec<glam::DVec2> = panel.vertices.iter().map(|&v| uv[v as usize].as_dvec2()).collect();
@@ -221,6 +225,9 @@ fn islands_at_true_scale(garment: &mut JobGarment, scale: f32, warnings: &mut Ve
         for (&v, t) in panel.vertices.iter().zip(&q) {
             scaled[v as usize] = t.as_vec2();
         }
+    }
+    for (v, &c) in canonical.iter().enumerate() {
+        scaled[v] = scaled[c as usize];
     }
     garment.texture_uv = Some(uv);
     garment.garment.uv = Some(scaled);

@@ -369,6 +369,37 @@ fn a_garment_wound_inward_is_transferred_as_the_same_garment() {
     assert_eq!(ma.folded_edges, mb.folded_edges);
 }
 
+/// A garment written without indices (three vertices of its own per triangle corner, as some
+/// exporters write a mesh) grades as the same garment: its panels are the ones its pattern
+/// coordinates draw, not one per triangle, and every corner gets the indexed garment's graded
+/// position and pattern.
+#[test]
+fn a_garment_written_without_indices_grades_as_the_same_patterns() {
+    let scene = read_gltf(&read("garments", "a-line-skirt")).expect("the shipped garment reads");
+    let m = &scene.meshes[0];
+    let corners: Vec<u32> = m.mesh.triangles.iter().flatten().copied().collect();
+    let positions = corners.iter().map(|&v| m.mesh.positions[v as usize]).collect();
+    let uv = m.uv.as_ref().map(|uv| corners.iter().map(|&v| uv[v as usize]).collect());
+    let triangles = (0..m.mesh.triangles.len() as u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+    let glb = write_glb(&GlbScene {
+        name: "unindexed".into(),
+        meshes: vec![cloth(&m.name, positions, uv, triangles, &m.material.clone().unwrap_or_default(), m.extras.clone())],
+        ..GlbScene::default()
+    })
+    .expect("written");
+    let (indexed, unindexed) = (job(&read("garments", "a-line-skirt")), job(&glb));
+    let (a, b) = (&indexed.garments[0].positions, &unindexed.garments[0].positions);
+    assert_eq!(b.len(), corners.len());
+    let worst = corners.iter().zip(b).map(|(&v, q)| a[v as usize].distance(*q)).fold(0.0f32, f32::max);
+    assert!(worst < 1e-4, "{:.3} mm from the indexed result", worst * 1000.0);
+    let (ua, ub) = (texture_coordinates(&indexed.glb), texture_coordinates(&unindexed.glb));
+    let worst_uv = corners.iter().zip(&ub).map(|(&v, q)| ua[v as usize].distance(*q)).fold(0.0f32, f32::max);
+    assert!(worst_uv < 1e-4, "graded patterns {:.3} mm apart", worst_uv * 1000.0);
+    let pieces = |o: &JobOutput| o.report.garments[0].patterns.as_ref().map(|p| p.pieces);
+    assert_eq!(pieces(&unindexed), pieces(&indexed));
+    assert_eq!(unindexed.svg, indexed.svg, "the same patterns drawing");
+}
+
 /// A closed sphere of `radius` around `centre`, outward wound (a button).
 fn button(centre: Vec3, radius: f32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
     let (segments, rings) = (12u32, 8u32);

@@ -19,6 +19,20 @@ fn find(parent: &mut [u32], mut x: u32) -> u32 {
     x
 }
 
+/// One vertex per pattern point: for every split vertex, the first vertex with the same welded
+/// vertex (`weld`) and the same pattern coordinates, bit for bit. A garment written without
+/// indices (three vertices of its own per triangle, as some exporters write it) is one panel
+/// per triangle by its vertices alone; through these vertices its panels are the ones its
+/// pattern coordinates draw. An indexed garment maps every vertex to itself.
+pub fn pattern_vertices(weld: &[u32], uv: &[glam::Vec2]) -> Vec<u32> {
+    let mut first: crate::mesh::FastMap<(u32, u32, u32), u32> = crate::mesh::FastMap::default();
+    weld.iter()
+        .zip(uv)
+        .enumerate()
+        .map(|(v, (&w, t))| *first.entry((w, t.x.to_bits(), t.y.to_bits())).or_insert(v as u32))
+        .collect()
+}
+
 /// The panels of a split mesh, ordered by their smallest vertex index (deterministic).
 pub fn panels(vertex_count: usize, triangles: &[[u32; 3]]) -> Vec<Panel> {
     let mut parent: Vec<u32> = (0..vertex_count as u32).collect();
@@ -72,5 +86,20 @@ mod tests {
         assert_eq!(p[1].vertices, vec![4, 5, 6, 7]);
         assert_eq!(p[1].triangles, vec![[0, 1, 2], [0, 2, 3]]);
         assert_eq!(p[1].source_triangles, vec![2, 3]);
+    }
+
+    /// Corners of one welded vertex with the same pattern point are one vertex; a seam (the
+    /// same welded vertex at two pattern points) stays two.
+    #[test]
+    fn corners_at_one_pattern_point_are_one_vertex() {
+        use glam::Vec2;
+        let weld = [0, 1, 2, 0, 2, 3, 2, 2];
+        let uv = [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::ZERO, Vec2::ONE, Vec2::Y, Vec2::ONE, Vec2::new(5.0, 5.0)];
+        assert_eq!(pattern_vertices(&weld, &uv), vec![0, 1, 2, 0, 2, 5, 2, 7]);
+        // Two triangles written without indices are one panel through these vertices.
+        let canonical = pattern_vertices(&weld[..6], &uv[..6]);
+        let triangles: Vec<[u32; 3]> = [[0, 1, 2], [3, 4, 5]].iter().map(|t: &[u32; 3]| t.map(|v| canonical[v as usize])).collect();
+        assert_eq!(panels(6, &[[0, 1, 2], [3, 4, 5]]).len(), 2);
+        assert_eq!(panels(6, &triangles).len(), 1);
     }
 }

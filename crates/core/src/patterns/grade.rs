@@ -11,7 +11,7 @@ use std::collections::BTreeMap;
 use glam::{DMat2, DVec2, DVec3, Vec2, Vec3};
 
 use super::arap::{nearest_rotation, refine_arap, refine_arap_to_shapes, ArapOptions, Bend};
-use super::charts::panels;
+use super::charts::{panels, pattern_vertices};
 use super::curvature::max_angle_defect;
 use super::least_stretch::{refine_least_stretch, LeastStretchOptions};
 use super::lscm::flatten_lscm;
@@ -233,6 +233,17 @@ pub fn grade_patterns_from_source(
     if let Some(&bad) = triangles.iter().flatten().find(|&&v| v as usize >= positions.len()) {
         return Err(PatternError::BadInput(format!("triangle index {bad} past the vertex count")));
     }
+    // Triangles on one vertex per pattern point (`pattern_vertices`); the duplicates take
+    // their vertex's graded pattern at the end.
+    let canonical = source_uv.map(|uv| pattern_vertices(weld, uv));
+    let merged: Vec<[u32; 3]>;
+    let triangles = match &canonical {
+        Some(c) => {
+            merged = triangles.iter().map(|t| t.map(|v| c[v as usize])).collect();
+            merged.as_slice()
+        }
+        None => triangles,
+    };
     let mut uv_all = vec![Vec2::ZERO; positions.len()];
     let mut panel_of_vertex = vec![u32::MAX; positions.len()];
     let mut graded = Vec::new();
@@ -358,6 +369,12 @@ pub fn grade_patterns_from_source(
             held_run,
             relative_to_source: rest.is_some(),
         });
+    }
+    for (v, &c) in canonical.iter().flatten().enumerate() {
+        if c as usize != v {
+            uv_all[v] = uv_all[c as usize];
+            panel_of_vertex[v] = panel_of_vertex[c as usize];
+        }
     }
     let uv64: Vec<DVec2> = uv_all.iter().map(|p| p.as_dvec2()).collect();
     let seams = seam_lengths(triangles, &panel_of_vertex, weld, &uv64);
