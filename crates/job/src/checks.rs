@@ -15,7 +15,7 @@
 //! Notation: w(q) the winding number of a body at q (`spatial::winding`).
 
 use glam::{DVec3, Vec3};
-use regrade_core::mesh::{topology, weld, Aabb};
+use regrade_core::mesh::{topology, triangles_wound_against_their_piece, weld, Aabb};
 use regrade_core::spatial::Bvh;
 use regrade_core::{Character, TransferError, TriMesh};
 
@@ -242,7 +242,8 @@ fn islands_at_true_scale(garment: &mut JobGarment, scale: f32, warnings: &mut Ve
     ));
 }
 
-/// Drops degenerate and duplicate triangles of a garment (on its welded vertices).
+/// Drops degenerate and duplicate triangles of a garment (on its welded vertices) and turns
+/// over the triangles wound against the rest of their piece.
 pub(crate) fn repair_garment(garment: &mut JobGarment, weld_tolerance: f32, warnings: &mut Vec<String>) {
     let mesh = &garment.garment.mesh;
     let welded = weld(mesh, None, weld_tolerance).welded_from;
@@ -274,7 +275,21 @@ pub(crate) fn repair_garment(garment: &mut JobGarment, weld_tolerance: f32, warn
             "garment '{}': dropped {degenerate} degenerate and {duplicate} duplicate triangles",
             garment.garment.name
         ));
-        garment.garment.mesh.triangles = kept;
+    }
+    // Triangles wound against their neighbours (a mesh whose faces were reversed in part):
+    // turned over, on the welded mesh so that the orientation is one across the seams too.
+    let on_welded: Vec<[u32; 3]> = kept.iter().map(|t| t.map(|v| welded[v as usize])).collect();
+    let turn = triangles_wound_against_their_piece(&on_welded);
+    let turned = turn.iter().filter(|&&f| f).count();
+    if turned > 0 {
+        warnings.push(format!(
+            "garment '{}': turned over {turned} of its {} triangles, wound against their neighbours",
+            garment.garment.name,
+            kept.len()
+        ));
+    }
+    if degenerate + duplicate + turned > 0 {
+        garment.garment.mesh.triangles = kept.into_iter().zip(turn).map(|(t, f)| if f { [t[0], t[2], t[1]] } else { t }).collect();
     }
 }
 

@@ -340,33 +340,43 @@ fn a_double_sided_garment_is_transferred_as_its_one_surface() {
     assert_eq!((md.penetrating_vertices, md.intersecting_edges), (0, 0));
 }
 
-/// A garment wound inward (its triangles' normals towards the body, as some exporters write
-/// them) is the same garment: the same graded positions, patterns and measures as the one
-/// wound outward.
-#[test]
-fn a_garment_wound_inward_is_transferred_as_the_same_garment() {
+/// The a-line skirt with the triangles `turn` picks wound the other way.
+fn skirt_wound(turn: impl Fn(usize) -> bool) -> Vec<u8> {
     let scene = read_gltf(&read("garments", "a-line-skirt")).expect("the shipped garment reads");
     let meshes = scene
         .meshes
         .iter()
         .map(|m| {
-            let flipped = m.mesh.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect();
-            cloth(&m.name, m.mesh.positions.clone(), m.uv.clone(), flipped, &m.material.clone().unwrap_or_default(), m.extras.clone())
+            let triangles = m.mesh.triangles.iter().enumerate().map(|(i, t)| if turn(i) { [t[0], t[2], t[1]] } else { *t }).collect();
+            cloth(&m.name, m.mesh.positions.clone(), m.uv.clone(), triangles, &m.material.clone().unwrap_or_default(), m.extras.clone())
         })
         .collect();
-    let inward = write_glb(&GlbScene { name: "inward".into(), meshes, ..GlbScene::default() }).expect("written");
-    let (outward, inward) = (job(&read("garments", "a-line-skirt")), job(&inward));
-    let (a, b) = (&outward.garments[0].positions, &inward.garments[0].positions);
-    assert_eq!(a.len(), b.len());
-    let worst = a.iter().zip(b).map(|(p, q)| p.distance(*q)).fold(0.0f32, f32::max);
-    assert!(worst < 1e-4, "{:.3} mm from the outward-wound result", worst * 1000.0);
-    let (ua, ub) = (texture_coordinates(&outward.glb), texture_coordinates(&inward.glb));
-    let worst_uv = ua.iter().zip(&ub).map(|(p, q)| p.distance(*q)).fold(0.0f32, f32::max);
-    assert!(worst_uv < 1e-4, "graded patterns {:.3} mm apart", worst_uv * 1000.0);
-    let (ma, mb) = (&outward.report.garments[0].metrics, &inward.report.garments[0].metrics);
-    assert!((ma.normal_deviation_deg.mean - mb.normal_deviation_deg.mean).abs() < 0.01);
-    assert_eq!((mb.penetrating_vertices, mb.intersecting_edges, mb.body_edges_through), (0, 0, 0));
-    assert_eq!(ma.folded_edges, mb.folded_edges);
+    write_glb(&GlbScene { name: "rewound".into(), meshes, ..GlbScene::default() }).expect("written")
+}
+
+/// A garment wound inward (its triangles' normals towards the body, as some exporters write
+/// them), or with a third of its triangles wound against their neighbours (faces reversed in
+/// part), is the same garment: the same graded positions, patterns and measures as the one
+/// wound outward; the second says it turned them over.
+#[test]
+fn a_garment_wound_inward_or_in_part_is_transferred_as_the_same_garment() {
+    let outward = job(&read("garments", "a-line-skirt"));
+    for (what, glb) in [("inward", skirt_wound(|_| true)), ("in part", skirt_wound(|i| i % 3 == 1))] {
+        let rewound = job(&glb);
+        let (a, b) = (&outward.garments[0].positions, &rewound.garments[0].positions);
+        assert_eq!(a.len(), b.len());
+        let worst = a.iter().zip(b).map(|(p, q)| p.distance(*q)).fold(0.0f32, f32::max);
+        assert!(worst < 1e-4, "{what}: {:.3} mm from the outward-wound result", worst * 1000.0);
+        let (ua, ub) = (texture_coordinates(&outward.glb), texture_coordinates(&rewound.glb));
+        let worst_uv = ua.iter().zip(&ub).map(|(p, q)| p.distance(*q)).fold(0.0f32, f32::max);
+        assert!(worst_uv < 1e-4, "{what}: graded patterns {:.3} mm apart", worst_uv * 1000.0);
+        let (ma, mb) = (&outward.report.garments[0].metrics, &rewound.report.garments[0].metrics);
+        assert!((ma.normal_deviation_deg.mean - mb.normal_deviation_deg.mean).abs() < 0.01, "{what}");
+        assert_eq!((mb.penetrating_vertices, mb.intersecting_edges, mb.body_edges_through), (0, 0, 0), "{what}");
+        assert_eq!(ma.folded_edges, mb.folded_edges, "{what}");
+        let said = rewound.report.warnings.iter().any(|w| w.contains("turned over") && w.contains("wound against their neighbours"));
+        assert_eq!(said, what == "in part", "{what}: {:?}", rewound.report.warnings);
+    }
 }
 
 /// A garment written without indices (three vertices of its own per triangle corner, as some

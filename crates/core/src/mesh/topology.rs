@@ -214,6 +214,46 @@ pub fn triangles_by_edge(triangles: &[[u32; 3]]) -> FastMap<[u32; 2], Vec<usize>
     by_edge
 }
 
+/// The triangles to turn over so that every connected piece is wound one way: across each
+/// edge of exactly two triangles the two traverse it in opposite directions. Each piece keeps
+/// the winding of most of its triangles (ties: of its first); edges of one or of more than two
+/// triangles do not join. A consistently wound mesh gives none.
+pub fn triangles_wound_against_their_piece(triangles: &[[u32; 3]]) -> Vec<bool> {
+    let by_edge = triangles_by_edge(triangles);
+    let has = |t: &[u32; 3], a: u32, b: u32| (0..3).any(|k| t[k] == a && t[(k + 1) % 3] == b);
+    let mut flip = vec![false; triangles.len()];
+    let mut seen = vec![false; triangles.len()];
+    let mut piece = Vec::new();
+    for start in 0..triangles.len() {
+        if seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        piece.clear();
+        piece.push(start);
+        let mut next = 0;
+        while next < piece.len() {
+            let t = piece[next];
+            next += 1;
+            for k in 0..3 {
+                let (a, b) = (triangles[t][k], triangles[t][(k + 1) % 3]);
+                let Some(&[p, q]) = by_edge.get(&[a.min(b), a.max(b)]).map(Vec::as_slice) else { continue };
+                let n = if p == t { q } else { p };
+                if !seen[n] {
+                    seen[n] = true;
+                    // n runs a → b as t does (unturned) when it is wound against it.
+                    flip[n] = has(&triangles[n], a, b) != flip[t];
+                    piece.push(n);
+                }
+            }
+        }
+        if 2 * piece.iter().filter(|&&t| flip[t]).count() > piece.len() {
+            piece.iter().for_each(|&t| flip[t] = !flip[t]);
+        }
+    }
+    flip
+}
+
 /// Unit normal (right-handed winding) and area of each triangle, in f64.
 pub fn triangle_normals_and_areas(positions: &[DVec3], triangles: &[[u32; 3]]) -> (Vec<DVec3>, Vec<f64>) {
     triangles
@@ -230,6 +270,21 @@ pub fn triangle_normals_and_areas(positions: &[DVec3], triangles: &[[u32; 3]]) -
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A strip of four triangles with the second and fourth turned over: those two are found;
+    /// the strip wound one way gives none; one turned against three, the one.
+    #[test]
+    fn triangles_wound_against_their_piece_are_found() {
+        let strip = [[0, 1, 2], [2, 1, 3], [2, 3, 4], [4, 3, 5]];
+        assert_eq!(triangles_wound_against_their_piece(&strip), vec![false; 4]);
+        let mixed = [[0, 1, 2], [2, 3, 1], [2, 3, 4], [4, 5, 3]];
+        assert_eq!(triangles_wound_against_their_piece(&mixed), vec![false, true, false, true]);
+        let one = [[0, 2, 1], [2, 1, 3], [2, 3, 4], [4, 3, 5]];
+        assert_eq!(triangles_wound_against_their_piece(&one), vec![true, false, false, false]);
+        // Two pieces each keep their own winding.
+        let two = [[0, 1, 2], [2, 1, 3], [10, 12, 11], [12, 13, 11]];
+        assert_eq!(triangles_wound_against_their_piece(&two), vec![false; 4]);
+    }
 
     /// Two triangles of a square, split along the diagonal as a UV seam would split them.
     fn split_square() -> (TriMesh, Vec<Vec2>) {
