@@ -94,6 +94,25 @@ pub(crate) fn check_characters(source: &Character, target: &Character, warnings:
     Ok(())
 }
 
+/// A body with faces reversed in part (as a modelling tool leaves them), or wound inward as a
+/// whole: its triangles are turned so that every piece is wound one way (the winding of most
+/// of its triangles) and the body outward (a positive signed volume), with a warning. Inside
+/// tests, skin reference points and contact normals all read the winding.
+pub(crate) fn orient_body(which: &str, body: &mut TriMesh, warnings: &mut Vec<String>) {
+    let turn = triangles_wound_against_their_piece(&body.triangles);
+    let turned = turn.iter().filter(|&&f| f).count();
+    for (t, _) in body.triangles.iter_mut().zip(&turn).filter(|(_, &f)| f) {
+        t.swap(1, 2);
+    }
+    if turned > 0 {
+        warnings.push(format!("the {which} body: turned over {turned} of its {} triangles, wound against their neighbours", body.triangle_count()));
+    }
+    if body.signed_volume() < 0.0 {
+        body.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+        warnings.push(format!("the {which} body is wound inward (its normals point into it): read turned outward"));
+    }
+}
+
 /// Joint parents form a forest and skin influences name existing joints (characters built
 /// from flat arrays are not checked by the glTF reader).
 fn check_skeleton(which: &str, character: &Character) -> Result<(), JobError> {

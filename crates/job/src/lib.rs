@@ -169,8 +169,8 @@ pub fn match_bones(source: &[u8], target: &[u8], options: &JobOptions) -> Result
 
 /// Checks the inputs (`checks`), then runs the job within its time budget (`limits`).
 fn run_prepared(
-    source: DressedCharacter,
-    target: DressedCharacter,
+    mut source: DressedCharacter,
+    mut target: DressedCharacter,
     mut garments: Vec<JobGarment>,
     mut warnings: Vec<String>,
     started: Option<f64>,
@@ -180,6 +180,8 @@ fn run_prepared(
     if garments.is_empty() {
         return Err(JobError::NoGarment);
     }
+    checks::orient_body("source", &mut source.character.body, &mut warnings);
+    checks::orient_body("target", &mut target.character.body, &mut warnings);
     checks::check_characters(&source.character, &target.character, &mut warnings)?;
     let body_bvh = regrade_core::spatial::Bvh::of_mesh(&source.character.body);
     let largest = checks::largest_garment_ratio(&garments, &source.character.body);

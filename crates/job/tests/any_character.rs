@@ -476,3 +476,30 @@ fn the_dress_onto_open_overlapping_and_non_manifold_bodies_is_intersection_free(
         assert!(deviation < plain_deviation + 1.0, "{kind}: {deviation}° against {plain_deviation}°");
     }
 }
+
+/// The man wound inward as a whole, or with a third of his faces reversed (as a modelling
+/// tool can leave them): the same transfer as onto him wound outward, and a warning that says
+/// what was turned.
+#[test]
+fn a_body_wound_inward_or_in_part_is_read_turned_outward() {
+    let options = json!({ "patterns": false, "baselines": false });
+    let man = read_character(&public("characters/man.glb")).unwrap();
+    let weights = man.character.skin_weights.clone().unwrap();
+    let wound = |every: usize| {
+        let mut body = man.character.body.clone();
+        for (_, t) in body.triangles.iter_mut().enumerate().filter(|(i, _)| i % every == 0) {
+            t.swap(1, 2);
+        }
+        character_glb(&body, &weights, &man.character.skeleton, |n| n.to_string())
+    };
+    let outward = job_output(&character_glb(&man.character.body, &weights, &man.character.skeleton, |n| n.to_string()), "garments/dress.glb", options.clone());
+    for (what, every, says) in [("inward", 1, "wound inward"), ("in part", 3, "wound against their neighbours")] {
+        let out = job_output(&wound(every), "garments/dress.glb", options.clone());
+        let (a, b) = (&outward.garments[0].positions, &out.garments[0].positions);
+        let worst = a.iter().zip(b).map(|(p, q)| p.distance(*q)).fold(0.0f32, f32::max);
+        assert!(worst < 1e-4, "{what}: {:.3} mm from the result onto him wound outward", worst * 1000.0);
+        let m = &out.report.garments[0].metrics;
+        assert_eq!((m.penetrating_vertices, m.intersecting_edges, m.body_edges_through), (0, 0, 0), "{what}");
+        assert!(out.report.warnings.iter().any(|w| w.contains("the target body") && w.contains(says)), "{what}: {:?}", out.report.warnings);
+    }
+}
