@@ -142,6 +142,8 @@ fn transfer(args: &[String]) -> Result<(), Failure> {
     let output = run_job(&input, &options, &mut |p| {
         if !quiet {
             let line = match p {
+                // Done comes once, after the last layer (its `layer` is the layer count).
+                JobProgress::Transfer { progress: t, .. } if t.layer >= t.layer_count => format!("{} of {} layers: {}", t.layer_count, t.layer_count, t.phase.name()),
                 JobProgress::Transfer { progress: t, .. } => format!("layer {}/{}: {}", t.layer + 1, t.layer_count, t.phase.name()),
                 JobProgress::Graded { garment, garment_count, name, .. } => format!("graded {}/{}: {name}", garment + 1, garment_count),
                 JobProgress::Patterns { garment, garment_count } => format!("patterns {}/{}", garment + 1, garment_count),
