@@ -379,6 +379,29 @@ fn a_garment_wound_inward_or_in_part_is_transferred_as_the_same_garment() {
     }
 }
 
+/// Texture coordinates written with v flipped (v → 1 − v, the other convention for where v
+/// starts): the patterns grade from the source pattern as they are and come back in that
+/// convention, the mirror image of the ones graded from the file as written.
+#[test]
+fn patterns_written_with_v_flipped_grade_as_their_mirror_image() {
+    let scene = read_gltf(&read("garments", "a-line-skirt")).expect("the shipped garment reads");
+    let meshes = scene
+        .meshes
+        .iter()
+        .map(|m| {
+            let uv = m.uv.as_ref().map(|uv| uv.iter().map(|t| Vec2::new(t.x, 1.0 - t.y)).collect());
+            cloth(&m.name, m.mesh.positions.clone(), uv, m.mesh.triangles.clone(), &m.material.clone().unwrap_or_default(), m.extras.clone())
+        })
+        .collect();
+    let flipped = write_glb(&GlbScene { name: "v-flipped".into(), meshes, ..GlbScene::default() }).expect("written");
+    let (plain, flipped) = (job(&read("garments", "a-line-skirt")), job(&flipped));
+    let (ua, ub) = (texture_coordinates(&plain.glb), texture_coordinates(&flipped.glb));
+    let worst = ua.iter().zip(&ub).map(|(p, q)| Vec2::new(p.x, 1.0 - p.y).distance(*q)).fold(0.0f32, f32::max);
+    assert!(worst < 1e-4, "{:.3} mm from the mirror image", worst * 1000.0);
+    let graded = |o: &JobOutput| o.report.garments[0].patterns.as_ref().map(|p| (p.pieces, p.panels.iter().filter(|q| q.relative_to_source).count()));
+    assert_eq!(graded(&flipped), graded(&plain));
+}
+
 /// A garment written without indices (three vertices of its own per triangle corner, as some
 /// exporters write a mesh) grades as the same garment: its panels are the ones its pattern
 /// coordinates draw, not one per triangle, and every corner gets the indexed garment's graded
