@@ -525,3 +525,36 @@ fn a_result_that_is_not_intersection_free_says_so() {
     assert_eq!(on.report.garments[0].collisions_projected, 0);
     assert!(on.report.warnings.iter().all(|w| !w.contains("intersection-free") && !w.contains("last resort")), "{:?}", on.report.warnings);
 }
+
+/// A garment thickened in a modelling tool: the a-line skirt and an inner copy of it 3 mm
+/// behind, wound the other way (a solidified shell without its rim), onto the fat man. The
+/// collision handling pushes the inner sheet out of his belly; the outer sheet stays in front
+/// of it everywhere (by at least 1 mm along its normal), and nothing is inside him.
+#[test]
+fn the_inner_sheet_of_a_thickened_garment_stays_behind_the_outer_one() {
+    let scene = read_gltf(&read("garments", "a-line-skirt")).expect("the shipped garment reads");
+    let m = &scene.meshes[0];
+    let welded = regrade_core::mesh::weld(&m.mesh, None, 1e-6);
+    let p64 = |p: &[Vec3]| p.iter().map(|q| q.as_dvec3()).collect::<Vec<_>>();
+    let normals = regrade_core::mesh::vertex_normals(&p64(&welded.mesh.positions), &welded.mesh.triangles, glam::DVec3::Y);
+    let n = m.mesh.positions.len() as u32;
+    let mut positions = m.mesh.positions.clone();
+    positions.extend(m.mesh.positions.iter().zip(&welded.welded_from).map(|(p, &w)| *p - normals[w as usize].as_vec3() * 0.003));
+    let mut triangles = m.mesh.triangles.clone();
+    triangles.extend(m.mesh.triangles.iter().map(|t| [t[0] + n, t[2] + n, t[1] + n]));
+    let uv = m.uv.as_ref().map(|uv| [uv.as_slice(), uv.as_slice()].concat());
+    let glb = write_glb(&GlbScene { name: "thickened".into(), meshes: vec![cloth(&m.name, positions, uv, triangles.clone(), "cloth", m.extras.clone())], ..GlbScene::default() })
+        .expect("written");
+    let (source, target) = (read("characters", "woman"), read("characters", "fat-man"));
+    let options = JobOptions::from_json(&serde_json::json!({ "baselines": false, "patterns": false })).expect("options");
+    let out = run_job(&JobInput { source: &source, target: &target, garments: &[&glb] }, &options, &mut |_| ControlFlow::Continue(())).expect("the job runs");
+    let x = &out.garments[0].positions;
+    let result = TriMesh::new(x.clone(), triangles[..m.mesh.triangles.len()].to_vec());
+    let welded = regrade_core::mesh::weld(&result, None, 1e-6);
+    let normals = regrade_core::mesh::vertex_normals(&p64(&welded.mesh.positions), &welded.mesh.triangles, glam::DVec3::Y);
+    let gap = |v: usize| (x[v] - x[v + n as usize]).dot(normals[welded.welded_from[v] as usize].as_vec3());
+    let closest = (0..n as usize).map(gap).fold(f32::INFINITY, f32::min);
+    assert!(closest > 0.001, "the inner sheet comes within {:.2} mm of the outer one (negative: in front of it)", closest * 1000.0);
+    let metrics = &out.report.garments[0].metrics;
+    assert_eq!((metrics.penetrating_vertices, metrics.intersecting_edges), (0, 0));
+}

@@ -24,6 +24,7 @@ use super::proportional_scaling::proportional_scaling;
 use super::reference_points::{reference_points, ReferenceSurface, VertexReferences};
 use super::relative_location::{scaled_frames, smooth_frames};
 use super::shape::ShapeTerm;
+use super::sheets::{keep_sheets_apart, sheet_pairs};
 use super::{to_metres, CorrespondenceKind, EnergyRecord, LayerResult, Phase, Progress, Timings, TransferError, TransferOptions, TransferResult, INTERNAL_PER_METRE};
 use crate::character::{Character, Garment};
 use crate::correspondence::{Correspondence, SameTopology, SkeletonDriven};
@@ -32,6 +33,9 @@ use crate::skeleton::{matched_bones, Bone, Bones, MatchedBones};
 use crate::spatial::Bvh;
 
 const SCALE: f64 = INTERNAL_PER_METRE;
+
+/// The thickest two plies of one garment kept in order (`sheets`), metres.
+const MAX_SHEET_THICKNESS_M: f64 = 0.015;
 
 /// The accumulated "character" surface: body + finished layers (source and target side).
 /// With the identity correspondence both sides share their triangles; otherwise the target
@@ -415,9 +419,12 @@ fn transfer_layer(
         let surface = bvhs.surface(&target_bvh, surfaces);
         let margin = options.collisions.margin(&tight.distances);
         let vertex_triangles = &prepared.topology.vertex_triangles;
-        collisions = resolve_collisions(&mut problem, &surface, vertex_triangles, margin, ctx.up, options, &mut history, &mut report)
+        // The plies of a thickened or folded garment, paired on the source (`sheets`).
+        let pairs = sheet_pairs(source, triangles, &source_bvh, MAX_SHEET_THICKNESS_M * SCALE);
+        collisions = resolve_collisions(&mut problem, &surface, vertex_triangles, margin, ctx.up, options, &pairs, &mut history, &mut report)
             .map_err(|e| e.into_error(k))?;
         iterations += collisions.iterations;
+        keep_sheets_apart(&mut problem.x, triangles, &pairs);
     }
     let t5 = clock.now();
     timings.collisions = t5 - t4;

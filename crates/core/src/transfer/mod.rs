@@ -24,6 +24,7 @@ pub mod proportional_scaling;
 pub mod reference_points;
 pub mod relative_location;
 mod rest_pose;
+pub mod sheets;
 pub mod shape;
 
 use std::ops::ControlFlow;

@@ -51,6 +51,7 @@ use glam::DVec3;
 pub use detection::{detect, detect_by_winding, highest_adjacent_triangle, test_vertex, Clearance, Collision, CollisionSurface, Pokes};
 
 use super::problem::{optimise, refresh_frames, EnergyTerms, OptimiseStop, Problem};
+use super::sheets::{sheets_too_close, SheetPair};
 use super::{EnergyRecord, Phase, TransferOptions};
 
 /// How a collision is resolved.
@@ -285,6 +286,7 @@ pub(super) fn resolve_collisions(
     margin: f64,
     up: DVec3,
     options: &TransferOptions,
+    sheets: &[SheetPair],
     history: &mut Vec<EnergyRecord>,
     report: &mut LayerProgress<'_>,
 ) -> Result<CollisionOutcome, OptimiseStop> {
@@ -330,6 +332,12 @@ pub(super) fn resolve_collisions(
                     clearance.forget_all();
                     found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance), pokes);
                 }
+                // An outer ply come too close to the inner one behind it (`sheets`).
+                let mut colliding = vec![false; problem.x.len()];
+                found.iter().for_each(|c| colliding[c.vertex] = true);
+                let plies = sheets_too_close(&problem.x, &problem.triangles, sheets);
+                found.extend(plies.into_iter().filter(|&(v, _)| !colliding[v]).map(|(vertex, resolved)| Collision { vertex, height: problem.x[vertex].dot(up), resolved }));
+                found.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
                 found
             }
         };
