@@ -100,10 +100,7 @@ pub(crate) fn check_characters(source: &Character, target: &Character, warnings:
 /// tests, skin reference points and contact normals all read the winding.
 pub(crate) fn orient_body(which: &str, body: &mut TriMesh, warnings: &mut Vec<String>) {
     let turn = triangles_wound_against_their_piece(&body.triangles);
-    let turned = turn.iter().filter(|&&f| f).count();
-    for (t, _) in body.triangles.iter_mut().zip(&turn).filter(|(_, &f)| f) {
-        t.swap(1, 2);
-    }
+    let turned = turn_over(&mut body.triangles, &turn);
     if turned > 0 {
         warnings.push(format!("the {which} body: turned over {turned} of its {} triangles, wound against their neighbours", body.triangle_count()));
     }
@@ -111,6 +108,16 @@ pub(crate) fn orient_body(which: &str, body: &mut TriMesh, warnings: &mut Vec<St
         body.triangles.iter_mut().for_each(|t| t.swap(1, 2));
         warnings.push(format!("the {which} body is wound inward (its normals point into it): read turned outward"));
     }
+}
+
+/// Turns over the triangles `turn` flags; returns how many.
+fn turn_over(triangles: &mut [[u32; 3]], turn: &[bool]) -> usize {
+    let mut turned = 0;
+    for (t, _) in triangles.iter_mut().zip(turn).filter(|(_, &f)| f) {
+        t.swap(1, 2);
+        turned += 1;
+    }
+    turned
 }
 
 /// Joint parents form a forest and skin influences name existing joints (characters built
@@ -268,7 +275,7 @@ pub(crate) fn repair_garment(garment: &mut JobGarment, weld_tolerance: f32, warn
     let welded = weld(mesh, None, weld_tolerance).welded_from;
     let mut seen = std::collections::HashSet::with_capacity(mesh.triangles.len());
     let (mut degenerate, mut duplicate) = (0, 0);
-    let kept: Vec<[u32; 3]> = mesh
+    let mut kept: Vec<[u32; 3]> = mesh
         .triangles
         .iter()
         .copied()
@@ -298,8 +305,7 @@ pub(crate) fn repair_garment(garment: &mut JobGarment, weld_tolerance: f32, warn
     // Triangles wound against their neighbours (a mesh whose faces were reversed in part):
     // turned over, on the welded mesh so that the orientation is one across the seams too.
     let on_welded: Vec<[u32; 3]> = kept.iter().map(|t| t.map(|v| welded[v as usize])).collect();
-    let turn = triangles_wound_against_their_piece(&on_welded);
-    let turned = turn.iter().filter(|&&f| f).count();
+    let turned = turn_over(&mut kept, &triangles_wound_against_their_piece(&on_welded));
     if turned > 0 {
         warnings.push(format!(
             "garment '{}': turned over {turned} of its {} triangles, wound against their neighbours",
@@ -308,7 +314,7 @@ pub(crate) fn repair_garment(garment: &mut JobGarment, weld_tolerance: f32, warn
         ));
     }
     if degenerate + duplicate + turned > 0 {
-        garment.garment.mesh.triangles = kept.into_iter().zip(turn).map(|(t, f)| if f { [t[0], t[2], t[1]] } else { t }).collect();
+        garment.garment.mesh.triangles = kept;
     }
 }
 

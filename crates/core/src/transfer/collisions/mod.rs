@@ -333,11 +333,13 @@ pub(super) fn resolve_collisions(
                     found = detect_by_winding(&problem.x, &bone_points, &edges, surface, margin, up, Some(&mut clearance), pokes);
                 }
                 // An outer ply come too close to the inner one behind it (`sheets`).
-                let mut colliding = vec![false; problem.x.len()];
-                found.iter().for_each(|c| colliding[c.vertex] = true);
                 let plies = sheets_too_close(&problem.x, &problem.triangles, sheets);
-                found.extend(plies.into_iter().filter(|&(v, _)| !colliding[v]).map(|(vertex, resolved)| Collision { vertex, height: problem.x[vertex].dot(up), resolved }));
-                found.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
+                if !plies.is_empty() {
+                    let mut colliding = vec![false; problem.x.len()];
+                    found.iter().for_each(|c| colliding[c.vertex] = true);
+                    found.extend(plies.into_iter().filter(|&(v, _)| !colliding[v]).map(|(vertex, resolved)| Collision { vertex, height: problem.x[vertex].dot(up), resolved }));
+                    found.sort_by(|a, b| b.height.total_cmp(&a.height).then(a.vertex.cmp(&b.vertex)));
+                }
                 found
             }
         };
