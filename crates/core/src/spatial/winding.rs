@@ -4,9 +4,10 @@
 //! w(q) = Σ_t Ω_t(q) / 4π, Ω_t the signed solid angle of triangle t seen from q (Van
 //! Oosterom & Strackee 1983). It is 1 inside and 0 outside a closed outward-wound surface
 //! and degrades gracefully (smoothly, by the solid angle of the defect) with a few flipped
-//! or self-intersecting triangles, where ray parity would flip a whole region. A BVH node
-//! whose triangles are all farther than `accuracy × radius` from q contributes its dipole
-//! term (c − q) · N / (4π |c − q|³), with N the node's summed area vector.
+//! or self-intersecting triangles, where ray parity would flip a whole region. A BVH node,
+//! inner or leaf, farther than `accuracy × radius` from q contributes its dipole term
+//! (c − q) · N / (4π |c − q|³), with N the node's summed area vector; only the leaves nearer
+//! than that sum their triangles' solid angles.
 //!
 //! Notation: `q` query point; Ω solid angle; N = `area_vector`; c = `center`.
 
@@ -50,7 +51,7 @@ impl Bvh {
             let node = &self.nodes[ni as usize];
             let r = node.center - q;
             let dist = r.length();
-            if node.count == 0 && dist > accuracy * node.radius {
+            if dist > accuracy * node.radius {
                 total += r.dot(node.area_vector) / (dist * dist * dist);
                 continue;
             }
