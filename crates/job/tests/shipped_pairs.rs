@@ -724,8 +724,8 @@ fn level_hems_stay_level() {
 #[test]
 fn graded_outlines_are_no_less_fair_than_recorded() {
     use regrade_core::patterns::fairness::{outline_runs, OutlineRun3d};
-    const RECORDED_WIGGLY: usize = 473;
-    const RECORDED_BENT: usize = 24;
+    const RECORDED_WIGGLY: usize = 443;
+    const RECORDED_BENT: usize = 26;
     let (mut runs, mut wiggly, mut bent) = (0, 0, 0);
     // The same runs' curves on the garment in 3D: rippled, and rippled where the outline wiggles.
     let (mut rippled, mut rippled_of_wiggly) = (0, 0);
@@ -949,8 +949,9 @@ fn golden_snapshot_of_every_shipped_pair() {
 /// The `paper` preset reproduces the procedure of the paper as the defaults ran it before they
 /// went beyond it (pinned collisions two at a time, each step to convergence, targets as
 /// proportional scaling gives them): on the collision-heavy pairs (the dress onto every
-/// target, the t-shirt onto the fat man) byte for byte the outputs of that procedure, whose
-/// snapshot `golden/shipped-pairs-paper.json` was taken from the defaults before they changed.
+/// target, the t-shirt onto the fat man) the outputs of that procedure, whose snapshot
+/// `golden/shipped-pairs-paper.json` was taken from the defaults before they changed; it was
+/// re-written when the pattern flattening changed (decision 0032), its headline figures kept.
 #[test]
 fn golden_snapshot_of_the_paper_preset() {
     let options = JobOptions::from_json(&serde_json::json!({ "preset": "paper" })).expect("the paper preset");

@@ -7,14 +7,17 @@
 //!   update of the factorisation for small changes of the matrix (`low_rank.rs`), or
 //!   Jacobi-preconditioned conjugate gradients (`cg.rs`);
 //! - [`SparseSpd`] (`sparse_spd.rs`): a system given as triplets, factorised once and solved
-//!   for many right-hand sides (the pattern flattenings).
+//!   for many right-hand sides (the pattern flattenings);
+//! - [`Anderson`] (`anderson.rs`): Anderson acceleration of a local-global iteration.
 
+mod anderson;
 mod cg;
 mod cholesky;
 mod low_rank;
 mod sparse_spd;
 mod system_pattern;
 
+pub use anderson::Anderson;
 pub use cg::conjugate_gradient;
 pub use cholesky::SpdSolver;
 pub use low_rank::automatic_update_dofs;

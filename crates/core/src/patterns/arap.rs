@@ -21,12 +21,19 @@
 //! outline keeps the source's turning and the ripples of the 3D result stay out of it
 //! (docs/decisions/0026-fair-outlines-by-held-bends.md). The local step does not minimise the
 //! bend terms over R_t, so the energy may rise slightly between iterations.
+//!
+//! The iteration is Anderson-accelerated (`linalg::anderson`; Peng et al. 2018): each step
+//! takes the accelerated point where it lowers the energy, the plain local-global step
+//! otherwise, and stops when the energy falls by less than `relative_tolerance` in a step.
 
 use glam::{DMat2, DVec2, DVec3};
 
 use super::triangle_frame::{dirichlet_entries, TriangleFrame};
 use super::PatternError;
-use crate::linalg::SparseSpd;
+use crate::linalg::{Anderson, SparseSpd};
+
+/// Differences kept by the Anderson acceleration of the iteration.
+const ANDERSON_MEMORY: usize = 5;
 
 /// A bend of a panel's outline held to its source's (beyond Liu et al.): three consecutive
 /// boundary vertices a, b, c and the second difference u_a − 2u_b + u_c they should have in
@@ -55,7 +62,7 @@ pub struct ArapOptions {
 
 impl Default for ArapOptions {
     fn default() -> Self {
-        Self { max_iterations: 200, relative_tolerance: 1e-9, held_edge_weight: 1500.0, bend_weight: 30.0 }
+        Self { max_iterations: 200, relative_tolerance: 1e-6, held_edge_weight: 1500.0, bend_weight: 30.0 }
     }
 }
 
@@ -71,8 +78,13 @@ pub struct ArapResult {
 pub(crate) fn nearest_rotation(j: DMat2) -> DMat2 {
     // J = [[a, b], [c, d]] (column-major in glam: x_axis = (a, c), y_axis = (b, d)).
     let (a, c, b, d) = (j.x_axis.x, j.x_axis.y, j.y_axis.x, j.y_axis.y);
-    let angle = (c - b).atan2(a + d);
-    DMat2::from_angle(angle)
+    // R = [[cos, −sin], [sin, cos]] with (cos, sin) ∝ (a + d, c − b); the identity for J = 0.
+    let (cos, sin) = (a + d, c - b);
+    let length = cos.hypot(sin);
+    if !(length > 0.0) || !length.is_finite() {
+        return DMat2::IDENTITY;
+    }
+    DMat2::from_cols(DVec2::new(cos, sin) / length, DVec2::new(-sin, cos) / length)
 }
 
 fn jacobian(frame: &TriangleFrame, uv: [DVec2; 3]) -> DMat2 {
@@ -175,31 +187,30 @@ fn refine(
     let bend_energy = |uv: &[DVec2], rotations: &[DMat2]| -> f64 {
         bends.iter().map(|b| bend_weight * (second_difference(uv, b) - rotations[b.triangle as usize] * b.target).length_squared()).sum()
     };
-    let energy_of = |uv: &[DVec2], rotations: &[DMat2]| -> f64 {
-        edge_energy(uv)
-            + bend_energy(uv, rotations)
-            + triangles
+    // The local step and the energy at uv, each triangle's Jacobian taken once.
+    let local_step = |uv: &[DVec2]| -> (Vec<DMat2>, f64) {
+        let mut shape_energy = 0.0;
+        let rotations = triangles
             .iter()
             .zip(frames)
-            .zip(rotations)
-            .filter_map(|((t, f), r)| f.as_ref().map(|f| (t, f, r)))
-            .map(|(t, f, r)| {
-                let d = jacobian(f, t.map(|v| uv[v as usize])) - *r;
-                f.area * (d.x_axis.length_squared() + d.y_axis.length_squared())
+            .map(|(t, f)| {
+                let Some(f) = f else { return DMat2::IDENTITY };
+                let j = jacobian(f, t.map(|v| uv[v as usize]));
+                let r = nearest_rotation(j);
+                let d = j - r;
+                shape_energy += f.area * (d.x_axis.length_squared() + d.y_axis.length_squared());
+                r
             })
-            .sum::<f64>()
+            .collect::<Vec<DMat2>>();
+        let energy = shape_energy + edge_energy(uv) + bend_energy(uv, &rotations);
+        (rotations, energy)
     };
-    let local_step = |uv: &[DVec2]| -> Vec<DMat2> {
-        triangles
-            .iter()
-            .zip(frames)
-            .map(|(t, f)| f.as_ref().map_or(DMat2::IDENTITY, |f| nearest_rotation(jacobian(f, t.map(|v| uv[v as usize])))))
-            .collect()
-    };
-    let mut rotations = local_step(&uv);
-    let mut energy = energy_of(&uv, &rotations);
+    let unpack = |x: &[f64]| -> Vec<DVec2> { (0..n).map(|i| DVec2::new(x[i], x[n + i])).collect() };
+    let (mut rotations, mut energy) = local_step(&uv);
     let mut iterations = 0;
+    let mut x: Vec<f64> = uv.iter().map(|p| p.x).chain(uv.iter().map(|p| p.y)).collect();
     let mut rhs = vec![0.0; 2 * n];
+    let mut anderson = Anderson::new(ANDERSON_MEMORY);
     while iterations < options.max_iterations {
         iterations += 1;
         rhs.iter_mut().for_each(|x| *x = 0.0);
@@ -234,11 +245,24 @@ fn refine(
             rhs[n + i] += spring * uv[i].y;
         }
         system.solve_many_in_place(&mut rhs, 2);
-        for i in 0..n {
-            uv[i] = DVec2::new(rhs[i], rhs[n + i]);
-        }
-        rotations = local_step(&uv);
-        let next = energy_of(&uv, &rotations);
+        // rhs is now G(x), the plain local-global step; the accelerated point is taken where
+        // it lowers the energy, G(x) otherwise (linalg::anderson).
+        let accelerated = anderson.next(&x, &rhs);
+        let candidate = unpack(&accelerated);
+        let (candidate_rotations, candidate_energy) = local_step(&candidate);
+        let next = if candidate_energy < energy {
+            x = accelerated;
+            uv = candidate;
+            rotations = candidate_rotations;
+            candidate_energy
+        } else {
+            anderson.reset();
+            x.copy_from_slice(&rhs);
+            uv = unpack(&x);
+            let (plain_rotations, plain_energy) = local_step(&uv);
+            rotations = plain_rotations;
+            plain_energy
+        };
         let converged = (energy - next) <= options.relative_tolerance * energy.max(1e-300);
         energy = next;
         if converged {
@@ -251,6 +275,40 @@ fn refine(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A cap of a sphere (not developable), flattened from its plan view with its outline held
+    /// at its 3D lengths as seams are: the refinement stops at the minimum of its energy
+    /// before its iteration cap (the plain local-global iteration crawls towards it through the
+    /// stiff held edges: it took all 200 of its iterations on every panel of the dress).
+    #[test]
+    fn the_refinement_stops_at_the_minimum_before_its_cap() {
+        let cells = 24;
+        let (grid, triangles) = crate::test_support::grid(cells, cells);
+        let positions: Vec<DVec3> = grid
+            .iter()
+            .map(|p| {
+                let (x, y) = (2.0 * p.x / cells as f64 - 1.0, 2.0 * p.y / cells as f64 - 1.0);
+                DVec3::new(x, y, (4.0 - x * x - y * y).sqrt())
+            })
+            .collect();
+        let start: Vec<DVec2> = positions.iter().map(|p| DVec2::new(p.x, p.y)).collect();
+        let on_outline = |v: u32| {
+            let (x, y) = (v as usize % (cells + 1), v as usize / (cells + 1));
+            x == 0 || y == 0 || x == cells || y == cells
+        };
+        let held: Vec<[u32; 2]> =
+            triangles.iter().flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]]).filter(|e| on_outline(e[0]) && on_outline(e[1]) && e[0].abs_diff(e[1]) != (cells + 2) as u32).collect();
+        let run = |max_iterations: usize, relative_tolerance: f64| {
+            let options = ArapOptions { max_iterations, relative_tolerance, ..ArapOptions::default() };
+            refine_arap(&positions, &triangles, &start, &held, &options, 0).expect("the cap flattens")
+        };
+        let default = run(ArapOptions::default().max_iterations, ArapOptions::default().relative_tolerance);
+        let converged = run(20000, 1e-14);
+        let gap = default.uv.iter().zip(&converged.uv).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
+        assert!(default.iterations < ArapOptions::default().max_iterations, "{} iterations", default.iterations);
+        assert!(default.energy <= converged.energy * (1.0 + 2e-3), "energy {} against {} at convergence", default.energy, converged.energy);
+        assert!(gap < 2e-3, "{gap} from the converged flattening");
+    }
 
     #[test]
     fn nearest_rotation_of_a_scaled_rotation_is_the_rotation() {
