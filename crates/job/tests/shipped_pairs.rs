@@ -724,13 +724,14 @@ fn level_hems_stay_level() {
 #[test]
 fn graded_outlines_are_no_less_fair_than_recorded() {
     use regrade_core::patterns::fairness::{outline_runs, OutlineRun3d};
-    const RECORDED_WIGGLY: usize = 443;
-    const RECORDED_BENT: usize = 26;
+    const RECORDED_WIGGLY: usize = 448;
+    const RECORDED_BENT: usize = 17;
     let (mut runs, mut wiggly, mut bent) = (0, 0, 0);
     // The same runs' curves on the garment in 3D: rippled, and rippled where the outline wiggles.
     let (mut rippled, mut rippled_of_wiggly) = (0, 0);
     let mut worst: Vec<(f64, String)> = Vec::new();
     let mut worst_3d: Vec<(f64, String)> = Vec::new();
+    let mut bent_runs: Vec<String> = Vec::new();
     let mut per_target: BTreeMap<String, (usize, usize, usize, usize)> = BTreeMap::new();
     for pair in shipped_pairs() {
         let source = read_gltf(&read("garments", &pair.garment)).expect("the shipped garment reads");
@@ -749,6 +750,10 @@ fn graded_outlines_are_no_less_fair_than_recorded() {
                         entry.1 += 1;
                     }
                     if run.bent() {
+                        bent_runs.push(format!(
+                            "{} / {} panel {}: a {:.0} mm run {:.2} mm off its chord (source {:.2} mm)",
+                            pair.name(), mesh.name, index + 1, run.length * 1000.0, run.straightness * 1000.0, run.source_straightness * 1000.0
+                        ));
                         bent += 1;
                         entry.2 += 1;
                     }
@@ -778,10 +783,11 @@ fn graded_outlines_are_no_less_fair_than_recorded() {
     let table: Vec<String> = per_target.iter().map(|(t, (r, w, b, d))| format!("{t}: {r} runs, {w} wiggly, {b} straight runs bent, {d} rippled in 3D")).collect();
     let list = |w: &[(f64, String)]| w.iter().take(8).map(|w| w.1.as_str()).collect::<Vec<_>>().join("\n");
     eprintln!(
-        "outline runs: {runs}, wiggly {wiggly}, straight runs bent {bent}; in 3D {rippled} turn more than 10° above their source curve ({rippled_of_wiggly} of the {wiggly} wiggly ones)\n{}\nworst:\n{}\nworst in 3D:\n{}",
+        "outline runs: {runs}, wiggly {wiggly}, straight runs bent {bent}; in 3D {rippled} turn more than 10° above their source curve ({rippled_of_wiggly} of the {wiggly} wiggly ones)\n{}\nworst:\n{}\nworst in 3D:\n{}\nstraight runs bent:\n{}",
         table.join("\n"),
         list(&worst),
-        list(&worst_3d)
+        list(&worst_3d),
+        bent_runs.join("\n")
     );
     assert!(runs > 500, "{runs} runs measured");
     assert!(wiggly <= RECORDED_WIGGLY && bent <= RECORDED_BENT, "wiggly runs {wiggly} (recorded {RECORDED_WIGGLY}), bent {bent} (recorded {RECORDED_BENT})");

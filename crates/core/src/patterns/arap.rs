@@ -45,6 +45,8 @@ pub struct Bend {
     pub vertices: [u32; 3],
     pub triangle: u32,
     pub target: DVec2,
+    /// This bend's weight relative to `bend_weight`.
+    pub weight: f64,
 }
 
 /// Options of the refinement.
@@ -58,11 +60,16 @@ pub struct ArapOptions {
     pub held_edge_weight: f64,
     /// Weight of the outline bends ([`Bend`]), on the same scale as `held_edge_weight`; 0 = none.
     pub bend_weight: f64,
+    /// How much more a bend weighs inside a straight run of the source outline (between its
+    /// corners, within `fairness::STRAIGHT` of its chord): straight seams stay straight.
+    pub straight_bend_factor: f64,
+    /// Anderson acceleration of the iteration (off: the plain local-global iteration).
+    pub accelerate: bool,
 }
 
 impl Default for ArapOptions {
     fn default() -> Self {
-        Self { max_iterations: 200, relative_tolerance: 1e-6, held_edge_weight: 1500.0, bend_weight: 30.0 }
+        Self { max_iterations: 200, relative_tolerance: 1e-7, held_edge_weight: 1500.0, bend_weight: 30.0, straight_bend_factor: 10.0, accelerate: true }
     }
 }
 
@@ -78,9 +85,18 @@ pub struct ArapResult {
 pub(crate) fn nearest_rotation(j: DMat2) -> DMat2 {
     // J = [[a, b], [c, d]] (column-major in glam: x_axis = (a, c), y_axis = (b, d)).
     let (a, c, b, d) = (j.x_axis.x, j.x_axis.y, j.y_axis.x, j.y_axis.y);
-    // R = [[cos, −sin], [sin, cos]] with (cos, sin) ∝ (a + d, c − b); the identity for J = 0.
+    let angle = (c - b).atan2(a + d);
+    DMat2::from_angle(angle)
+}
+
+/// [`nearest_rotation`] without trigonometry: R = [[cos, −sin], [sin, cos]] with (cos, sin)
+/// ∝ (a + d, c − b), the identity for J = 0. Equal to it within rounding; the plain iteration
+/// keeps the other, whose results the wardrobe's shipped assets are made from bit for bit.
+fn nearest_rotation_normalised(j: DMat2) -> DMat2 {
+    let (a, c, b, d) = (j.x_axis.x, j.x_axis.y, j.y_axis.x, j.y_axis.y);
     let (cos, sin) = (a + d, c - b);
-    let length = cos.hypot(sin);
+    // Jacobian entries are of order 1: no overflow to guard against, as hypot would.
+    let length = (cos * cos + sin * sin).sqrt();
     if !(length > 0.0) || !length.is_finite() {
         return DMat2::IDENTITY;
     }
@@ -135,7 +151,7 @@ pub fn refine_arap_to_shapes(
     let bends: Vec<Bend> = bends
         .iter()
         .copied()
-        .filter(|b| b.vertices.iter().all(|&v| (v as usize) < start.len()) && (b.triangle as usize) < triangles.len() && b.target.is_finite())
+        .filter(|b| b.vertices.iter().all(|&v| (v as usize) < start.len()) && (b.triangle as usize) < triangles.len() && b.target.is_finite() && b.weight.is_finite() && b.weight >= 0.0)
         .collect();
     refine(start.len(), &frames, triangles, start, &held, &bends, options, panel)
 }
@@ -168,7 +184,7 @@ fn refine(
     for b in bends {
         for (k, &vk) in b.vertices.iter().enumerate() {
             for (l, &vl) in b.vertices.iter().enumerate() {
-                entries.push((vk as usize, vl as usize, bend_weight * STENCIL[k] * STENCIL[l]));
+                entries.push((vk as usize, vl as usize, bend_weight * b.weight * STENCIL[k] * STENCIL[l]));
             }
         }
     }
@@ -185,7 +201,7 @@ fn refine(
     };
     let second_difference = |uv: &[DVec2], b: &Bend| -> DVec2 { b.vertices.iter().zip(STENCIL).map(|(&v, s)| uv[v as usize] * s).sum() };
     let bend_energy = |uv: &[DVec2], rotations: &[DMat2]| -> f64 {
-        bends.iter().map(|b| bend_weight * (second_difference(uv, b) - rotations[b.triangle as usize] * b.target).length_squared()).sum()
+        bends.iter().map(|b| bend_weight * b.weight * (second_difference(uv, b) - rotations[b.triangle as usize] * b.target).length_squared()).sum()
     };
     // The local step and the energy at uv, each triangle's Jacobian taken once.
     let local_step = |uv: &[DVec2]| -> (Vec<DMat2>, f64) {
@@ -196,13 +212,13 @@ fn refine(
             .map(|(t, f)| {
                 let Some(f) = f else { return DMat2::IDENTITY };
                 let j = jacobian(f, t.map(|v| uv[v as usize]));
-                let r = nearest_rotation(j);
+                let r = if options.accelerate { nearest_rotation_normalised(j) } else { nearest_rotation(j) };
                 let d = j - r;
                 shape_energy += f.area * (d.x_axis.length_squared() + d.y_axis.length_squared());
                 r
             })
             .collect::<Vec<DMat2>>();
-        let energy = shape_energy + edge_energy(uv) + bend_energy(uv, &rotations);
+        let energy = edge_energy(uv) + bend_energy(uv, &rotations) + shape_energy;
         (rotations, energy)
     };
     let unpack = |x: &[f64]| -> Vec<DVec2> { (0..n).map(|i| DVec2::new(x[i], x[n + i])).collect() };
@@ -231,7 +247,7 @@ fn refine(
             rhs[n + j] -= d.y;
         }
         for b in bends {
-            let d = rotations[b.triangle as usize] * b.target * bend_weight;
+            let d = rotations[b.triangle as usize] * b.target * (bend_weight * b.weight);
             for (&v, s) in b.vertices.iter().zip(STENCIL) {
                 rhs[v as usize] += s * d.x;
                 rhs[n + v as usize] += s * d.y;
@@ -247,7 +263,7 @@ fn refine(
         system.solve_many_in_place(&mut rhs, 2);
         // rhs is now G(x), the plain local-global step; the accelerated point is taken where
         // it lowers the energy, G(x) otherwise (linalg::anderson).
-        let accelerated = anderson.next(&x, &rhs);
+        let accelerated = if options.accelerate { anderson.next(&x, &rhs) } else { rhs.clone() };
         let candidate = unpack(&accelerated);
         let (candidate_rotations, candidate_energy) = local_step(&candidate);
         let next = if candidate_energy < energy {
@@ -313,7 +329,13 @@ mod tests {
     #[test]
     fn nearest_rotation_of_a_scaled_rotation_is_the_rotation() {
         let r = DMat2::from_angle(0.7);
-        let got = nearest_rotation(r * 2.5);
-        assert!((got.x_axis - r.x_axis).length() < 1e-12 && (got.y_axis - r.y_axis).length() < 1e-12);
+        for got in [nearest_rotation(r * 2.5), nearest_rotation_normalised(r * 2.5)] {
+            assert!((got.x_axis - r.x_axis).length() < 1e-12 && (got.y_axis - r.y_axis).length() < 1e-12);
+        }
+        // A shear and a reflection-free squash: both forms agree.
+        let j = DMat2::from_cols(DVec2::new(1.3, -0.2), DVec2::new(0.7, 0.4));
+        let (a, b) = (nearest_rotation(j), nearest_rotation_normalised(j));
+        assert!((a.x_axis - b.x_axis).length() < 1e-14 && (a.y_axis - b.y_axis).length() < 1e-14);
+        assert_eq!(nearest_rotation_normalised(DMat2::ZERO), DMat2::IDENTITY);
     }
 }

@@ -117,12 +117,22 @@ fn source_relative_shapes(graded: &[DVec3], source: &[DVec3], source_uv: &[DVec2
 /// pattern's edges a→b and b→c under the strain of the triangle on edge (a, b), in that
 /// triangle's rest frame (`rest`, from [`source_relative_shapes`]), each at its held length
 /// (`held`, where held): the second difference that turns as the source does between edges
-/// as long as the flattening holds them.
-fn outline_bends(triangles: &[[u32; 3]], source_uv: &[DVec2], rest: &[[DVec2; 3]], held: &BTreeMap<(u32, u32), f64>) -> Vec<Bend> {
+/// as long as the flattening holds them. Inside a straight run of the source outline a bend
+/// weighs `straight_factor` times more.
+fn outline_bends(triangles: &[[u32; 3]], source_uv: &[DVec2], rest: &[[DVec2; 3]], held: &BTreeMap<(u32, u32), f64>, straight_factor: f64) -> Vec<Bend> {
     let positions = source_uv.iter().map(|p| p.as_vec2().extend(0.0)).collect();
     let topology = crate::mesh::topology(&crate::mesh::TriMesh::new(positions, triangles.to_vec()));
     let edges = |q: [DVec2; 3]| DMat2::from_cols(q[1] - q[0], q[2] - q[0]);
     let at_length = |e: DVec2, (p, q): (u32, u32)| held.get(&(p.min(q), p.max(q))).map_or(e, |&l| e.normalize_or_zero() * l);
+    // The vertices inside the source outline's straight runs (between corners, within
+    // `fairness::STRAIGHT` of their chord), whose bends weigh `straight_factor` times more.
+    let uv32: Vec<glam::Vec2> = source_uv.iter().map(|p| p.as_vec2()).collect();
+    let mut on_straight_run = vec![false; source_uv.len()];
+    for run in super::fairness::outline_runs(triangles, &uv32, &uv32).iter().filter(|r| r.source_straightness <= super::fairness::STRAIGHT) {
+        for &v in &run.vertices[1..run.vertices.len() - 1] {
+            on_straight_run[v as usize] = true;
+        }
+    }
     let mut bends = Vec::new();
     for l in topology.boundary_loops.iter().filter(|l| l.len() >= 3) {
         let n = l.len();
@@ -140,7 +150,8 @@ fn outline_bends(triangles: &[[u32; 3]], source_uv: &[DVec2], rest: &[[DVec2; 3]
             }
             let strain = edges(rest[t as usize]) * source.inverse();
             let (ab, bc) = (strain * (sb - sa), strain * (sc - sb));
-            bends.push(Bend { vertices: [a, b, c], triangle: t, target: at_length(bc, (b, c)) - at_length(ab, (a, b)) });
+            let weight = if on_straight_run[b as usize] { straight_factor } else { 1.0 };
+            bends.push(Bend { vertices: [a, b, c], triangle: t, target: at_length(bc, (b, c)) - at_length(ab, (a, b)), weight });
         }
     }
     bends
@@ -322,7 +333,7 @@ pub fn grade_patterns_from_source(
         let bends: Vec<Bend> = match (&rest, relative) {
             (Some(shapes), Some((uv, _))) if options.arap.bend_weight > 0.0 => {
                 let lengths = held_lengths.iter().map(|&([i, j], l)| ((i.min(j), i.max(j)), l)).collect();
-                outline_bends(&panel.triangles, uv, shapes, &lengths)
+                outline_bends(&panel.triangles, uv, shapes, &lengths, options.arap.straight_bend_factor)
             }
             _ => Vec::new(),
         };

@@ -50,7 +50,7 @@ fn grid_triangles(rows: usize, columns: usize) -> Vec<[u32; 3]> {
 /// The free boundary flattening of the open grid.
 fn flatten(points: &[DVec3], triangles: &[[u32; 3]]) -> Result<Vec<DVec2>, WardrobeError> {
     let start = lscm_start(points, triangles, 0)?;
-    let options = ArapOptions { max_iterations: 100, relative_tolerance: 1e-9, held_edge_weight: 0.0, bend_weight: 0.0 };
+    let options = ArapOptions { max_iterations: 100, relative_tolerance: 1e-9, held_edge_weight: 0.0, bend_weight: 0.0, straight_bend_factor: 1.0, accelerate: false };
     Ok(refine_arap(points, triangles, &start, &[], &options, 0)?.uv)
 }
 

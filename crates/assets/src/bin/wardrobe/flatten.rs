@@ -48,7 +48,7 @@ pub fn flatten(mesh: &SplitMesh) -> Result<Flattened, WardrobeError> {
         let local: Vec<[u32; 3]> =
             mesh.triangles[triangles.clone()].iter().map(|t| t.map(|v| v - vertices.start as u32)).collect();
         let start = lscm_start(&p3, &local, index)?;
-        let options = ArapOptions { max_iterations: 300, relative_tolerance: 1e-10, held_edge_weight: HELD_EDGE_WEIGHT, bend_weight: 0.0 };
+        let options = ArapOptions { max_iterations: 300, relative_tolerance: 1e-10, held_edge_weight: HELD_EDGE_WEIGHT, bend_weight: 0.0, straight_bend_factor: 1.0, accelerate: false };
         let mut flat = refine_arap(&p3, &local, &start, &boundary_edges(&local), &options, index)?.uv;
         // Grain: the mean of the bottom row minus the mean of the top row (the panel's
         // vertical, hanging direction) is turned to −V; the top row's mean goes to the origin.
