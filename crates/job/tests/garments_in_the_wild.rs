@@ -405,7 +405,8 @@ fn patterns_written_with_v_flipped_grade_as_their_mirror_image() {
 /// A garment written without indices (three vertices of its own per triangle corner, as some
 /// exporters write a mesh) grades as the same garment: its panels are the ones its pattern
 /// coordinates draw, not one per triangle, and every corner gets the indexed garment's graded
-/// position and pattern.
+/// position and pattern, and the patterns drawing is the same within 0.05 mm (the flattening
+/// stops at its tolerance, where the order of its vertices can move the last digit).
 #[test]
 fn a_garment_written_without_indices_grades_as_the_same_patterns() {
     let scene = read_gltf(&read("garments", "a-line-skirt")).expect("the shipped garment reads");
@@ -430,7 +431,35 @@ fn a_garment_written_without_indices_grades_as_the_same_patterns() {
     assert!(worst_uv < 1e-4, "graded patterns {:.3} mm apart", worst_uv * 1000.0);
     let pieces = |o: &JobOutput| o.report.garments[0].patterns.as_ref().map(|p| p.pieces);
     assert_eq!(pieces(&unindexed), pieces(&indexed));
-    assert_eq!(unindexed.svg, indexed.svg, "the same patterns drawing");
+    let (drawn, expected) = (unindexed.svg.as_deref().expect("an SVG"), indexed.svg.as_deref().expect("an SVG"));
+    let gap = drawing_gap(drawn, expected).expect("the same patterns drawing: the same elements in the same order");
+    assert!(gap <= 0.05, "the patterns drawings {gap:.2} mm apart");
+}
+
+/// The largest difference between the numbers of two SVG texts (mm) when everything else in
+/// them is the same; `None` when it is not (or the numbers differ in count).
+fn drawing_gap(a: &str, b: &str) -> Option<f64> {
+    fn tokens(text: &str) -> (Vec<f64>, String) {
+        let (mut numbers, mut rest, mut current) = (Vec::new(), String::new(), String::new());
+        for ch in text.chars().chain(std::iter::once(' ')) {
+            if ch.is_ascii_digit() || ch == '.' || (ch == '-' && current.is_empty()) {
+                current.push(ch);
+                continue;
+            }
+            match current.parse::<f64>() {
+                Ok(x) if current != "-" && current != "." => {
+                    numbers.push(x);
+                    rest.push('#');
+                }
+                _ => rest.push_str(&current),
+            }
+            current.clear();
+            rest.push(ch);
+        }
+        (numbers, rest)
+    }
+    let ((na, ra), (nb, rb)) = (tokens(a), tokens(b));
+    (ra == rb && na.len() == nb.len()).then(|| na.iter().zip(&nb).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max))
 }
 
 /// A closed sphere of `radius` around `centre`, outward wound (a button).
