@@ -18,7 +18,7 @@ use std::ops::ControlFlow;
 
 use glam::Vec3;
 use regrade_core::metrics::triangle_deviations;
-use regrade_core::patterns::{grade_patterns_from_source, GradedPatterns};
+use regrade_core::patterns::{grade_patterns_from_source, GradeOptions, GradedPatterns};
 use regrade_core::transfer::{transfer, Progress, TransferResult};
 use regrade_core::Garment;
 use regrade_formats::validate::{read_character_checked, read_gltf_checked};
@@ -289,7 +289,9 @@ fn run_checked(
                     &result.layers[index].welded_from,
                     Some(source_uv),
                     Some(&garment.garment.mesh.positions),
-                    &options.grade,
+                    // A texture atlas's islands are no drafted pattern: their seams are held at
+                    // the garment's lengths, so the two sides match.
+                    &GradeOptions { seams_at_3d_length: garment.texture_uv.is_some(), ..options.grade },
                 )
                     .map_err(|e| JobError::Patterns { garment: garment.garment.name.clone(), message: e.to_string() })?,
             ),

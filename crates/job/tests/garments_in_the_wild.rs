@@ -250,8 +250,10 @@ fn a_garment_that_starts_inside_the_source_is_settled_on_it_first() {
 /// A shipped garment whose texture coordinates are a texture atlas, as game assets come:
 /// every panel's pattern scaled into its own cell of a grid in [0, 1]², every other one
 /// mirrored; with `squash`, the first panel also squashed to half its width (then it is no
-/// sewing pattern of its panel). Returns the file and the atlas coordinates.
-fn garment_as_atlas(stem: &str, squash: bool) -> (Vec<u8>, Vec<Vec2>) {
+/// sewing pattern of its panel); every other panel's drawing stretched `stretch` times across
+/// (an atlas drawn without regard to lengths: the two sides of its seams then differ). Returns
+/// the file and the atlas coordinates.
+fn garment_as_atlas(stem: &str, squash: bool, stretch: f32) -> (Vec<u8>, Vec<Vec2>) {
     let scene = read_gltf(&read("garments", stem)).expect("the shipped garment reads");
     let m = &scene.meshes[0];
     let uv = m.uv.as_ref().expect("patterns");
@@ -271,6 +273,9 @@ fn garment_as_atlas(stem: &str, squash: bool) -> (Vec<u8>, Vec<Vec2>) {
             if squash && p == 0 {
                 t.x *= 0.5;
             }
+            if p % 2 == 0 {
+                t.x *= stretch;
+            }
             atlas[v as usize] = corner + t;
         }
     }
@@ -288,7 +293,7 @@ fn a_texture_atlas_is_kept_and_its_islands_graded_as_patterns() {
     let reference = metres.report.garments[0].patterns.as_ref().expect("patterns");
     let panel_count = reference.panels.len();
     for squash in [false, true] {
-        let (glb, atlas) = garment_as_atlas("a-line-skirt", squash);
+        let (glb, atlas) = garment_as_atlas("a-line-skirt", squash, 1.0);
         let out = job(&glb);
         let warning = out.report.warnings.iter().find(|w| w.contains("texture atlas")).unwrap_or_else(|| panic!("{:?}", out.report.warnings));
         let graded = if squash { panel_count - 1 } else { panel_count };
@@ -306,6 +311,20 @@ fn a_texture_atlas_is_kept_and_its_islands_graded_as_patterns() {
             }
         }
     }
+}
+
+/// A texture atlas drawn without regard to lengths (every other island 8 % wider than its
+/// panel): its islands still count as patterns of their panels, and the graded patterns' seams
+/// match, held at the garment's own lengths (at the islands' ratios, the two sides of a seam
+/// came out several millimetres apart).
+#[test]
+fn the_seams_of_patterns_graded_from_an_atlas_match() {
+    let (glb, _) = garment_as_atlas("a-line-skirt", false, 1.08);
+    let out = job(&glb);
+    let patterns = out.report.garments[0].patterns.as_ref().expect("patterns");
+    assert_eq!(patterns.panels.iter().filter(|p| p.relative_to_source).count(), patterns.panels.len());
+    assert!(patterns.seam_length_mismatch_mm_max < 1.0, "seams {} mm apart", patterns.seam_length_mismatch_mm_max);
+    assert!(patterns.l2_stretch_max < 1.01, "L² {}", patterns.l2_stretch_max);
 }
 
 /// A double-sided garment as game assets come: every triangle twice, the back copy on its own

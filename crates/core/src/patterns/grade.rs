@@ -70,6 +70,10 @@ pub struct GradeOptions {
     /// meet). 0 holds every edge only
     /// (docs/decisions/0019-held-boundary-runs-200-mm-seam-drift-and-notches.md).
     pub held_run_length: f64,
+    /// Hold every boundary edge at its graded 3D length instead of at its source pattern's
+    /// ratio to the source 3D length: for source coordinates that are no drafted pattern (the
+    /// islands of a texture atlas), whose two sides of a seam differ in length.
+    pub seams_at_3d_length: bool,
 }
 
 impl Default for GradeOptions {
@@ -81,6 +85,7 @@ impl Default for GradeOptions {
             stretch_limit: 1.003,
             least_stretch: LeastStretchOptions::default(),
             held_run_length: 0.2,
+            seams_at_3d_length: false,
         }
     }
 }
@@ -307,7 +312,10 @@ pub fn grade_patterns_from_source(
             .iter()
             .map(|&[i, j]| {
                 let (i, j) = (i as usize, j as usize);
-                let ratio = relative.map_or(1.0, |(uv, s3)| uv[i].distance(uv[j]) / s3[i].distance(s3[j]).max(1e-12));
+                let ratio = match relative {
+                    Some((uv, s3)) if !options.seams_at_3d_length => uv[i].distance(uv[j]) / s3[i].distance(s3[j]).max(1e-12),
+                    _ => 1.0,
+                };
                 ([i as u32, j as u32], p3[i].distance(p3[j]) * ratio)
             })
             .collect();
