@@ -358,6 +358,30 @@ fn holding_boundary_runs_instead_of_edges_stretches_less_and_still_sews() {
     assert!((hem(&runs) - hem(&edges)).abs() < 1e-3, "perimeters {} vs {}", hem(&runs), hem(&edges));
 }
 
+/// A tube (r = 16 cm) and its patterns, and the tube graded onto one of 17 cm whose side
+/// seams ripple along the surface by `amplitude` radians in 12.5 cm waves, the fabric next to
+/// them sheared along.
+struct RippledTube {
+    source: Vec<Vec3>,
+    triangles: Vec<[u32; 3]>,
+    weld: Vec<u32>,
+    source_uv: Vec<Vec2>,
+    graded_3d: Vec<Vec3>,
+}
+
+fn rippled_tube(amplitude: f64) -> RippledTube {
+    let (rows, cols) = (48, 24);
+    let (source, triangles, weld) = tube(rows, cols, &|angle, _| (0.16 * angle.cos(), 0.16 * angle.sin()));
+    let flat = grade_patterns(&source, &triangles, &weld, None, &GradeOptions { start: PatternStart::Lscm, ..Default::default() }).unwrap();
+    let rippled = |angle: f64, y: f64| {
+        let to_seam = (angle % PI).min(PI - angle % PI);
+        let shifted = angle + amplitude * (2.0 * PI * y / 0.125).sin() * (-to_seam.powi(2) / 0.02).exp();
+        (0.17 * shifted.cos(), 0.17 * shifted.sin())
+    };
+    let (graded_3d, _, _) = tube(rows, cols, &rippled);
+    RippledTube { source, triangles, weld, source_uv: flat.uv, graded_3d }
+}
+
 /// Grading keeps the outline fair (the bends of `ArapOptions::bend_weight`): a tube graded
 /// onto one whose side seams ripple along the surface (±6 mm, 12.5 cm waves, the fabric next to
 /// them sheared along) gets straight side seams in its patterns, its source's, within a few
@@ -366,16 +390,7 @@ fn holding_boundary_runs_instead_of_edges_stretches_less_and_still_sews() {
 #[test]
 fn a_rippled_seam_grades_to_a_fair_outline() {
     use regrade_core::patterns::fairness::outline_runs;
-    let (rows, cols) = (48, 24);
-    let (source, triangles, weld) = tube(rows, cols, &|angle, _| (0.16 * angle.cos(), 0.16 * angle.sin()));
-    let flat = grade_patterns(&source, &triangles, &weld, None, &GradeOptions { start: PatternStart::Lscm, ..Default::default() }).unwrap();
-    let source_uv = flat.uv.clone();
-    let rippled = |angle: f64, y: f64| {
-        let to_seam = (angle % PI).min(PI - angle % PI);
-        let shifted = angle + 0.04 * (2.0 * PI * y / 0.125).sin() * (-to_seam.powi(2) / 0.02).exp();
-        (0.17 * shifted.cos(), 0.17 * shifted.sin())
-    };
-    let (graded_3d, _, _) = tube(rows, cols, &rippled);
+    let RippledTube { source, triangles, weld, source_uv, graded_3d } = rippled_tube(0.04);
     let outline = |bend_weight: f64| {
         let options = GradeOptions { arap: ArapOptions { bend_weight, ..Default::default() }, ..Default::default() };
         let graded = grade_patterns_from_source(&graded_3d, &triangles, &weld, Some(&source_uv), Some(&source), &options).unwrap();
@@ -405,16 +420,7 @@ fn a_rippled_seam_grades_to_a_fair_outline() {
 #[test]
 fn a_straight_seam_of_a_rippled_tube_grades_straight() {
     use regrade_core::patterns::fairness::{outline_runs, STRAIGHT, STRAIGHT_ALLOWANCE};
-    let (rows, cols) = (48, 24);
-    let (source, triangles, weld) = tube(rows, cols, &|angle, _| (0.16 * angle.cos(), 0.16 * angle.sin()));
-    let flat = grade_patterns(&source, &triangles, &weld, None, &GradeOptions { start: PatternStart::Lscm, ..Default::default() }).unwrap();
-    let source_uv = flat.uv.clone();
-    let rippled = |angle: f64, y: f64| {
-        let to_seam = (angle % PI).min(PI - angle % PI);
-        let shifted = angle + 0.025 * (2.0 * PI * y / 0.125).sin() * (-to_seam.powi(2) / 0.02).exp();
-        (0.17 * shifted.cos(), 0.17 * shifted.sin())
-    };
-    let (graded_3d, _, _) = tube(rows, cols, &rippled);
+    let RippledTube { source, triangles, weld, source_uv, graded_3d } = rippled_tube(0.025);
     let bent = |straight_bend_factor: f64| {
         let options = GradeOptions { arap: ArapOptions { straight_bend_factor, ..Default::default() }, ..Default::default() };
         let graded = grade_patterns_from_source(&graded_3d, &triangles, &weld, Some(&source_uv), Some(&source), &options).unwrap();
