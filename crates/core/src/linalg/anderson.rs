@@ -34,6 +34,11 @@ impl Anderson {
         self.last = None;
     }
 
+    /// The differences in the history (0: the last step returned G(x_k) itself).
+    pub fn differences(&self) -> usize {
+        self.df.len()
+    }
+
     /// The next iterate from x_k and G(x_k).
     pub fn next(&mut self, x: &[f64], g: &[f64]) -> Vec<f64> {
         let f: Vec<f64> = g.iter().zip(x).map(|(g, x)| g - x).collect();

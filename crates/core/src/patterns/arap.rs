@@ -261,23 +261,34 @@ fn refine(
             rhs[n + i] += spring * uv[i].y;
         }
         system.solve_many_in_place(&mut rhs, 2);
-        // rhs is now G(x), the plain local-global step; the accelerated point is taken where
-        // it lowers the energy, G(x) otherwise (linalg::anderson).
-        let accelerated = if options.accelerate { anderson.next(&x, &rhs) } else { rhs.clone() };
-        let candidate = unpack(&accelerated);
-        let (candidate_rotations, candidate_energy) = local_step(&candidate);
-        let next = if candidate_energy < energy {
-            x = accelerated;
-            uv = candidate;
-            rotations = candidate_rotations;
-            candidate_energy
-        } else {
-            anderson.reset();
-            x.copy_from_slice(&rhs);
-            uv = unpack(&x);
-            let (plain_rotations, plain_energy) = local_step(&uv);
-            rotations = plain_rotations;
-            plain_energy
+        // rhs is now G(x), the plain local-global step. The accelerated point (where there is a
+        // history to accelerate with) is taken where it lowers the energy, G(x) otherwise; the
+        // history starts again after a rejected point or a step that raised the energy
+        // (linalg::anderson). G(x) is evaluated once either way.
+        let accelerated = options.accelerate.then(|| anderson.next(&x, &rhs)).filter(|_| anderson.differences() > 0);
+        let tried = accelerated.is_some();
+        let taken = accelerated.and_then(|a| {
+            let candidate = unpack(&a);
+            let (r, e) = local_step(&candidate);
+            (e < energy).then_some((a, candidate, r, e))
+        });
+        let next = match taken {
+            Some((a, candidate, r, e)) => {
+                x = a;
+                uv = candidate;
+                rotations = r;
+                e
+            }
+            None => {
+                x.copy_from_slice(&rhs);
+                uv = unpack(&x);
+                let (r, e) = local_step(&uv);
+                if tried || !(e < energy) {
+                    anderson.reset();
+                }
+                rotations = r;
+                e
+            }
         };
         let converged = (energy - next) <= options.relative_tolerance * energy.max(1e-300);
         energy = next;
