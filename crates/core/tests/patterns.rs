@@ -283,8 +283,7 @@ fn least_stretch_lowers_what_arap_leaves_on_a_doubly_curved_panel() {
     let arap_stretch = l2_stretch(&arap, &p, &t);
     let result = refine_least_stretch(&p, &t, &arap, &each_edge(&held), &LeastStretchOptions::default(), 0).unwrap().expect("unflipped start");
     let least = l2_stretch(&result.uv, &p, &t);
-    // Measured: ARAP 1.000435 at its minimum (1.000491 where the plain iteration stopped at its
-    // cap), least stretch 1.000411.
+    // Measured: ARAP 1.000435 at its minimum, least stretch 1.000411.
     assert!(least.l2_normalised < arap_stretch.l2_normalised - 0.00001, "{least:?} vs ARAP {arap_stretch:?}");
     assert!((least.area_ratio - arap_stretch.area_ratio).abs() < 0.001, "{least:?} vs ARAP {arap_stretch:?}");
     assert_eq!(least.flipped, 0);

@@ -315,8 +315,8 @@ fn a_texture_atlas_is_kept_and_its_islands_graded_as_patterns() {
 
 /// A texture atlas drawn without regard to lengths (every other island 8 % wider than its
 /// panel): its islands still count as patterns of their panels, and the graded patterns' seams
-/// match, held at the garment's own lengths (at the islands' ratios, the two sides of a seam
-/// came out several millimetres apart).
+/// match, held at the garment's own lengths (at the islands' ratios the two sides of a seam
+/// would differ by several millimetres).
 #[test]
 fn the_seams_of_patterns_graded_from_an_atlas_match() {
     let (glb, _) = garment_as_atlas("a-line-skirt", false, 1.08);

@@ -305,8 +305,8 @@ mod tests {
 
     /// A cap of a sphere (not developable), flattened from its plan view with its outline held
     /// at its 3D lengths as seams are: the refinement stops at the minimum of its energy
-    /// before its iteration cap (the plain local-global iteration crawls towards it through the
-    /// stiff held edges: it took all 200 of its iterations on every panel of the dress).
+    /// before its iteration cap (the plain local-global iteration, `accelerate` off, crawls
+    /// towards it through the stiff held edges and is still far from it at the cap).
     #[test]
     fn the_refinement_stops_at_the_minimum_before_its_cap() {
         let cells = 24;
