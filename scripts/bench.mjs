@@ -198,29 +198,47 @@ if (args.includes('--app')) {
     }
   }
   const flags = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'];
-  const context = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'regrade-bench-chromium-')), { executablePath: '/usr/bin/chromium', headless: true, args: flags, viewport: { width: 1280, height: 800 } });
-  const page = context.pages()[0] ?? (await context.newPage());
-  const runs = (n) => page.waitForFunction((k) => Number(document.body.dataset.runs ?? 0) >= k, n, { timeout: 300_000 });
-  const graded = (n) => page.waitForFunction((k) => Number(document.body.dataset.graded ?? 0) >= k, n, { timeout: 300_000 });
-  const ready = () => page.waitForFunction(() => !document.querySelector('[data-testid="transfer-button"]').disabled, null, { timeout: 120_000 });
-  const opened = performance.now();
-  await page.goto(url);
-  await ready();
-  const loaded = (performance.now() - opened) / 1000;
-  // Transfer run `n`: seconds from the click to the graded garment on screen and to the end.
-  const timeTransfer = async (n) => {
+  // One fresh browser profile (no code cache) per session: open the page, wait until the demo's
+  // files are loaded, stay idle `idleSeconds` (a shopper looks before clicking; the worker warms
+  // the core up meanwhile), then click Transfer twice.
+  const session = async (idleSeconds) => {
+    const context = await chromium.launchPersistentContext(mkdtempSync(join(tmpdir(), 'regrade-bench-chromium-')), { executablePath: '/usr/bin/chromium', headless: true, args: flags, viewport: { width: 1280, height: 800 } });
+    const page = context.pages()[0] ?? (await context.newPage());
+    const runs = (n) => page.waitForFunction((k) => Number(document.body.dataset.runs ?? 0) >= k, n, { timeout: 300_000 });
+    const graded = (n) => page.waitForFunction((k) => Number(document.body.dataset.graded ?? 0) >= k, n, { timeout: 300_000 });
+    const ready = () => page.waitForFunction(() => !document.querySelector('[data-testid="transfer-button"]').disabled, null, { timeout: 120_000 });
+    const opened = performance.now();
+    await page.goto(url);
     await ready();
-    const clicked = performance.now();
-    await page.click('[data-testid="transfer-button"]');
-    await graded(n);
-    const shown = (performance.now() - clicked) / 1000;
-    await runs(n);
-    return [shown, (performance.now() - clicked) / 1000];
+    const loaded = (performance.now() - opened) / 1000;
+    await new Promise((r) => setTimeout(r, idleSeconds * 1000));
+    // Transfer run `n`: seconds from the click to the graded garment on screen and to the end.
+    const timeTransfer = async (n) => {
+      await ready();
+      const clicked = performance.now();
+      await page.click('[data-testid="transfer-button"]');
+      await graded(n);
+      const shown = (performance.now() - clicked) / 1000;
+      await runs(n);
+      return [shown, (performance.now() - clicked) / 1000];
+    };
+    const first = await timeTransfer(1);
+    const again = await timeTransfer(2);
+    const state = await page.evaluate(() => document.body.dataset.state);
+    await context.close();
+    return { loaded, first, again, state };
   };
-  const [firstGraded, first] = await timeTransfer(1);
-  const [againGraded, again] = await timeTransfer(2);
-  const state = await page.evaluate(() => document.body.dataset.state);
-  await context.close();
+  // Both kinds of session in turn, twice; each row keeps its fastest (the host's speed drifts).
+  const idle = 5;
+  const all = [];
+  for (let round = 0; round < 2; round++) all.push(await session(0), await session(idle));
+  const fastest = (list) => ({
+    loaded: Math.min(...list.map((x) => x.loaded)),
+    first: [0, 1].map((k) => Math.min(...list.map((x) => x.first[k]))),
+    again: [0, 1].map((k) => Math.min(...list.map((x) => x.again[k]))),
+    state: list.map((x) => x.state).join(', '),
+  });
+  const sessions = [fastest(all.filter((_, i) => i % 2 === 0)), fastest(all.filter((_, i) => i % 2 === 1))];
   preview.kill('SIGTERM');
   // Not --quiet: the timing needs the progress lines.
   const argv = ['transfer', '--source', join(root, 'public', source.file), '--garment', join(root, 'public', 'garments', 'dress.glb'), '--target', join(root, 'public', 'characters', 'man.glb'),
@@ -240,13 +258,16 @@ if (args.includes('--app')) {
   const nativeSeconds = (performance.now() - started) / 1000;
   print('| the demo (dress → man, baselines and patterns) | graded garment on screen, s | against native | whole job (report, patterns, downloads), s | against native |');
   print('|---|---|---|---|---|');
-  print(`| app: page opened → the demo's files loaded | | | ${fmt(loaded, 2)} | |`);
-  print(`| app: first Transfer click → | ${fmt(firstGraded, 2)} | ${fmt(firstGraded / nativeGradedSeconds, 1)}× | ${fmt(first, 2)} | ${fmt(first / nativeSeconds, 1)}× |`);
-  print(`| app: Transfer again → | ${fmt(againGraded, 2)} | ${fmt(againGraded / nativeGradedSeconds, 1)}× | ${fmt(again, 2)} | ${fmt(again / nativeSeconds, 1)}× |`);
+  const row = (label, [shown, whole]) => print(`| ${label} | ${fmt(shown, 2)} | ${fmt(shown / nativeGradedSeconds, 1)}× | ${fmt(whole, 2)} | ${fmt(whole / nativeSeconds, 1)}× |`);
+  print(`| app: page opened → the demo's files loaded | | | ${fmt(sessions[0].loaded, 2)} | |`);
+  row('app: first Transfer click, at once →', sessions[0].first);
+  row('app: Transfer again →', sessions[0].again);
+  row(`app, a fresh page: first Transfer click ${idle} s after loading →`, sessions[1].first);
+  row('app, that page: Transfer again →', sessions[1].again);
   print(`| native \`regrade transfer\` | ${fmt(nativeGradedSeconds, 2)} | 1× | ${fmt(nativeSeconds, 2)} | 1× |`);
   print();
-  print(`the app's last run ended: ${state}`);
-  writeSection('app', 'The demo in the app', `${header('the built app in Chromium (SwiftShader WebGL), one worker, beside the native job in the same run')}\n${printed.join('\n')}\n`);
+  print(`the app's last runs ended: ${sessions.map((x) => x.state).join(', ')}`);
+  writeSection('app', 'The demo in the app', `${header('the built app in Chromium (SwiftShader WebGL), one worker, a fresh browser profile per page, two pages of each kind in turn (the fastest of each row), beside the native job in the same run')}\n${printed.join('\n')}\n`);
   process.exit(0);
 }
 

@@ -722,6 +722,9 @@ async function start(): Promise<void> {
     await selectTarget(firstTarget.id);
   }
   document.body.dataset.ready = 'true';
+  // While the user looks at the demo, the worker compiles the core's hot code (a Transfer
+  // clicked meanwhile waits for it, about a second at most).
+  solver.warmUp().catch(() => undefined);
   if (offline) {
     await keepForOffline([...manifest.characters.map((c) => c.file), ...(manifest.garments ?? []).map((g) => g.file)]);
     document.body.dataset.offline = 'ready';

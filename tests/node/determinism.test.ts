@@ -1,5 +1,5 @@
 // Determinism of the wasm core: the same job twice gives byte-identical GLB and SVG and the
-// same report apart from timings; and the wasm result agrees with the native command's within
+// same report apart from timings, and so does a job after the warm-up (`warmUp`); and the wasm result agrees with the native command's within
 // 0.1 mm, positions and the patterns' sewing lines, on the tiny fixture job (transfer.test.ts checks the
 // positions on a shipped job).
 import { spawnSync } from 'node:child_process';
@@ -7,7 +7,7 @@ import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { transferGarment } from '../../web/lib/index';
+import { transferGarment, warmUp } from '../../web/lib/index';
 import { parseGlb, readVec3 } from '../support/glb';
 import { repoRoot, wasmBytes } from '../support/wasm';
 
@@ -40,6 +40,15 @@ describe('determinism (wasm in node)', () => {
     expect(Buffer.compare(Buffer.from(a.glb), Buffer.from(b.glb))).toBe(0);
     expect(a.svg).toBe(b.svg);
     expect(withoutTimings(a.report)).toEqual(withoutTimings(b.report));
+  });
+
+  it('leaves no trace of the warm-up: the job after it is byte-identical to the job before', async () => {
+    const before = await job();
+    await warmUp({ wasm });
+    const after = await job();
+    expect(Buffer.compare(Buffer.from(before.glb), Buffer.from(after.glb))).toBe(0);
+    expect(after.svg).toBe(before.svg);
+    expect(withoutTimings(after.report)).toEqual(withoutTimings(before.report));
   });
 
   it('agrees with the native command within 0.1 mm, positions and patterns', async () => {

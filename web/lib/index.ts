@@ -115,6 +115,21 @@ export async function transferMeshes(request: TransferMeshesRequest): Promise<Tr
   return run(body, observe(request), request.wasm ?? (await nodeWasm()));
 }
 
+/**
+ * Prepares the solver for a fast first transfer: the wasm core runs a small synthetic job so
+ * the engine compiles its hot code (about a second of work, once). In a browser it runs in the
+ * worker, and a transfer asked for meanwhile waits for it; in node it runs in the calling
+ * thread. Call it once the page has what it shows first, before anyone clicks.
+ */
+export async function warmUp(request: { wasm?: BufferSource | WebAssembly.Module } = {}): Promise<void> {
+  if (inBrowser) {
+    client ??= browserClient();
+    return client.warmUp();
+  }
+  const { warmUp: run } = await import('../solver/worker.js');
+  await run(request.wasm ?? (await nodeWasm()));
+}
+
 export interface MatchBonesRequest {
   source: Bytes;
   target: Bytes;

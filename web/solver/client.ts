@@ -74,6 +74,17 @@ export class SolverClient {
     });
   }
 
+  /**
+   * Queues the core's warm-up (`warmUp` in worker.ts: about a second of work, once per worker),
+   * so the first transfer does not wait for the engine to compile the hot code. Jobs submitted
+   * after it wait for it.
+   */
+  warmUp(signal?: AbortSignal): Promise<void> {
+    return this.submit({ type: 'warmUp', id: this.nextId++ }, signal).then((response) => {
+      if (response.type !== 'warmedUp') throw new RegradeError('internal', 'regrade: unexpected worker response');
+    });
+  }
+
   /** Terminates the worker and rejects every pending job. */
   dispose(): void {
     this.stopWorker();

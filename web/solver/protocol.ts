@@ -116,13 +116,15 @@ export type SolverRequest =
   | { type: 'inspect'; id: number; bytes: ArrayBuffer }
   | { type: 'matchBones'; id: number; source: ArrayBuffer; target: ArrayBuffer; options: JobOptions }
   | ({ type: 'transfer'; id: number } & TransferRequestBody)
-  | ({ type: 'transferMeshes'; id: number } & TransferMeshesRequestBody);
+  | ({ type: 'transferMeshes'; id: number } & TransferMeshesRequestBody)
+  | { type: 'warmUp'; id: number };
 
 export type SolverResponse =
   | { type: 'inspected'; id: number; result: Inspection }
   | { type: 'bonesMatched'; id: number; result: BoneMatch }
   | { type: 'progress'; id: number; progress: TransferProgress }
   | { type: 'transferred'; id: number; result: TransferOutput }
+  | { type: 'warmedUp'; id: number }
   | { type: 'error'; id: number; code: RegradeErrorCode; message: string };
 
 /** The buffers of a message that can be transferred rather than copied. */

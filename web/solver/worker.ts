@@ -117,6 +117,21 @@ export async function transferMeshes(
   }
 }
 
+/**
+ * Runs the core's warm-up jobs (a small synthetic skirt graded onto two synthetic bodies, the
+ * whole job, output discarded), so the engine compiles the hot code optimised before the first
+ * transfer a user waits for (`regrade_job::warm_up`).
+ */
+export async function warmUp(wasmModule?: WasmSource): Promise<void> {
+  const raw = await loadRaw(wasmModule);
+  try {
+    raw.warmUp();
+    warm = true;
+  } catch (error) {
+    throw failure(error, raw);
+  }
+}
+
 /** Panics inside the wasm core (for tests of the panic boundary). */
 export async function debugPanic(message: string, wasmModule?: WasmSource): Promise<never> {
   const raw = await loadRaw(wasmModule);
@@ -128,9 +143,13 @@ export async function debugPanic(message: string, wasmModule?: WasmSource): Prom
   throw new Error('debugPanic returned');
 }
 
+/** Whether this thread has run a warm-up or a transfer already. */
+let warm = false;
+
 /** Handles one request; never throws (errors become an `error` response). */
 export async function handle(request: SolverRequest, post: (response: SolverResponse) => void): Promise<void> {
   try {
+    if (request.type === 'transfer' || request.type === 'transferMeshes') warm = true;
     switch (request.type) {
       case 'inspect':
         post({ type: 'inspected', id: request.id, result: await inspect(request.bytes) });
@@ -148,6 +167,11 @@ export async function handle(request: SolverRequest, post: (response: SolverResp
         post({ type: 'transferred', id: request.id, result });
         return;
       }
+      case 'warmUp':
+        // Once per instance: after a warm-up or a transfer the hot code is compiled.
+        if (!warm) await warmUp();
+        post({ type: 'warmedUp', id: request.id });
+        return;
     }
   } catch (error) {
     const e = toRegradeError(error);

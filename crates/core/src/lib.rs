@@ -22,6 +22,8 @@
 //! - [`metrics`]: normal deviation, penetrations, relative location, fit, sharp folds.
 //! - [`baselines`]: proportional scaling alone, skinning-like binding, axis-aligned scaling.
 //! - [`options`]: the schema of every option a job can set.
+//! - [`test_support`]: synthetic characters and garments, for the tests and the warm-up of
+//!   the WebAssembly core.
 
 pub mod baselines;
 pub mod character;
@@ -35,8 +37,7 @@ pub mod skeleton;
 pub mod spatial;
 pub mod transfer;
 
-#[cfg(test)]
-pub(crate) mod test_support;
+pub mod test_support;
 
 pub use character::{Character, Garment};
 pub use mesh::{Aabb, TriMesh};

@@ -1,4 +1,5 @@
-//! Synthetic characters and garments for the tests.
+//! Synthetic characters and garments, for the tests and for a warm-up job (the wasm core runs one
+//! so the browser has compiled its hot code before the first transfer).
 //!
 //! The body is a closed surface of revolution with elliptical cross-sections (front and back
 //! half-depths differ, for bellies) whose radii follow a smooth profile of the height; the

@@ -11,6 +11,7 @@ mod limits;
 mod options;
 mod output;
 mod settle;
+mod warm_up;
 pub mod report;
 pub mod schema;
 
@@ -33,6 +34,7 @@ pub use report::{
     PatternsReport, Report, RestPoseReport, SeamReport, Stats,
 };
 pub use regrade_core::transfer::Phase;
+pub use warm_up::warm_up;
 
 /// The inputs of one job, as glTF bytes.
 #[derive(Clone, Copy, Debug)]

@@ -13,7 +13,7 @@ mod transfer;
 pub use errors::{debug_panic, last_panic_message};
 pub use inspect::inspect_gltf;
 pub use meshes::transfer_meshes;
-pub use transfer::transfer_garment;
+pub use transfer::{transfer_garment, warm_up};
 
 use wasm_bindgen::prelude::*;
 

@@ -1,0 +1,59 @@
+//! A warm-up job: the whole job (reference points, the optimisation, the collision handling
+//! with contacts, patterns, baselines, report, glTF and SVG output) on a small synthetic pair
+//! (`regrade_core::test_support`): an A-line skirt on a slim body graded onto a fuller one with a
+//! belly, at the bodies' own resolution (identity correspondence) and onto a body of another
+//! resolution (the skeleton-driven registration).
+//!
+//! JavaScript engines compile WebAssembly in tiers: a function runs first as quickly compiled
+//! baseline code, and only once it has run for a while is it compiled again, optimised, in the
+//! background. The first transfer after loading therefore ran slower than the next ones: the
+//! demo (dress onto the man) about 1.3× in node, its CPU time 1.5–1.8× (the optimising
+//! compiler's), and 1.1–1.2× in a Chromium worker. This job (about 0.2 s natively, 0.9 s as
+//! baseline code) run before the first transfer takes most of that off it
+//! (docs/decisions/0033-warming-up-the-wasm-core.md).
+
+use std::ops::ControlFlow;
+
+use regrade_core::test_support::{a_line_skirt, BodyParams};
+use regrade_core::Character;
+use regrade_formats::DressedCharacter;
+
+use crate::{run_job_on_characters, JobError, JobGarment, JobOptions, JobOutput};
+
+fn dressed(character: Character) -> DressedCharacter {
+    DressedCharacter { character, body_name: "body".into(), body_choice: "synthetic".into(), garment_meshes: Vec::new(), body_extras: None }
+}
+
+/// Runs the warm-up jobs (module header); returns their outputs (same topology, then across
+/// topologies).
+pub fn warm_up() -> Result<[JobOutput; 2], JobError> {
+    let source = BodyParams::default();
+    let target = BodyParams { height: 1.72, hip_scale: 1.12, waist_scale: 1.25, belly: 0.08, belly_height: 0.5, chest_scale: 1.1, ..BodyParams::default() };
+    let skirt = a_line_skirt(&source, 16, 32, 0.004, 1.15, 0.33);
+    let character = |body: &BodyParams, rings: usize, segments: usize| Character::new(body.body_with(rings, segments), body.skeleton());
+    let run = |target: Character| {
+        let source = dressed(character(&source, 40, 32));
+        run_job_on_characters(source, vec![JobGarment::new(skirt.clone())], dressed(target), &JobOptions::default(), &mut |_| ControlFlow::Continue(()))
+    };
+    let same = run(character(&target, 40, 32))?;
+    let other = run(character(&target, 30, 24))?;
+    Ok([same, other])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both jobs of the warm-up do real work: the skirt ends outside the fuller body after
+    /// collision steps, with graded patterns.
+    #[test]
+    fn the_warm_up_jobs_transfer_the_skirt_without_collisions() {
+        for output in warm_up().expect("the warm-up jobs") {
+            let g = &output.report.garments[0];
+            assert_eq!(g.metrics.penetrating_vertices, 0, "{g:?}");
+            assert_eq!(g.metrics.intersecting_edges, 0);
+            assert!(g.collision_steps > 0, "the target's belly collides: {}", g.collision_steps);
+            assert!(output.svg.is_some() && g.patterns.as_ref().is_some_and(|p| p.pieces > 0));
+        }
+    }
+}
