@@ -11,6 +11,7 @@ declare global {
       idleTimeoutMs: number;
       inspect(): Promise<{ meshes: number } | { code: string }>;
       crashNextWorker(): void;
+      warmUp(withTransfer: boolean): Promise<{ parts: number; transferred?: boolean }>;
       workers(): { started: number; stopped: number };
     };
     /** tests/browser/demo.test.ts: the progress line's texts with the garment's checksum. */

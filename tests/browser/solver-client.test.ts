@@ -1,7 +1,8 @@
 // The solver client (web/solver/client.ts) in Chromium with real workers: an idle worker
 // is dropped after the timeout and the next job starts a fresh one; a worker that crashes
 // mid-job rejects that job with `worker_crashed` and the next job runs on a fresh worker;
-// jobs submitted together share one worker.
+// jobs submitted together share one worker; a transfer submitted during the warm-up drops its
+// part not yet started.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launchBrowser, screenshot, servePreview, type Browser, type Served } from '../support/browser';
 
@@ -54,6 +55,19 @@ describe('the solver client in Chromium', () => {
     expect(await browser.page.locator('[data-testid="log"]').textContent()).toContain('[worker_crashed]');
     await screenshot(browser.page, 'solver-client');
     // The worker's own uncaught error is reported by the browser; nothing else went wrong.
+    expect(browser.errors.filter((e) => !e.includes('this worker crashes on purpose'))).toEqual([]);
+  });
+
+  it('warms up in two parts, and a transfer submitted meanwhile waits for the running part only', async () => {
+    // A fresh worker (the idle drop), which has run no transfer.
+    const before = await probe((p) => p.workers());
+    await browser.page.waitForFunction((stopped) => window.solverClient.workers().stopped > stopped, before.stopped, { timeout: 10_000 });
+    expect(await probe((p) => p.warmUp(true))).toEqual({ parts: 1, transferred: true });
+    // That worker has run a transfer: a warm-up now runs nothing.
+    expect(await probe((p) => p.warmUp(false))).toEqual({ parts: 0 });
+    const after = await probe((p) => p.workers());
+    await browser.page.waitForFunction((stopped) => window.solverClient.workers().stopped > stopped, after.stopped, { timeout: 10_000 });
+    expect(await probe((p) => p.warmUp(false))).toEqual({ parts: 2 });
     expect(browser.errors.filter((e) => !e.includes('this worker crashes on purpose'))).toEqual([]);
   });
 });

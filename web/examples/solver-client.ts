@@ -56,9 +56,24 @@ document.getElementById('crash')!.addEventListener('click', () => {
   note('the next worker will crash');
 });
 
+/** The warm-up alone, or with a transfer (the shipped skirt onto the girl) submitted at once:
+ * the warm-up parts the worker ran, and whether the transfer succeeded. */
+async function warmUp(withTransfer: boolean): Promise<{ parts: number; transferred?: boolean }> {
+  if (!withTransfer) return { parts: await client.warmUp() };
+  const file = async (path: string) => (await fetch(`../${path}`)).arrayBuffer();
+  const [source, target, skirt] = await Promise.all([file('characters/woman.glb'), file('characters/girl.glb'), file('garments/a-line-skirt.glb')]);
+  const warming = client.warmUp();
+  const done = client.transfer({ source, target, garments: [skirt], options: { baselines: false, patterns: false }, positionsIntervalMs: 0 });
+  const parts = await warming;
+  const output = await done;
+  note(`warm-up: ${parts} part(s) ran before the transfer`);
+  return { parts, transferred: output.glb.length > 0 };
+}
+
 Object.assign(window, { solverClient: {
   idleTimeoutMs,
   inspect,
+  warmUp,
   crashNextWorker: () => (crashNext = true),
   workers: () => ({ ...workers }),
 } });

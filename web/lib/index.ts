@@ -116,18 +116,19 @@ export async function transferMeshes(request: TransferMeshesRequest): Promise<Tr
 }
 
 /**
- * Prepares the solver for a fast first transfer: the wasm core runs a small synthetic job so
- * the engine compiles its hot code (about a second of work, once). In a browser it runs in the
- * worker, and a transfer asked for meanwhile waits for it; in node it runs in the calling
- * thread. Call it once the page has what it shows first, before anyone clicks.
+ * Prepares the solver for a fast first transfer: the wasm core runs two small synthetic jobs so
+ * the engine compiles its hot code (about a second of work). In a browser they run in the
+ * worker, and a transfer asked for meanwhile waits for the one running at most; in node they run
+ * in the calling thread. Call it once the page has what it shows first, before anyone clicks.
  */
 export async function warmUp(request: { wasm?: BufferSource | WebAssembly.Module } = {}): Promise<void> {
   if (inBrowser) {
     client ??= browserClient();
-    return client.warmUp();
+    await client.warmUp();
+    return;
   }
   const { warmUp: run } = await import('../solver/worker.js');
-  await run(request.wasm ?? (await nodeWasm()));
+  await run(undefined, request.wasm ?? (await nodeWasm()));
 }
 
 export interface MatchBonesRequest {

@@ -75,14 +75,18 @@ export class SolverClient {
   }
 
   /**
-   * Queues the core's warm-up (`warmUp` in worker.ts: about a second of work, once per worker),
-   * so the first transfer does not wait for the engine to compile the hot code. Jobs submitted
-   * after it wait for it.
+   * Queues the core's warm-up (`warmUp` in worker.ts: two jobs of about half a second each), so
+   * the first transfer does not wait for the engine to compile the hot code. A transfer
+   * submitted meanwhile drops the part not yet started and waits only for the running one.
+   * Resolves to the number of parts the worker ran (none after a transfer).
    */
-  warmUp(signal?: AbortSignal): Promise<void> {
-    return this.submit({ type: 'warmUp', id: this.nextId++ }, signal).then((response) => {
-      if (response.type !== 'warmedUp') throw new RegradeError('internal', 'regrade: unexpected worker response');
-    });
+  warmUp(signal?: AbortSignal): Promise<number> {
+    const part = (k: number) =>
+      this.submit({ type: 'warmUp', id: this.nextId++, part: k }, signal).then((response) => {
+        if (response.type !== 'warmedUp') throw new RegradeError('internal', 'regrade: unexpected worker response');
+        return response.ran ? 1 : 0;
+      });
+    return Promise.all([part(0), part(1)]).then(([a, b]) => a + b);
   }
 
   /** Terminates the worker and rejects every pending job. */
@@ -98,6 +102,13 @@ export class SolverClient {
       if (signal?.aborted) return reject(new RegradeError('cancelled', 'regrade: job cancelled'));
       const job: Job = { request, resolve, reject, signal, onProgress };
       signal?.addEventListener('abort', () => this.cancel(job), { once: true });
+      // A transfer goes before the warm-up parts not yet started: they are only there for it.
+      if (request.type === 'transfer' || request.type === 'transferMeshes') {
+        for (const queued of this.queue.filter((j) => j.request.type === 'warmUp')) {
+          this.queue.splice(this.queue.indexOf(queued), 1);
+          queued.resolve({ type: 'warmedUp', id: queued.request.id, ran: false });
+        }
+      }
       this.queue.push(job);
       this.pump();
     });

@@ -117,14 +117,14 @@ export type SolverRequest =
   | { type: 'matchBones'; id: number; source: ArrayBuffer; target: ArrayBuffer; options: JobOptions }
   | ({ type: 'transfer'; id: number } & TransferRequestBody)
   | ({ type: 'transferMeshes'; id: number } & TransferMeshesRequestBody)
-  | { type: 'warmUp'; id: number };
+  | { type: 'warmUp'; id: number; part: number };
 
 export type SolverResponse =
   | { type: 'inspected'; id: number; result: Inspection }
   | { type: 'bonesMatched'; id: number; result: BoneMatch }
   | { type: 'progress'; id: number; progress: TransferProgress }
   | { type: 'transferred'; id: number; result: TransferOutput }
-  | { type: 'warmedUp'; id: number }
+  | { type: 'warmedUp'; id: number; ran: boolean }
   | { type: 'error'; id: number; code: RegradeErrorCode; message: string };
 
 /** The buffers of a message that can be transferred rather than copied. */

@@ -118,15 +118,15 @@ export async function transferMeshes(
 }
 
 /**
- * Runs the core's warm-up jobs (a small synthetic skirt graded onto two synthetic bodies, the
- * whole job, output discarded), so the engine compiles the hot code optimised before the first
- * transfer a user waits for (`regrade_job::warm_up`).
+ * Runs the core's warm-up job `part` (0 or 1; every part when not given): a small synthetic
+ * skirt graded onto a synthetic body, the whole job, output discarded, so the engine compiles
+ * the hot code optimised before the first transfer a user waits for (`regrade_job::warm_up`).
  */
-export async function warmUp(wasmModule?: WasmSource): Promise<void> {
+export async function warmUp(part?: number, wasmModule?: WasmSource): Promise<void> {
   const raw = await loadRaw(wasmModule);
   try {
-    raw.warmUp();
-    warm = true;
+    if (part !== undefined) raw.warmUp(part);
+    else for (let k = 0; raw.warmUp(k); k++);
   } catch (error) {
     throw failure(error, raw);
   }
@@ -143,13 +143,13 @@ export async function debugPanic(message: string, wasmModule?: WasmSource): Prom
   throw new Error('debugPanic returned');
 }
 
-/** Whether this thread has run a warm-up or a transfer already. */
-let warm = false;
+/** Whether this thread has run a transfer already. */
+let transferred = false;
 
 /** Handles one request; never throws (errors become an `error` response). */
 export async function handle(request: SolverRequest, post: (response: SolverResponse) => void): Promise<void> {
   try {
-    if (request.type === 'transfer' || request.type === 'transferMeshes') warm = true;
+    if (request.type === 'transfer' || request.type === 'transferMeshes') transferred = true;
     switch (request.type) {
       case 'inspect':
         post({ type: 'inspected', id: request.id, result: await inspect(request.bytes) });
@@ -168,9 +168,9 @@ export async function handle(request: SolverRequest, post: (response: SolverResp
         return;
       }
       case 'warmUp':
-        // Once per instance: after a warm-up or a transfer the hot code is compiled.
-        if (!warm) await warmUp();
-        post({ type: 'warmedUp', id: request.id });
+        // After a transfer the hot code is compiled already.
+        if (!transferred) await warmUp(request.part);
+        post({ type: 'warmedUp', id: request.id, ran: !transferred });
         return;
     }
   } catch (error) {

@@ -34,7 +34,7 @@ pub use report::{
     PatternsReport, Report, RestPoseReport, SeamReport, Stats,
 };
 pub use regrade_core::transfer::Phase;
-pub use warm_up::warm_up;
+pub use warm_up::{warm_up, WARM_UP_JOBS};
 
 /// The inputs of one job, as glTF bytes.
 #[derive(Clone, Copy, Debug)]

@@ -169,10 +169,11 @@ pub fn match_bones(source: &[u8], target: &[u8], options: &str) -> Result<String
     regrade_job::match_bones(source, target, &job_options).map(|v| serde_json::to_string(&v).unwrap_or_default()).map_err(|e| coded_error(e.code(), &e.to_string()))
 }
 
-/// Runs the warm-up jobs (`regrade_job::warm_up`: a small synthetic skirt graded onto two
-/// synthetic bodies, the whole job) and discards their output, so the engine has compiled the
-/// hot code optimised before the first transfer. Throws like `transferGarment` on failure.
+/// Runs warm-up job `index` (`regrade_job::warm_up`: a small synthetic skirt graded onto a
+/// synthetic body, the whole job, output discarded; 0 and 1 exist) so the engine has compiled the
+/// hot code optimised before the first transfer; false when there is no such job. Throws like
+/// `transferGarment` on failure.
 #[wasm_bindgen(js_name = warmUp)]
-pub fn warm_up() -> Result<(), JsValue> {
-    regrade_job::warm_up().map(|_| ()).map_err(|e| coded_error(e.code(), &e.to_string()))
+pub fn warm_up(index: usize) -> Result<bool, JsValue> {
+    regrade_job::warm_up(index).map(|output| output.is_some()).map_err(|e| coded_error(e.code(), &e.to_string()))
 }
