@@ -1,8 +1,8 @@
 // The solver client (web/solver/client.ts) in Chromium with real workers: an idle worker
 // is dropped after the timeout and the next job starts a fresh one; a worker that crashes
 // mid-job rejects that job with `worker_crashed` and the next job runs on a fresh worker;
-// jobs submitted together share one worker; a transfer submitted during the warm-up drops its
-// part not yet started.
+// jobs submitted together share one worker; a transfer submitted during the warm-up goes before
+// its next part, which the worker then skips.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { launchBrowser, screenshot, servePreview, type Browser, type Served } from '../support/browser';
 

@@ -75,18 +75,17 @@ export class SolverClient {
   }
 
   /**
-   * Queues the core's warm-up (`warmUp` in worker.ts: two jobs of about half a second each), so
-   * the first transfer does not wait for the engine to compile the hot code. A transfer
-   * submitted meanwhile drops the part not yet started and waits only for the running one.
-   * Resolves to the number of parts the worker ran (none after a transfer).
+   * Runs the core's warm-up (`warmUp` in worker.ts: jobs of about half a second each), so the
+   * first transfer does not wait for the engine to compile the hot code. The parts are queued
+   * one after the other, so a transfer submitted meanwhile waits only for the running part, and
+   * after it the worker runs none. Resolves to the number of parts the worker ran.
    */
-  warmUp(signal?: AbortSignal): Promise<number> {
-    const part = (k: number) =>
-      this.submit({ type: 'warmUp', id: this.nextId++, part: k }, signal).then((response) => {
-        if (response.type !== 'warmedUp') throw new RegradeError('internal', 'regrade: unexpected worker response');
-        return response.ran ? 1 : 0;
-      });
-    return Promise.all([part(0), part(1)]).then(([a, b]) => a + b);
+  async warmUp(signal?: AbortSignal): Promise<number> {
+    for (let part = 0; ; part++) {
+      const response = await this.submit({ type: 'warmUp', id: this.nextId++, part }, signal);
+      if (response.type !== 'warmedUp') throw new RegradeError('internal', 'regrade: unexpected worker response');
+      if (!response.ran) return part;
+    }
   }
 
   /** Terminates the worker and rejects every pending job. */
@@ -102,13 +101,6 @@ export class SolverClient {
       if (signal?.aborted) return reject(new RegradeError('cancelled', 'regrade: job cancelled'));
       const job: Job = { request, resolve, reject, signal, onProgress };
       signal?.addEventListener('abort', () => this.cancel(job), { once: true });
-      // A transfer goes before the warm-up parts not yet started: they are only there for it.
-      if (request.type === 'transfer' || request.type === 'transferMeshes') {
-        for (const queued of this.queue.filter((j) => j.request.type === 'warmUp')) {
-          this.queue.splice(this.queue.indexOf(queued), 1);
-          queued.resolve({ type: 'warmedUp', id: queued.request.id, ran: false });
-        }
-      }
       this.queue.push(job);
       this.pump();
     });

@@ -118,15 +118,17 @@ export async function transferMeshes(
 }
 
 /**
- * Runs the core's warm-up job `part` (0 or 1; every part when not given): a small synthetic
- * skirt graded onto a synthetic body, the whole job, output discarded, so the engine compiles
- * the hot code optimised before the first transfer a user waits for (`regrade_job::warm_up`).
+ * Runs the core's warm-up job `part` (every part when not given): a small synthetic skirt graded
+ * onto a synthetic body, the whole job, output discarded, so the engine compiles the hot code
+ * optimised before the first transfer a user waits for (`regrade_job::warm_up`). Whether that
+ * part exists (and ran).
  */
-export async function warmUp(part?: number, wasmModule?: WasmSource): Promise<void> {
+export async function warmUp(part?: number, wasmModule?: WasmSource): Promise<boolean> {
   const raw = await loadRaw(wasmModule);
   try {
-    if (part !== undefined) raw.warmUp(part);
-    else for (let k = 0; raw.warmUp(k); k++);
+    if (part !== undefined) return raw.warmUp(part);
+    for (let k = 0; raw.warmUp(k); k++);
+    return true;
   } catch (error) {
     throw failure(error, raw);
   }
@@ -169,8 +171,7 @@ export async function handle(request: SolverRequest, post: (response: SolverResp
       }
       case 'warmUp':
         // After a transfer the hot code is compiled already.
-        if (!transferred) await warmUp(request.part);
-        post({ type: 'warmedUp', id: request.id, ran: !transferred });
+        post({ type: 'warmedUp', id: request.id, ran: !transferred && (await warmUp(request.part)) });
         return;
     }
   } catch (error) {
