@@ -6,10 +6,10 @@
 //!
 //! JavaScript engines compile WebAssembly in tiers: a function runs first as quickly compiled
 //! baseline code, and only once it has run for a while is it compiled again, optimised, in the
-//! background. The first transfer after loading therefore ran slower than the next ones: the
-//! demo (dress onto the man) about 1.3× in node, its CPU time 1.5–1.8× (the optimising
-//! compiler's), and 1.1–1.2× in a Chromium worker. This job (about 0.2 s natively, 0.9 s as
-//! baseline code) run before the first transfer takes most of that off it
+//! background. Without a warm-up the first transfer after loading is slower than the next ones:
+//! the demo (dress onto the man) about 1.3× in node, its CPU time 1.5–1.8× (the optimising
+//! compiler's), and 1.1–1.2× in a Chromium worker. These jobs (about 0.2 s natively, 0.9 s as
+//! baseline code) run before the first transfer take most of that off it
 //! (docs/decisions/0033-warming-up-the-wasm-core.md).
 
 use std::ops::ControlFlow;

@@ -11,7 +11,8 @@
 //!
 //! The solid angle's arctangent is [`atan2`] here, a polynomial within 1e-15 rad of the
 //! library's: the library's saves and restores the rounding mode natively and is software
-//! in wasm, and the near triangles' arctangents were a fifth of the winding numbers' time.
+//! in wasm, and with it the near triangles' arctangents are about a fifth of the winding
+//! numbers' time.
 //!
 //! Notation: `q` query point; Ω solid angle; N = `area_vector`; c = `center`.
 
