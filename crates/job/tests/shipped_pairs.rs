@@ -733,6 +733,7 @@ fn graded_outlines_are_no_less_fair_than_recorded() {
     let mut worst_3d: Vec<(f64, String)> = Vec::new();
     let mut bent_runs: Vec<String> = Vec::new();
     let mut per_target: BTreeMap<String, (usize, usize, usize, usize)> = BTreeMap::new();
+    let mut per_garment: BTreeMap<String, (usize, usize, usize, usize)> = BTreeMap::new();
     for pair in shipped_pairs() {
         let source = read_gltf(&read("garments", &pair.garment)).expect("the shipped garment reads");
         let graded = read_gltf(&pair.output().glb).expect("the graded GLB reads back");
@@ -744,10 +745,13 @@ fn graded_outlines_are_no_less_fair_than_recorded() {
                 for run in outline_runs(&panel.triangles, &local(source_uv), &local(graded_uv)) {
                     runs += 1;
                     let entry = per_target.entry(pair.target.clone()).or_default();
+                    let by_garment = per_garment.entry(mesh.name.clone()).or_default();
                     entry.0 += 1;
+                    by_garment.0 += 1;
                     if run.wiggly() {
                         wiggly += 1;
                         entry.1 += 1;
+                        by_garment.1 += 1;
                     }
                     if run.bent() {
                         bent_runs.push(format!(
@@ -756,11 +760,13 @@ fn graded_outlines_are_no_less_fair_than_recorded() {
                         ));
                         bent += 1;
                         entry.2 += 1;
+                        by_garment.2 += 1;
                     }
                     let curve = OutlineRun3d::of(&run, |v| panel.vertices[v as usize] as usize, &mesh.mesh.positions, &out.mesh.positions);
                     if curve.wiggly() {
                         rippled += 1;
                         entry.3 += 1;
+                        by_garment.3 += 1;
                         rippled_of_wiggly += usize::from(run.wiggly());
                     }
                     worst_3d.push((
@@ -780,7 +786,8 @@ fn graded_outlines_are_no_less_fair_than_recorded() {
     }
     worst.sort_by(|a, b| b.0.total_cmp(&a.0));
     worst_3d.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let table: Vec<String> = per_target.iter().map(|(t, (r, w, b, d))| format!("{t}: {r} runs, {w} wiggly, {b} straight runs bent, {d} rippled in 3D")).collect();
+    let line = |(t, (r, w, b, d)): (&String, &(usize, usize, usize, usize))| format!("{t}: {r} runs, {w} wiggly, {b} straight runs bent, {d} rippled in 3D");
+    let table: Vec<String> = per_target.iter().chain(&per_garment).map(line).collect();
     let list = |w: &[(f64, String)]| w.iter().take(8).map(|w| w.1.as_str()).collect::<Vec<_>>().join("\n");
     eprintln!(
         "outline runs: {runs}, wiggly {wiggly}, straight runs bent {bent}; in 3D {rippled} turn more than 10° above their source curve ({rippled_of_wiggly} of the {wiggly} wiggly ones)\n{}\nworst:\n{}\nworst in 3D:\n{}\nstraight runs bent:\n{}",
