@@ -144,7 +144,7 @@ function writeSection(name, title, text) {
 const command = `npm run bench${args.length ? ` -- ${args.join(' ')}` : ''}`;
 const header = (what) => [`\`\`\`sh`, command, '```', '', `${what}; ${cpuName}, node ${process.version}; ${new Date().toISOString().slice(0, 10)}.`, ''].join('\n');
 
-// The peer's public cases (`--peer DIR`, e.g. ../shared/clothfit): each case's folder holds
+// The peer's public cases (`--peer DIR`, e.g. ../shared/clothfit), then the crossed pairs (below): each case's folder holds
 // source.glb, garment.glb, target.glb and case.json (with the peer's reported figures).
 if (option('--peer')) {
   const dir = option('--peer');
@@ -174,6 +174,60 @@ if (option('--peer')) {
     const peer = facts.peer_reported ?? {};
     print(`| ${name} | peer (reported) | | ${peer.static_intersections ?? '–'} | | | | | | | ${peer.wall_s ?? '–'} (${peer.threads ?? '?'} threads) |`);
   }
+  // Crossed: the shipped garments from the shipped source onto the peer's bodies, and the
+  // peer's garments from their own source onto shipped bodies (inputs neither side made for
+  // the other; the case's bone_map names the peer skeleton's joints).
+  const shipped = JSON.parse(readFileSync(join(root, 'public', 'manifest.json'), 'utf8'));
+  const woman = shipped.characters.find((c) => c.source);
+  const ours = ['dress', 't-shirt', 'trousers', 'a-line-skirt'].map((id) => shipped.garments.find((g) => g.id === id)).filter(Boolean);
+  const bodies = ['man', 'girl', 'pregnant-woman'].map((id) => shipped.characters.find((c) => c.id === id)).filter(Boolean);
+  const crossed = [];
+  const seenBodies = new Set();
+  const seenGarments = new Set();
+  for (const name of cases) {
+    const at = (file) => join(dir, name, file);
+    const facts = JSON.parse(readFileSync(at('case.json'), 'utf8'));
+    const target = facts.target ?? name;
+    if (!seenBodies.has(target)) {
+      seenBodies.add(target);
+      for (const g of ours) crossed.push({ name: `${g.id} → ${target}`, source: join(root, 'public', woman.file), garment: join(root, 'public', g.file), target: at('target.glb'), boneMap: facts.bone_map });
+    }
+    // Cases that share a garment and its mannequin (the puffer jacket) are run once.
+    const garmentId = `${facts.garment_file ?? name}`;
+    if (seenGarments.has(garmentId)) continue;
+    seenGarments.add(garmentId);
+    for (const b of bodies) crossed.push({ name: `${name} → ${b.id}`, source: at('source.glb'), garment: at('garment.glb'), target: join(root, 'public', b.file), boneMap: facts.bone_map });
+  }
+  print('');
+  print(`### Crossed: the shipped garments onto the peer's bodies, the peer's garments onto shipped bodies`);
+  print('');
+  print('| pair | vertices inside | intersecting edges | body edges through | normal deviation ° (loose, mean) | folded edges | largest stretch | area ratio | proportional: inside / ND ° | axis: inside / ND ° | time s |');
+  print('|---|---|---|---|---|---|---|---|---|---|---|');
+  const tally = { pairs: 0, clean: 0 };
+  for (const pair of crossed) {
+    const report = join(work, 'report.json');
+    const options = { patterns: false, ...(pair.boneMap ? { bone_map: pair.boneMap } : {}) };
+    const argv = ['transfer', '--quiet', '--source', pair.source, '--garment', pair.garment, '--target', pair.target, '--out', join(work, 'out.glb'), '--report', report, '--options', JSON.stringify(options)];
+    const started = performance.now();
+    const result = spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
+    const seconds = (performance.now() - started) / 1000;
+    tally.pairs += 1;
+    if (result.status !== 0) {
+      print(`| ${pair.name} | failed: ${result.stderr.trim().split('\n').pop()} | | | | | | | | | ${fmt(seconds, 1)} |`);
+      continue;
+    }
+    const g = JSON.parse(readFileSync(report, 'utf8')).garments;
+    const sum = (pick) => g.reduce((n, x) => n + (pick(x) ?? 0), 0);
+    const list = (pick, d) => g.map((x) => pick(x).toFixed(d)).join('/');
+    const base = (m) => `${sum((x) => x.baselines[m].penetrating_vertices)} / ${list((x) => x.baselines[m].normal_deviation_deg.mean, 1)}`;
+    const clean = sum((x) => x.penetrating_vertices + x.intersecting_edges + x.body_edges_through) === 0;
+    tally.clean += clean ? 1 : 0;
+    print(
+      `| ${pair.name} | ${sum((x) => x.penetrating_vertices)} | ${sum((x) => x.intersecting_edges)} | ${sum((x) => x.body_edges_through)} | ${list((x) => x.normal_deviation_deg.mean, 1)} | ${sum((x) => x.folded_edges)} | ${list((x) => x.stretch_max, 1)} | ${list((x) => x.area_ratio, 2)} | ${base('proportional')} | ${base('axis')} | ${fmt(seconds, 1)} |`,
+    );
+  }
+  print('');
+  print(`crossed pairs intersection-free (no vertex inside, no edge through the body, no body edge through the garment): ${tally.clean} of ${tally.pairs}`);
   writeSection('peer', 'The peer\'s public cases (Intersection-free Garment Retargeting, SIGGRAPH 2025)', `${header(`${cases.length} cases from ${dir}; Regrade natively on one thread, the whole job without patterns`)}\n${printed.join('\n')}\n`);
   process.exit(0);
 }
