@@ -294,6 +294,8 @@ pub fn matched_bones(source: &Skeleton, target: &Skeleton, options: &BoneOptions
             return Err(HumanoidError { which, missing, convention: joints.convention });
         }
     }
+    let (mut s, mut t) = (s, t);
+    align_head_with_neck(source, &mut s, target, &mut t);
     let both = |h: HumanBone| s.joints.contains_key(&h) && t.joints.contains_key(&h);
     let mut source_out = Vec::new();
     let mut target_out = Vec::new();
@@ -329,11 +331,50 @@ pub fn matched_bones(source: &Skeleton, target: &Skeleton, options: &BoneOptions
     })
 }
 
+/// Where one skeleton has no neck joint, its head joint may stand where the other's neck is:
+/// coarse rigs often put their last spine joint at the base of the neck (the neck and the head
+/// are one bone there). Each joint's height along the trunk is measured as its projection on
+/// hips → the middle of the upper arms, over that length; when the neckless side's head lies
+/// nearer the other side's neck than its head, the other side's neck joint takes the canonical
+/// head's place (so the bone to the head ends where the neckless side's does). Without that, a
+/// collar made at the base of the neck would be carried up the other body's whole neck.
+fn align_head_with_neck(source: &Skeleton, s: &mut HumanoidJoints, target: &Skeleton, t: &mut HumanoidJoints) {
+    if !align_one_side(source, s, target, t) {
+        align_one_side(target, t, source, s);
+    }
+}
+
+/// [`align_head_with_neck`] with `neckless` the side without a neck; whether it applied.
+fn align_one_side(neckless: &Skeleton, neckless_joints: &HumanoidJoints, other: &Skeleton, other_joints: &mut HumanoidJoints) -> bool {
+    if neckless_joints.joints.contains_key(&HumanBone::Neck) || !other_joints.joints.contains_key(&HumanBone::Neck) {
+        return false;
+    }
+    let height = |skeleton: &Skeleton, joints: &HumanoidJoints, h: HumanBone| -> Option<f64> {
+        let at = |h: HumanBone| joints.joints.get(&h).and_then(|&j| skeleton.joints.get(j)).map(|j| j.position.as_dvec3());
+        let hips = at(HumanBone::Hips)?;
+        let shoulders = 0.5 * (at(HumanBone::LeftUpperArm)? + at(HumanBone::RightUpperArm)?);
+        let axis = shoulders - hips;
+        let length2 = axis.length_squared();
+        let joint = at(h)?;
+        (length2 > 0.0).then(|| (joint - hips).dot(axis) / length2)
+    };
+    let (Some(head), Some(other_neck), Some(other_head)) =
+        (height(neckless, neckless_joints, HumanBone::Head), height(other, other_joints, HumanBone::Neck), height(other, other_joints, HumanBone::Head))
+    else {
+        return true;
+    };
+    if (head - other_neck).abs() < (head - other_head).abs() {
+        let neck = other_joints.joints.remove(&HumanBone::Neck).expect("checked above");
+        other_joints.joints.insert(HumanBone::Head, neck);
+    }
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::skeleton::Joint;
-    use glam::Vec3;
+    use glam::{DVec3, Vec3};
 
     /// A humanoid with the given joint names in canonical order (None: the rig lacks it),
     /// positions of a plain A-posed figure.
@@ -432,6 +473,40 @@ mod tests {
             assert!(m.source.find(name).is_some(), "{name} in {:?}", m.source.bones.iter().map(|b| &b.name).collect::<Vec<_>>());
         }
         assert!(m.source.find("spine>chest").is_none());
+    }
+
+    /// A rig without chest, upper chest, shoulders or neck whose head joint stands at the base of
+    /// the neck (where the full rig's neck is): its spine → head bone is matched to the full
+    /// rig's bone ending at the neck, both ways round. With its head joint where the full rig's
+    /// head is, it is matched to the head.
+    #[test]
+    fn a_neckless_rigs_head_at_the_base_of_the_neck_matches_the_other_rigs_neck() {
+        let full = convention_rig("mixamo", str::to_owned);
+        let names: Vec<(String, HumanBone)> = CONVENTIONS[0]
+            .joint_names()
+            .filter(|(h, _)| !matches!(h, H::Chest | H::UpperChest | H::Neck | H::LeftShoulder | H::RightShoulder | H::LeftToes | H::RightToes))
+            .map(|(h, n)| (n, h))
+            .collect();
+        let mut neckless = rig(&names.iter().map(|(n, h)| (n.as_str(), *h)).collect::<Vec<_>>());
+        let head_index = neckless.joints.iter().position(|j| names.iter().any(|(n, h)| *h == H::Head && *n == j.name)).expect("a head joint");
+        let full_joint = |h: HumanBone| {
+            let (_, name) = CONVENTIONS[0].joint_names().find(|(b, _)| *b == h).expect("named");
+            full.joints.iter().find(|j| j.name == name).expect("in the rig").position.as_dvec3()
+        };
+        let bone_end = |m: &MatchedBones, on_target: bool| {
+            let i = m.source.bones.iter().position(|b| b.name == "spine>head").expect("a spine > head bone");
+            if on_target { m.target[i].tail } else { m.source.bones[i].tail }
+        };
+        // The head joint 2 cm above the full rig's neck: the full rig's bone ends at its neck.
+        neckless.joints[head_index].position = (full_joint(H::Neck) + DVec3::new(0.0, 0.02, 0.0)).as_vec3();
+        let m = matched_bones(&neckless, &full, &BoneOptions::default(), 1.0).unwrap();
+        assert!((bone_end(&m, true) - full_joint(H::Neck)).length() < 1e-6, "the target's bone ends at {:?}", bone_end(&m, true));
+        let m = matched_bones(&full, &neckless, &BoneOptions::default(), 1.0).unwrap();
+        assert!((bone_end(&m, false) - full_joint(H::Neck)).length() < 1e-6, "the source's bone ends at {:?}", bone_end(&m, false));
+        // The head joint where the full rig's head is: matched to the head.
+        neckless.joints[head_index].position = full_joint(H::Head).as_vec3();
+        let m = matched_bones(&neckless, &full, &BoneOptions::default(), 1.0).unwrap();
+        assert!((bone_end(&m, true) - full_joint(H::Head)).length() < 1e-6);
     }
 
     #[test]
