@@ -148,23 +148,30 @@ const header = (what) => [`\`\`\`sh`, command, '```', '', `${what}; ${cpuName}, 
 // source.glb, garment.glb, target.glb and case.json (with the peer's reported figures).
 if (option('--peer')) {
   const dir = option('--peer');
+  /** One native job, timed: its report's garments, or the last line of its error. */
+  const peerJob = (source, garment, target, options) => {
+    const report = join(work, 'report.json');
+    const argv = ['transfer', '--quiet', '--source', source, '--garment', garment, '--target', target, '--out', join(work, 'out.glb'), '--report', report, '--options', JSON.stringify(options)];
+    const started = performance.now();
+    const result = spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
+    const seconds = (performance.now() - started) / 1000;
+    if (result.status !== 0) return { seconds, failure: result.stderr.trim().split('\n').pop() };
+    return { seconds, garments: JSON.parse(readFileSync(report, 'utf8')).garments };
+  };
+  /** The sum of a metric over a job's garments. */
+  const sumOf = (garments) => (pick) => garments.reduce((n, x) => n + (pick(x) ?? 0), 0);
   const cases = readdirSync(dir).filter((name) => existsSync(join(dir, name, 'case.json'))).sort();
   print('| case | method | vertices inside | intersecting edges | body edges through | normal deviation ° (loose, mean) | folded edges | largest stretch | area ratio | hem spread mm (source → result) | time s |');
   print('|---|---|---|---|---|---|---|---|---|---|---|');
   for (const name of cases) {
     const at = (file) => join(dir, name, file);
     const facts = JSON.parse(readFileSync(at('case.json'), 'utf8'));
-    const report = join(work, 'report.json');
-    const argv = ['transfer', '--quiet', '--source', at('source.glb'), '--garment', at('garment.glb'), '--target', at('target.glb'), '--out', join(work, 'out.glb'), '--report', report, '--options', JSON.stringify({ patterns: false })];
-    const started = performance.now();
-    const result = spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
-    const seconds = (performance.now() - started) / 1000;
-    if (result.status !== 0) {
-      print(`| ${name} | regrade | failed: ${result.stderr.trim().split('\n').pop()} | | | | | | | ${fmt(seconds, 1)} |`);
+    const { seconds, failure, garments: g } = peerJob(at('source.glb'), at('garment.glb'), at('target.glb'), { patterns: false });
+    if (failure) {
+      print(`| ${name} | regrade | failed: ${failure} | | | | | | | ${fmt(seconds, 1)} |`);
       continue;
     }
-    const g = JSON.parse(readFileSync(report, 'utf8')).garments;
-    const sum = (pick) => g.reduce((n, x) => n + (pick(x) ?? 0), 0);
+    const sum = sumOf(g);
     const row = (method, metrics, time) =>
       print(
         `| ${name} | ${method} | ${sum((x) => metrics(x).penetrating_vertices)} | ${sum((x) => metrics(x).intersecting_edges)} | ${sum((x) => metrics(x).body_edges_through)} | ${g.map((x) => metrics(x).normal_deviation_deg.mean.toFixed(1)).join('/')} | ${sum((x) => metrics(x).folded_edges)} | ${g.map((x) => metrics(x).stretch_max.toFixed(1)).join('/')} | ${g.map((x) => metrics(x).area_ratio.toFixed(2)).join('/')} | ${g.map((x) => `${x.source_hem_spread_mm.toFixed(0)} → ${metrics(x).hem_spread_mm.toFixed(0)}`).join('/')} | ${time} |`,
@@ -193,7 +200,7 @@ if (option('--peer')) {
       for (const g of ours) crossed.push({ name: `${g.id} → ${target}`, source: join(root, 'public', woman.file), garment: join(root, 'public', g.file), target: at('target.glb'), boneMap: facts.bone_map });
     }
     // Cases that share a garment and its mannequin (the puffer jacket) are run once.
-    const garmentId = `${facts.garment_file ?? name}`;
+    const garmentId = facts.garment_file ?? name;
     if (seenGarments.has(garmentId)) continue;
     seenGarments.add(garmentId);
     for (const b of bodies) crossed.push({ name: `${name} → ${b.id}`, source: at('source.glb'), garment: at('garment.glb'), target: join(root, 'public', b.file), boneMap: facts.bone_map });
@@ -205,19 +212,14 @@ if (option('--peer')) {
   print('|---|---|---|---|---|---|---|---|---|---|---|');
   const tally = { pairs: 0, clean: 0 };
   for (const pair of crossed) {
-    const report = join(work, 'report.json');
     const options = { patterns: false, ...(pair.boneMap ? { bone_map: pair.boneMap } : {}) };
-    const argv = ['transfer', '--quiet', '--source', pair.source, '--garment', pair.garment, '--target', pair.target, '--out', join(work, 'out.glb'), '--report', report, '--options', JSON.stringify(options)];
-    const started = performance.now();
-    const result = spawnSync(regrade, argv, { cwd: root, encoding: 'utf8' });
-    const seconds = (performance.now() - started) / 1000;
+    const { seconds, failure, garments: g } = peerJob(pair.source, pair.garment, pair.target, options);
     tally.pairs += 1;
-    if (result.status !== 0) {
-      print(`| ${pair.name} | failed: ${result.stderr.trim().split('\n').pop()} | | | | | | | | | ${fmt(seconds, 1)} |`);
+    if (failure) {
+      print(`| ${pair.name} | failed: ${failure} | | | | | | | | | ${fmt(seconds, 1)} |`);
       continue;
     }
-    const g = JSON.parse(readFileSync(report, 'utf8')).garments;
-    const sum = (pick) => g.reduce((n, x) => n + (pick(x) ?? 0), 0);
+    const sum = sumOf(g);
     const list = (pick, d) => g.map((x) => pick(x).toFixed(d)).join('/');
     const base = (m) => `${sum((x) => x.baselines[m].penetrating_vertices)} / ${list((x) => x.baselines[m].normal_deviation_deg.mean, 1)}`;
     const clean = sum((x) => x.penetrating_vertices + x.intersecting_edges + x.body_edges_through) === 0;

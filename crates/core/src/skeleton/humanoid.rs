@@ -286,15 +286,14 @@ pub fn matched_bones(source: &Skeleton, target: &Skeleton, options: &BoneOptions
     if let Some(target) = by_name.filter(|t| !t.is_empty() || source_bones.is_empty()) {
         return Ok(MatchedBones { source: source_bones, target, matching: BoneMatching::ByName });
     }
-    let s = HumanoidJoints::of(source, &options.humanoid);
-    let t = HumanoidJoints::of(target, &options.humanoid);
+    let mut s = HumanoidJoints::of(source, &options.humanoid);
+    let mut t = HumanoidJoints::of(target, &options.humanoid);
     for (which, joints) in [("source", &s), ("target", &t)] {
         let missing = joints.missing_essential();
         if !missing.is_empty() {
             return Err(HumanoidError { which, missing, convention: joints.convention });
         }
     }
-    let (mut s, mut t) = (s, t);
     align_head_with_neck(source, &mut s, target, &mut t);
     let both = |h: HumanBone| s.joints.contains_key(&h) && t.joints.contains_key(&h);
     let mut source_out = Vec::new();

@@ -129,12 +129,13 @@ impl Bvh {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::{lcg, uv_sphere};
 
     /// Random arguments of every sign and of magnitudes from 1e-8 to 1e8, the axes and the
     /// signed zeros: within 4e-15 rad of the library's atan2, and the same at the zeros.
     #[test]
     fn the_polynomial_arctangent_agrees_with_the_library() {
-        let mut rng = crate::test_support::lcg(5);
+        let mut rng = lcg(5);
         let mut worst: f64 = 0.0;
         for _ in 0..200_000 {
             let magnitude = |r: f64| 10f64.powf(16.0 * r - 8.0);
@@ -150,7 +151,6 @@ mod tests {
         assert!(atan2(f64::NAN, 1.0).is_nan());
         assert_eq!(atan2(1.0, f64::INFINITY), 0.0);
     }
-    use crate::test_support::{lcg, uv_sphere};
 
     #[test]
     fn winding_number_inside_outside_on_a_sphere_with_a_flipped_triangle() {
