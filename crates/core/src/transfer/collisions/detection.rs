@@ -199,7 +199,8 @@ pub fn detect(x: &[DVec3], bone_points: &[DVec3], edges: &[[u32; 2]], surface: &
 /// first point 2ε beyond a body crossing of its bone ray (from p̃ on, outward) whose winding
 /// number is below ½, or to its closest skin point pushed 2ε out along that triangle's outward
 /// normal when that is outside and less than half as far (a vertex inside another body part
-/// than its bone's); a near vertex goes 2ε from its closest skin point, away from it. Inner
+/// than its bone's; when that point is inside another shell, the crease's way out or the nearest
+/// way out with room, docs/decisions/0035-the-nearest-way-out-with-room.md); a near vertex goes 2ε from its closest skin point, away from it. Inner
 /// layers as in [`detect`] (bone ray, then the closest-point backstop). Then every edge with
 /// both ends clear that still crosses the body ([`crossing_edges`]). Highest first.
 ///
@@ -341,15 +342,71 @@ fn body_collision(p: DVec3, bone: DVec3, body: &Bvh, sign: f64, margin: f64, hit
         body.segment_hits_into(p, p + dir * reach, 1e-10, hits);
         along_ray = hits.iter().map(|h| p + dir * (h.s * reach + 2.0 * margin)).find(|&q| outside(body, sign, q));
     }
+    // The closest skin point pushed 2ε out along its normal; pushed off one part of the body
+    // into another (overlapping shells, a crease), the way out of both, else the nearest way
+    // out to a place with room (see `nearest_exit`), within a fifth of the ray's.
     let closest = body.closest_point(p).and_then(|cp| {
         let q = cp.point + outward_normal(body, cp.triangle, sign) * (2.0 * margin);
-        outside(body, sign, q).then_some(q)
+        if outside(body, sign, q) {
+            return Some(q);
+        }
+        clear_point(q, body, sign, 2.0 * margin)
     });
+    let closest = match (closest, along_ray) {
+        (None, Some(r)) => nearest_exit(p, body, sign, margin, 0.2 * r.distance(p), hits),
+        (c, _) => c,
+    };
     match (along_ray, closest) {
         (Some(r), Some(c)) if 2.0 * c.distance(p) < r.distance(p) => Some(c),
         (Some(r), _) => Some(r),
         (None, c) => c,
     }
+}
+
+/// A point near `q` outside the body and at least `clearance` from it: alternating pushes off
+/// the closest skin point (along the way from it when `q` is outside, along its outward normal
+/// when inside), so that a point pushed off one side of a crease into the other side is pushed
+/// back out of that one, and ends up on the crease's bisector. `None` after 12 pushes.
+fn clear_point(q: DVec3, body: &Bvh, sign: f64, clearance: f64) -> Option<DVec3> {
+    let mut q = q;
+    for _ in 0..12 {
+        let is_outside = outside(body, sign, q);
+        let cp = body.closest_point(q)?;
+        let d = cp.distance_squared.sqrt();
+        if is_outside && d >= 0.999 * clearance {
+            return Some(q);
+        }
+        let away = if is_outside { (q - cp.point).try_normalize().unwrap_or_else(|| outward_normal(body, cp.triangle, sign)) } else { outward_normal(body, cp.triangle, sign) };
+        q = cp.point + away * clearance;
+    }
+    None
+}
+
+/// The nearest way out of the body from an inside point `p` along the 26 lattice directions,
+/// within `limit`, to a place with room for the fabric: along each direction, the first point
+/// 2ε beyond a body crossing whose winding number is below ½, moved by [`clear_point`] at most
+/// 2ε to be 2ε clear of every part of the body. A way out into a pinch (the gap behind an armpit,
+/// narrower than 4ε) has no such point and is not taken.
+fn nearest_exit(p: DVec3, body: &Bvh, sign: f64, margin: f64, limit: f64, hits: &mut Vec<SegmentHit>) -> Option<DVec3> {
+    let mut best: Option<(f64, DVec3)> = None;
+    for i in -1i32..=1 {
+        for j in -1i32..=1 {
+            for k in -1i32..=1 {
+                let Some(d) = DVec3::new(i as f64, j as f64, k as f64).try_normalize() else { continue };
+                let reach = best.map_or(limit, |(b, _)| b.min(limit));
+                body.segment_hits_into(p, p + d * reach, 1e-10, hits);
+                if let Some((_, q)) = hits.iter().map(|h| (h.s * reach, p + d * (h.s * reach + 2.0 * margin))).find(|&(_, q)| outside(body, sign, q)) {
+                    if let Some(q) = clear_point(q, body, sign, 2.0 * margin).filter(|c| c.distance(q) <= 2.0 * margin) {
+                        let h = q.distance(p);
+                        if best.is_none_or(|(b, _)| h < b) {
+                            best = Some((h, q));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    best.map(|(_, q)| q)
 }
 
 /// The unit normal of a body triangle, outward (`sign` = the body's winding sign).
@@ -654,6 +711,44 @@ mod tests {
         let resolved = test_vertex(x, bone, &surface, 0.3, &mut hits).expect("collides");
         assert!(!bvh.contains(resolved), "resolved outside: {resolved}");
         assert!(resolved.distance(x) < 3.0, "near skin, not the far side (x = 41): {resolved}");
+    }
+
+    /// A closed box, wound outward.
+    fn box_mesh(lo: DVec3, hi: DVec3, positions: &mut Vec<DVec3>, triangles: &mut Vec<[u32; 3]>) {
+        let base = positions.len() as u32;
+        positions.extend((0..8).map(|c| DVec3::new(if c & 1 == 0 { lo.x } else { hi.x }, if c & 2 == 0 { lo.y } else { hi.y }, if c & 4 == 0 { lo.z } else { hi.z })));
+        let faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+        for [a, b, c, d] in faces {
+            triangles.push([a, b, c].map(|k| base + k));
+            triangles.push([a, c, d].map(|k| base + k));
+        }
+    }
+
+    /// A body of two overlapping shells (an arm run into the torso, as game characters are
+    /// often built): a vertex inside the arm, 1 mm in front of the torso's side, which is buried
+    /// in the arm there. Its closest skin point is that buried side, and 2ε out along its normal
+    /// is still inside the arm; the bone ray (from the torso's middle) leaves the arm 2 cm away.
+    /// The vertex goes to the nearest way out with room for the fabric instead, 3 mm away
+    /// through the arm's underside: outside, 2ε clear of both shells.
+    #[test]
+    fn a_vertex_inside_an_overlapping_shell_takes_the_nearest_way_out_with_room() {
+        let (mut positions, mut triangles) = (Vec::new(), Vec::new());
+        box_mesh(DVec3::splat(-5.0), DVec3::splat(5.0), &mut positions, &mut triangles);
+        box_mesh(DVec3::new(3.0, -1.0, -1.0), DVec3::new(12.0, 1.0, 1.0), &mut positions, &mut triangles);
+        let body = Bvh::new(positions, triangles);
+        assert!((body.winding_number_exact(DVec3::ZERO) - 1.0).abs() < 1e-9 && (body.winding_number_exact(DVec3::new(4.0, 0.0, 0.0)) - 2.0).abs() < 1e-9, "two shells wound outward");
+        let margin = 0.05;
+        let x = DVec3::new(5.1, -0.7, 0.0);
+        let closest = body.closest_point(x).expect("a closest point");
+        assert!((closest.point.x - 5.0).abs() < 1e-9, "the closest skin point is the torso's buried side: {:?}", closest.point);
+        assert!(!outside(&body, 1.0, x) && !outside(&body, 1.0, closest.point + DVec3::X * (2.0 * margin)), "inside the arm, and 2ε off the torso's side too");
+        let mut hits = Vec::new();
+        let resolved = body_collision(x, DVec3::ZERO, &body, 1.0, margin, &mut hits).expect("collides");
+        let ray_exit = (1..4000).map(|k| x + x.normalize() * (k as f64 * 0.001)).find(|&q| outside(&body, 1.0, q)).expect("the ray leaves the body");
+        assert!(outside(&body, 1.0, resolved), "resolved outside: {resolved}");
+        let room = body.closest_point(resolved).expect("a closest point").distance_squared.sqrt();
+        assert!(room >= 1.99 * margin, "{resolved} only {room} from the skin");
+        assert!(resolved.distance(x) < 0.5 && 4.0 * resolved.distance(x) < ray_exit.distance(x), "{resolved} ({}) against the ray's exit {ray_exit} ({})", resolved.distance(x), ray_exit.distance(x));
     }
 
     /// An outer-layer vertex behind an inner layer that its bone ray does not see; the
