@@ -372,6 +372,38 @@ fn a_t_posed_target_is_reposed_for_the_transfer_and_the_result_posed_back() {
     assert!(with < 3.0 && with < without, "re-posing brings the result back to the A-pose one: {with} vs {without} mm");
 }
 
+/// The man with his arms lowered by `degrees` towards his sides (hands at the thighs).
+fn arms_lowered_man(degrees: f64) -> Vec<u8> {
+    let man = read_character(&public("characters/man.glb")).unwrap().character;
+    let joint = |name: &str| man.skeleton.joint_index(name).unwrap();
+    let mut rotations = vec![DQuat::IDENTITY; man.skeleton.joints.len()];
+    for (upper, side) in [("upperarm_l", 1.0), ("upperarm_r", -1.0)] {
+        rotations[joint(upper)] = DQuat::from_rotation_z(-side * degrees.to_radians());
+    }
+    let (posed, _) = posed_character(&man, &rotations).unwrap();
+    character_glb(&posed.body, posed.skin_weights.as_ref().unwrap(), &posed.skeleton, str::to_owned)
+}
+
+/// A target whose arms hang closer to its sides than the source's (the man's lowered by 34°):
+/// re-posed for the transfer, the arms are turned out, and posed back, the hands come back
+/// into the dress's skirt (4 vertices inside, 14 edges through the body, 14 body edges through
+/// the dress without the settling). The posed-back result is settled on the target in its own
+/// pose: nothing inside, no edge through, no body edge through, the normal deviation kept.
+#[test]
+fn a_result_posed_back_into_the_body_is_settled_on_it() {
+    let target = arms_lowered_man(34.0);
+    let options = json!({ "patterns": false, "baselines": false });
+    let out = job_output(&target, "garments/dress.glb", options);
+    assert!(out.report.rest_pose.reposed, "{:?}", out.report.rest_pose);
+    let m = &out.report.garments[0].metrics;
+    eprintln!(
+        "dress onto the man with lowered arms: {} inside, {} edges through, {} body edges through, ND {:.2}°",
+        m.penetrating_vertices, m.intersecting_edges, m.body_edges_through, m.normal_deviation_deg.mean
+    );
+    assert_eq!((m.penetrating_vertices, m.intersecting_edges, m.body_edges_through), (0, 0, 0));
+    assert!(m.normal_deviation_deg.mean < 5.5, "{}", m.normal_deviation_deg.mean);
+}
+
 #[test]
 fn a_rig_no_convention_names_is_a_clear_skeleton_mismatch() {
     let man = read_character(&public("characters/man.glb")).unwrap().character;
