@@ -477,7 +477,11 @@ pub(crate) fn build(r: &ReportInputs<'_>) -> Report {
             Some(c) => RestPoseReport {
                 reposed: true,
                 upper_arm_degrees: Some([c.upper_arm_degrees.0, c.upper_arm_degrees.1]),
-                note: Some("the target was re-posed to the source's arm pose by linear blend skinning for the transfer; the garments were posed back".into()),
+                note: Some(if c.settled {
+                    "the target was re-posed to the source's arm pose by linear blend skinning for the transfer; the garments were posed back, and as that brought the body into them, settled on the target in its own pose".into()
+                } else {
+                    "the target was re-posed to the source's arm pose by linear blend skinning for the transfer; the garments were posed back".into()
+                }),
             },
             None => RestPoseReport { reposed: false, upper_arm_degrees: None, note: None },
         },

@@ -395,6 +395,7 @@ fn a_result_posed_back_into_the_body_is_settled_on_it() {
     let options = json!({ "patterns": false, "baselines": false });
     let out = job_output(&target, "garments/dress.glb", options);
     assert!(out.report.rest_pose.reposed, "{:?}", out.report.rest_pose);
+    assert!(out.report.rest_pose.note.as_deref().is_some_and(|n| n.contains("settled")), "{:?}", out.report.rest_pose);
     let m = &out.report.garments[0].metrics;
     eprintln!(
         "dress onto the man with lowered arms: {} inside, {} edges through, {} body edges through, ND {:.2}°",

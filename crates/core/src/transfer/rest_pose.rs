@@ -85,6 +85,9 @@ fn settle_posed_back(
         progress(&Progress { phase, total_iterations: p.total_iterations + done.get(p.layer).copied().unwrap_or(0), ..*p })
     };
     let settled = layers::transfer_layers(target, target, &posed, &settle, &mut forward)?;
+    if let Some(change) = result.rest_pose.as_mut() {
+        change.settled = true;
+    }
     for (layer, s) in result.layers.iter_mut().zip(settled.layers) {
         if s.welded_from != layer.welded_from {
             continue;
