@@ -202,6 +202,7 @@ fn run_prepared(
         progress(p)
     })
     .map_err(|e| budget.explain(e))?;
+    warnings.append(&mut output.report.warnings);
     // A result that is not intersection-free says so (the collision handling stopped with
     // collisions left: its step limit, or a body it cannot get the garment out of).
     for g in &output.report.garments {
@@ -316,7 +317,7 @@ fn run_checked(
         (Some(s), Some(c)) => Some((c() - s) * 1000.0),
         _ => None,
     };
-    let report = report::build(&report::ReportInputs {
+    let mut report = report::build(&report::ReportInputs {
         source: &source,
         target: &target,
         garments: &garments,
@@ -328,6 +329,15 @@ fn run_checked(
         total_ms,
         patterns_ms,
     });
+    for layer in &result.layers {
+        if let Some((moved, longest)) = layer.settled_after_posing {
+            report.warnings.push(format!(
+                "garment '{}': posed back into the target's own pose, the body came into it; it was settled on the target in that pose, {moved} vertices moved (up to {:.1} mm)",
+                layer.name,
+                longest * 1000.0
+            ));
+        }
+    }
     let garments = garments
         .iter()
         .zip(chosen)

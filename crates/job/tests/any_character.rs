@@ -396,6 +396,7 @@ fn a_result_posed_back_into_the_body_is_settled_on_it() {
     let out = job_output(&target, "garments/dress.glb", options);
     assert!(out.report.rest_pose.reposed, "{:?}", out.report.rest_pose);
     assert!(out.report.rest_pose.note.as_deref().is_some_and(|n| n.contains("settled")), "{:?}", out.report.rest_pose);
+    assert!(out.report.warnings.iter().any(|w| w.contains("settled on the target")), "{:?}", out.report.warnings);
     let m = &out.report.garments[0].metrics;
     eprintln!(
         "dress onto the man with lowered arms: {} inside, {} edges through, {} body edges through, ND {:.2}°",

@@ -487,6 +487,7 @@ impl SolvedLayer {
             collisions_projected_max: (counts.collisions.projected_max / SCALE) as f32,
             factorisations: counts.factorisations,
             low_rank_updates: counts.low_rank_updates,
+            settled_after_posing: None,
             energy_history: history,
             timings,
         };

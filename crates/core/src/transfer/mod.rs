@@ -318,6 +318,10 @@ pub struct LayerResult {
     pub factorisations: usize,
     /// Matrix changes absorbed by a low-rank update of the factorisation (Cholesky).
     pub low_rank_updates: usize,
+    /// Set when posing the result back into the target's own pose brought the body into it and
+    /// the layer was settled on the target (`rest_pose`): the vertices that moved by more than
+    /// 0.1 mm and the longest move, metres.
+    pub settled_after_posing: Option<(usize, f32)>,
     pub energy_history: Vec<EnergyRecord>,
     pub timings: Timings,
 }

@@ -92,6 +92,8 @@ fn settle_posed_back(
         if s.welded_from != layer.welded_from {
             continue;
         }
+        let moves: Vec<f32> = layer.positions.iter().zip(&s.positions).map(|(a, b)| a.distance(*b)).collect();
+        layer.settled_after_posing = Some((moves.iter().filter(|&&d| d > 1e-4).count(), moves.iter().fold(0.0f32, |m, &d| m.max(d))));
         layer.positions = s.positions;
         layer.welded_positions = s.welded_positions;
         for (c, &held) in layer.contact_vertices.iter_mut().zip(&s.contact_vertices) {
