@@ -477,7 +477,7 @@ pub(crate) fn build(r: &ReportInputs<'_>) -> Report {
             Some(c) => RestPoseReport {
                 reposed: true,
                 upper_arm_degrees: Some([c.upper_arm_degrees.0, c.upper_arm_degrees.1]),
-                note: Some(if c.settled {
+                note: Some(if r.result.layers.iter().any(|l| l.settled_after_posing.is_some()) {
                     "the target was re-posed to the source's arm pose by linear blend skinning for the transfer; the garments were posed back, and as that brought the body into them, settled on the target in its own pose".into()
                 } else {
                     "the target was re-posed to the source's arm pose by linear blend skinning for the transfer; the garments were posed back".into()

@@ -9,8 +9,6 @@
 
 use std::ops::ControlFlow;
 
-use glam::DVec3;
-use regrade_core::metrics::intersecting_edges;
 use regrade_core::spatial::Bvh;
 use regrade_core::transfer::{transfer, TransferOptions};
 use regrade_core::Character;
@@ -19,9 +17,7 @@ use crate::{JobError, JobGarment};
 
 /// Garment vertices inside the body (winding number) and edges through its surface.
 fn intersections(bvh: &Bvh, garment: &JobGarment) -> (usize, usize) {
-    let positions: Vec<DVec3> = garment.garment.mesh.positions.iter().map(|p| p.as_dvec3()).collect();
-    let inside = positions.iter().filter(|&&p| bvh.contains(p)).count();
-    (inside, intersecting_edges(bvh, &positions, &garment.garment.mesh.triangles))
+    regrade_core::metrics::intersections(bvh, &garment.garment.mesh.positions, &garment.garment.mesh.triangles)
 }
 
 /// Settles `garment` on the source body (module header) when it intersects it, with a

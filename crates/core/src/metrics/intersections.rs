@@ -27,6 +27,13 @@ pub fn intersecting_edges(body: &Bvh, garment: &[DVec3], triangles: &[[u32; 3]])
     edges_crossing(body, garment, triangles)
 }
 
+/// Garment vertices inside `body` (winding number) and garment edges through its surface
+/// ([`intersecting_edges`]), for garment positions in metres as meshes hold them.
+pub fn intersections(body: &Bvh, garment: &[glam::Vec3], triangles: &[[u32; 3]]) -> (usize, usize) {
+    let points: Vec<DVec3> = garment.iter().map(|p| p.as_dvec3()).collect();
+    (points.iter().filter(|&&p| body.contains(p)).count(), intersecting_edges(body, &points, triangles))
+}
+
 /// Body edges (each once) that cross the garment's triangles: skin poking through the
 /// garment between its vertices, which neither the vertices inside nor the garment edges
 /// crossing the body see (a curved body bulges through a flat garment triangle). With

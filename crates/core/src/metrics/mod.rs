@@ -15,7 +15,7 @@ mod stretch;
 pub use fit_error::{fit_error, FitError};
 pub use folds::folded_edges;
 pub use hem::{hem_spread, HemSpread};
-pub use intersections::{body_edges_through, intersecting_edges};
+pub use intersections::{body_edges_through, intersecting_edges, intersections};
 pub use normal_deviation::{normal_deviation, triangle_deviations, NormalDeviation};
 pub use penetration::{penetrating_layer_vertices, penetrating_vertices};
 pub use relative_location::{relative_location_error, RelativeLocationError};

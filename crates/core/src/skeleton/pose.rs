@@ -99,9 +99,6 @@ pub struct RestPoseChange {
     pub upper_arm_degrees: (f64, f64),
     /// The joint matrices that took the target to the source's pose.
     pub matrices: Vec<DMat4>,
-    /// Whether posing the results back brought the body into them, so that they were settled
-    /// on the target in its own pose (`transfer::rest_pose`).
-    pub settled: bool,
 }
 
 fn direction(skeleton: &Skeleton, joints: &HumanoidJoints, from: HumanBone, to: HumanBone) -> Option<DVec3> {
@@ -153,7 +150,7 @@ pub fn match_rest_pose(source: &Character, target: &Character, user: &HumanoidMa
         }
     }
     let (posed, matrices) = posed_character(target, &rotations)?;
-    Some((posed, RestPoseChange { upper_arm_degrees: (angles[0], angles[1]), matrices, settled: false }))
+    Some((posed, RestPoseChange { upper_arm_degrees: (angles[0], angles[1]), matrices }))
 }
 
 #[cfg(test)]

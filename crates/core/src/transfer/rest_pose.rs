@@ -16,11 +16,9 @@
 
 use std::ops::ControlFlow;
 
-use glam::DVec3;
-
 use super::{layers, Phase, Progress, TransferError, TransferOptions, TransferResult};
 use crate::character::{Character, Garment};
-use crate::metrics::intersecting_edges;
+use crate::metrics::intersections;
 use crate::skeleton::{garment_skin_weights, match_rest_pose, unskin_points};
 use crate::spatial::Bvh;
 
@@ -48,12 +46,6 @@ pub(super) fn transfer_in_source_pose(
     Ok(result)
 }
 
-/// Whether a posed-back layer has a vertex inside the target body or an edge through it.
-fn intersects(body: &Bvh, positions: &[glam::Vec3], triangles: &[[u32; 3]]) -> bool {
-    let points: Vec<DVec3> = positions.iter().map(|p| p.as_dvec3()).collect();
-    points.iter().any(|&p| body.contains(p)) || intersecting_edges(body, &points, triangles) > 0
-}
-
 /// Settles the posed-back layers on the target in its own pose when one of them intersects it
 /// (module header). The settled positions replace the posed-back ones; the counts add up.
 fn settle_posed_back(
@@ -64,7 +56,7 @@ fn settle_posed_back(
     progress: &mut dyn FnMut(&Progress<'_>) -> ControlFlow<()>,
 ) -> Result<(), TransferError> {
     let body = Bvh::of_mesh(&target.body);
-    if !result.layers.iter().zip(garments).any(|(l, g)| intersects(&body, &l.positions, &g.mesh.triangles)) {
+    if !result.layers.iter().zip(garments).any(|(l, g)| intersections(&body, &l.positions, &g.mesh.triangles) != (0, 0)) {
         return Ok(());
     }
     let posed: Vec<Garment> = garments
@@ -85,9 +77,6 @@ fn settle_posed_back(
         progress(&Progress { phase, total_iterations: p.total_iterations + done.get(p.layer).copied().unwrap_or(0), ..*p })
     };
     let settled = layers::transfer_layers(target, target, &posed, &settle, &mut forward)?;
-    if let Some(change) = result.rest_pose.as_mut() {
-        change.settled = true;
-    }
     for (layer, s) in result.layers.iter_mut().zip(settled.layers) {
         if s.welded_from != layer.welded_from {
             continue;

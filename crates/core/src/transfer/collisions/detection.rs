@@ -199,8 +199,9 @@ pub fn detect(x: &[DVec3], bone_points: &[DVec3], edges: &[[u32; 2]], surface: &
 /// first point 2ε beyond a body crossing of its bone ray (from p̃ on, outward) whose winding
 /// number is below ½, or to its closest skin point pushed 2ε out along that triangle's outward
 /// normal when that is outside and less than half as far (a vertex inside another body part
-/// than its bone's; when that point is inside another shell, the crease's way out or the nearest
-/// way out with room, docs/decisions/0035-the-nearest-way-out-with-room.md); a near vertex goes 2ε from its closest skin point, away from it. Inner
+/// than its bone's; when that point is inside another shell, the crease's way out or the
+/// nearest way out with room, docs/decisions/0035-the-nearest-way-out-with-room.md); a near
+/// vertex goes 2ε from its closest skin point, away from it. Inner
 /// layers as in [`detect`] (bone ray, then the closest-point backstop). Then every edge with
 /// both ends clear that still crosses the body ([`crossing_edges`]). Highest first.
 ///
